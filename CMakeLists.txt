@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.24)
+project(volperf VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+find_package(SQLite3 REQUIRED)
+find_package(OpenCL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+# The git revision is recorded in every run's provenance; a dirty tree is marked as such.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE VOLPERF_GIT_REVISION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VOLPERF_GIT_REVISION)
+  set(VOLPERF_GIT_REVISION "unknown")
+endif()
+configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
+
+# Kernels and migrations are compiled into the binary so an installed volperf never reads source files.
+file(GLOB_RECURSE VOLPERF_RESOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h ${CMAKE_SOURCE_DIR}/schema/*.sql)
+string(REPLACE ";" "|" VOLPERF_RESOURCE_LIST "${VOLPERF_RESOURCES}")
+set(VOLPERF_RESOURCES_CPP ${CMAKE_BINARY_DIR}/generated/resources_data.cpp)
+add_custom_command(OUTPUT ${VOLPERF_RESOURCES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VOLPERF_RESOURCES_CPP} -DROOT=${CMAKE_SOURCE_DIR}
+          "-DFILES=${VOLPERF_RESOURCE_LIST}" -P ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
+  DEPENDS ${VOLPERF_RESOURCES} ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
+  COMMENT "Embedding kernels and schema migrations" VERBATIM)
+
+file(GLOB_RECURSE VOLPERF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM VOLPERF_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
+add_library(volperf_core STATIC ${VOLPERF_CORE_SOURCES} ${VOLPERF_RESOURCES_CPP})
+target_include_directories(volperf_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(volperf_core PUBLIC
+  CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=110 CL_HPP_ENABLE_EXCEPTIONS
+  CL_TARGET_OPENCL_VERSION=300)
+target_link_libraries(volperf_core PUBLIC SQLite::SQLite3 OpenCL::OpenCL Eigen3::Eigen CLI11::CLI11
+  nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG Threads::Threads)
+target_compile_options(volperf_core PRIVATE -Wall -Wextra -Wno-ignored-attributes)
+
+# Subcommands register themselves from their own translation units, so the archive is linked whole.
+add_executable(volperf src/main.cpp)
+target_link_libraries(volperf PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,volperf_core>")
+
+file(GLOB_RECURSE VOLPERF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+add_executable(volperf_tests ${VOLPERF_TEST_SOURCES})
+target_link_libraries(volperf_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,volperf_core>" Catch2::Catch2)
+target_compile_definitions(volperf_tests PRIVATE
+  VOLPERF_BINARY="$<TARGET_FILE:volperf>" VOLPERF_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+  VOLPERF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(volperf_tests volperf)
+
+enable_testing()
+include(Catch)
+catch_discover_tests(volperf_tests PROPERTIES TIMEOUT 600)
+
+install(TARGETS volperf RUNTIME DESTINATION bin)

@@ -1,0 +1,37 @@
+# Sourced by scripts/setup and scripts/test: makes sure the Debian 12 packages volperf needs are present.
+# As root it installs what is missing; otherwise it prints the exact apt-get line and stops.
+VOLPERF_PACKAGES="g++ cmake ninja-build git pkg-config libsqlite3-dev sqlite3 libeigen3-dev libcli11-dev \
+nlohmann-json3-dev catch2 ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo \
+zlib1g-dev libpng-dev"
+
+volperf_missing_packages() {
+  local missing="" p
+  for p in $VOLPERF_PACKAGES; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+  done
+  echo "$missing"
+}
+
+volperf_ensure_packages() {
+  local missing
+  missing=$(volperf_missing_packages)
+  [ -z "$missing" ] && return 0
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "volperf: installing missing packages:$missing" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q >&2 && apt-get install -y -q --no-install-recommends $missing >&2 || {
+      echo "volperf: error: apt-get install failed" >&2
+      exit 1
+    }
+  else
+    echo "volperf: error: missing Debian packages; install them with:" >&2
+    echo "  sudo apt-get install -y$missing" >&2
+    exit 1
+  fi
+}
+
+volperf_build() {
+  local root=$1
+  cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
+  cmake --build "$root/build" -j "$(nproc)" >&2
+}

@@ -1,0 +1,130 @@
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "build_info.hpp"
+#include "cli/command.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "device/opencl.hpp"
+
+namespace volperf::cli {
+
+std::vector<Command>& registry() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+void print_json(nlohmann::json document) {
+  nlohmann::json out = {{"schema_version", json_schema_version}};
+  for (auto& [key, value] : document.items()) out[key] = std::move(value);
+  std::printf("%s\n", out.dump(2).c_str());
+}
+
+void Table::print() const {
+  std::vector<std::size_t> width(headers_.size());
+  for (std::size_t c = 0; c < headers_.size(); ++c) width[c] = headers_[c].size();
+  for (const auto& row : rows_)
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s;
+    for (std::size_t c = 0; c < width.size(); ++c) {
+      std::string cell = c < cells.size() ? cells[c] : "";
+      s += cell + std::string(width[c] - std::min(width[c], cell.size()) + (c + 1 < width.size() ? 2 : 0), ' ');
+    }
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    std::printf("%s\n", s.c_str());
+  };
+  line(headers_);
+  for (const auto& row : rows_) line(row);
+}
+
+std::string format_bytes(double bytes) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  int u = 0;
+  while (bytes >= 1024 && u < 4) {
+    bytes /= 1024;
+    ++u;
+  }
+  return format_fixed(bytes, u == 0 ? 0 : 2) + " " + units[u];
+}
+
+std::string format_fixed(double value, int decimals) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << value;
+  return s.str();
+}
+
+static const char* footer = R"(Exit codes:
+  0  success
+  1  runtime failure (I/O, OpenCL runtime, a kernel that failed)
+  2  usage error (unknown subcommand or option, invalid value)
+  3  bad input data (volume files, CSV files, headers)
+  4  no usable OpenCL platform or device
+  5  database unusable (missing directory, locked, newer schema, not a volperf database, damaged)
+
+Run 'volperf <subcommand> --help' for the options of one subcommand.)";
+
+int run(int argc, char** argv) {
+  CLI::App app{"volperf: measured GPU performance for volume rendering, and the models that plan with it."};
+  app.name("volperf");
+  app.footer(footer);
+  app.set_version_flag("--version", std::string(build::version) + " (" + build::git_revision + ")");
+  app.require_subcommand(1, 1);
+  app.fallthrough();
+
+  Globals g;
+  app.add_option("--db", g.db_path, "performance database (default db/volperf.sqlite)")
+      ->envname("VOLPERF_DB")
+      ->capture_default_str();
+  app.add_flag("--json", g.json, "machine-readable output on stdout (has a schema_version field)");
+  app.add_flag("-q,--quiet", g.quiet, "no progress or informational messages on stderr");
+  app.add_flag("-v,--verbose", g.verbose, "more detail on stderr");
+  app.parse_complete_callback([&g] {
+    log::set_level(g.quiet ? log::Level::Quiet : g.verbose ? log::Level::Verbose : log::Level::Normal);
+  });
+
+  auto& commands = registry();
+  std::stable_sort(commands.begin(), commands.end(), [](auto& a, auto& b) { return a.order < b.order; });
+  for (auto& c : commands) c.setup(app, g);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    if (app.get_subcommands().empty()) {
+      for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (arg == "--db") {
+          ++i;
+          continue;
+        }
+        if (!arg.empty() && arg[0] != '-') {
+          message = "unknown subcommand '" + arg + "'; run 'volperf --help' for the list";
+          break;
+        }
+      }
+      if (argc == 1) message = "a subcommand is required; run 'volperf --help' for the list";
+    }
+    log::error(message);
+    return exit_code(ErrorKind::Usage);
+  } catch (const Error& e) {
+    log::error(e.what());
+    return exit_code(e.kind());
+  } catch (const cl::Error& e) {
+    log::error(std::string("OpenCL call ") + e.what() + " failed: " + device::cl_error_name(e.err()));
+    return exit_code(ErrorKind::Runtime);
+  } catch (const std::exception& e) {
+    log::error(e.what());
+    return exit_code(ErrorKind::Runtime);
+  }
+  return g.exit_code;
+}
+
+}  // namespace volperf::cli

@@ -1,0 +1,62 @@
+#pragma once
+// Subcommands register themselves from their own files (src/cli/<name>.cpp) with
+// VOLPERF_COMMAND(order, setup); cli/app.cpp builds the command line from the registry.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/run.hpp"
+
+namespace volperf::cli {
+
+// Version of the --json output shapes; bump when a field changes meaning or disappears.
+inline constexpr int json_schema_version = 1;
+
+struct Globals {
+  std::string db_path = "db/volperf.sqlite";  // --db, or VOLPERF_DB
+  bool json = false;
+  bool quiet = false;
+  bool verbose = false;
+  int exit_code = 0;  // a command that finishes but must report failure (e.g. db check) sets this
+};
+
+using Setup = std::function<void(CLI::App& parent, Globals& globals)>;
+
+struct Command {
+  int order;  // position in --help
+  Setup setup;
+};
+
+std::vector<Command>& registry();
+
+struct Registrar {
+  Registrar(int order, Setup setup) { registry().push_back({order, std::move(setup)}); }
+};
+
+#define VOLPERF_CONCAT_INNER(a, b) a##b
+#define VOLPERF_CONCAT(a, b) VOLPERF_CONCAT_INNER(a, b)
+#define VOLPERF_COMMAND(order, setup) \
+  static const ::volperf::cli::Registrar VOLPERF_CONCAT(volperf_command_, __LINE__)(order, setup)
+
+// Prints a JSON document on stdout with the top-level "schema_version" field every --json output has.
+void print_json(nlohmann::json document);
+
+// Fixed-width text table for human output on stdout.
+class Table {
+ public:
+  explicit Table(std::vector<std::string> headers) : headers_(std::move(headers)) {}
+  void add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  void print() const;
+  bool empty() const { return rows_.empty(); }
+
+ private:
+  std::vector<std::string> headers_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+std::string format_bytes(double bytes);  // "8.00 GiB"
+std::string format_fixed(double value, int decimals);
+
+}  // namespace volperf::cli

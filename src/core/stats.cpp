@@ -1,0 +1,54 @@
+#include "core/stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace volperf::stats {
+
+double median(std::vector<double> v) {
+  if (v.empty()) throw std::invalid_argument("median of no values");
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  if (v.size() % 2) return v[mid];
+  const double upper = v[mid];
+  const double lower = *std::max_element(v.begin(), v.begin() + mid);
+  return 0.5 * (lower + upper);
+}
+
+double mad(const std::vector<double>& v, double med) {
+  std::vector<double> dev(v.size());
+  std::transform(v.begin(), v.end(), dev.begin(), [med](double x) { return std::fabs(x - med); });
+  return median(std::move(dev));
+}
+
+Summary summarize(const std::vector<double>& v) {
+  Summary s;
+  if (v.empty()) return s;
+  s.n = v.size();
+  s.median = median(v);
+  s.mad = mad(v, s.median);
+  auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  s.min = *lo;
+  s.max = *hi;
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(s.n);
+  double sq = 0;
+  for (double x : v) sq += (x - s.mean) * (x - s.mean);
+  const double sd = s.n > 1 ? std::sqrt(sq / double(s.n - 1)) : 0.0;
+  s.cv = s.mean != 0 ? sd / std::fabs(s.mean) : 0.0;
+  return s;
+}
+
+std::vector<bool> outliers(const std::vector<double>& v, double k) {
+  std::vector<bool> flags(v.size(), false);
+  if (v.size() < 3) return flags;
+  const double med = median(v);
+  const double scale = 1.4826 * mad(v, med);
+  if (scale == 0) return flags;
+  for (std::size_t i = 0; i < v.size(); ++i) flags[i] = std::fabs(v[i] - med) > k * scale;
+  return flags;
+}
+
+}  // namespace volperf::stats

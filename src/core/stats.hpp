@@ -1,0 +1,22 @@
+#pragma once
+// Robust summaries of repeated timings: the median is the reported value, MAD the spread, and a
+// sample is flagged (never dropped) as an outlier when it lies more than k scaled MADs from the median.
+#include <cstddef>
+#include <vector>
+
+namespace volperf::stats {
+
+struct Summary {
+  std::size_t n = 0;
+  double median = 0, min = 0, max = 0, mean = 0;
+  double mad = 0;  // median absolute deviation, unscaled
+  double cv = 0;   // standard deviation / mean
+};
+
+double median(std::vector<double> values);
+double mad(const std::vector<double>& values, double median);
+Summary summarize(const std::vector<double>& values);
+// Outlier flags: |x - median| > k * 1.4826 * MAD (1.4826 makes MAD estimate sigma for normal data).
+std::vector<bool> outliers(const std::vector<double>& values, double k = 3.5);
+
+}  // namespace volperf::stats
