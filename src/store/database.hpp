@@ -56,6 +56,7 @@ class Statement {
   std::optional<std::string> text_or_null(int column) const;
   int column_count() const;
   std::string column_name(int column) const;
+  sqlite3_stmt* handle() const { return stmt_; }
 
  private:
   sqlite3* db_;

@@ -1,0 +1,117 @@
+// volperf export: the database's contents as CSV or JSON for analysis elsewhere.
+#include <cstdio>
+#include <fstream>
+
+#include "cli/command.hpp"
+#include "core/csv_writer.hpp"
+#include "core/error.hpp"
+#include "store/database.hpp"
+
+namespace volperf::cli {
+namespace {
+
+// Each export is one query; its column names are the CSV header and the JSON field names.
+const std::map<std::string, std::string>& queries() {
+  static const std::map<std::string, std::string> q = {
+      {"averages", R"(
+        SELECT r.uuid AS run, r.host, r.status AS run_status, r.started_at, d.fingerprint AS device_fingerprint,
+               d.vendor, d.name AS device, v.name AS volume, v.content_hash AS volume_hash, v.dim_x, v.dim_y,
+               v.dim_z, v.bits, v.file_bytes, a.mean_ms, a.configs
+        FROM volume_average a JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
+        JOIN volume v ON v.volume_id = a.volume_id ORDER BY r.started_at, d.name, v.name)"},
+      {"configs", R"(
+        SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, cr.status, cr.reason,
+               cr.n, cr.median_ms, cr.min_ms, cr.mad_ms, cr.mean_ms, cr.outliers, cr.samples_taken,
+               cr.rays_terminated, cr.bricks_skipped, c.params
+        FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
+        JOIN volume v ON v.volume_id = cr.volume_id JOIN configuration c USING (configuration_id)
+        ORDER BY r.started_at, v.name, cr.seq)"},
+      {"samples", R"(
+        SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, s.idx, s.ms, s.outlier
+        FROM sample s JOIN config_result cr USING (result_id) JOIN run r USING (run_id)
+        JOIN device d ON d.device_id = r.device_id JOIN volume v ON v.volume_id = cr.volume_id
+        JOIN configuration c USING (configuration_id) ORDER BY r.started_at, v.name, cr.seq, s.idx)"},
+      {"devices", R"(
+        SELECT fingerprint, fingerprint_rule, origin, vendor, name, device_type, architecture, compute_units,
+               stream_processors, stream_processor_rule, max_clock_mhz, global_mem_bytes, max_alloc_bytes,
+               vendor_bandwidth_gbs, vendor_fp32_gflops, vram_gb, price_usd, first_seen
+        FROM device ORDER BY vendor, name)"},
+      {"measurements", R"(
+        SELECT r.uuid AS run, r.started_at, d.fingerprint AS device_fingerprint, d.name AS device, m.metric,
+               m.width, m.unit, m.status, m.reason, m.value, m.min_value, m.max_value, m.mad, m.cv, m.n, m.timer,
+               m.high_variance
+        FROM device_measurement m JOIN run r USING (run_id) JOIN device d ON d.device_id = m.device_id
+        ORDER BY r.started_at, d.name, m.metric, m.width)"},
+      {"runs", R"(
+        SELECT r.uuid AS run, r.kind, d.fingerprint AS device_fingerprint, d.name AS device, r.host, r.os,
+               r.tool_version, r.git_revision, r.kernel_hash, r.build_options, r.platform, r.driver_version,
+               r.seed, r.parameters, r.started_at, r.finished_at, r.status, r.status_reason
+        FROM run r LEFT JOIN device d ON d.device_id = r.device_id ORDER BY r.started_at)"},
+      {"external", R"(
+        SELECT s.name AS source, d.name AS device, d.vendor, t.workload, t.workload_bytes, t.time_ms
+        FROM external_timing t JOIN external_source s USING (source_id) JOIN device d USING (device_id)
+        ORDER BY s.name, d.name, t.workload)"},
+  };
+  return q;
+}
+
+struct ExportOptions {
+  std::string format = "csv";
+  std::string what = "averages";
+  std::string out;
+};
+
+void run_export(const Globals& g, const ExportOptions& o) {
+  auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
+  store::Statement s = db.prepare(queries().at(o.what));
+  std::string text;
+  if (o.format == "csv") {
+    std::vector<std::string> header;
+    for (int c = 0; c < s.column_count(); ++c) header.push_back(s.column_name(c));
+    text = csv::line(header);
+    while (s.step()) {
+      std::vector<std::string> row;
+      for (int c = 0; c < s.column_count(); ++c) row.push_back(s.is_null(c) ? "" : s.text(c));
+      text += csv::line(row);
+    }
+  } else {
+    nlohmann::json rows = nlohmann::json::array();
+    while (s.step()) {
+      nlohmann::json row = nlohmann::json::object();
+      for (int c = 0; c < s.column_count(); ++c) {
+        const int type = sqlite3_column_type(s.handle(), c);
+        auto& cell = row[s.column_name(c)];
+        if (type == SQLITE_INTEGER) cell = s.int64(c);
+        else if (type == SQLITE_FLOAT) cell = s.real(c);
+        else if (type == SQLITE_NULL) cell = nullptr;
+        else cell = s.text(c);
+      }
+      rows.push_back(std::move(row));
+    }
+    text = nlohmann::json{{"schema_version", json_schema_version}, {"what", o.what}, {"rows", rows}}.dump(2) + "\n";
+  }
+  if (o.out.empty()) {
+    std::fputs(text.c_str(), stdout);
+    return;
+  }
+  std::ofstream file(o.out, std::ios::binary);
+  file << text;
+  if (!file) throw Error(ErrorKind::Runtime, o.out + ": cannot write the export");
+}
+
+void setup(CLI::App& parent, Globals& g) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* cmd = parent.add_subcommand("export", "Write averages, configurations, samples, devices, measurements, "
+                                                  "runs or external timings as CSV or JSON");
+  cmd->add_option("--format", o->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+  std::vector<std::string> names;
+  for (const auto& [name, sql] : queries()) names.push_back(name);
+  cmd->add_option("--what", o->what, "what to export")->check(CLI::IsMember(names))->capture_default_str();
+  cmd->add_option("--out", o->out, "file to write (default stdout)");
+  cmd->callback([&g, o] { run_export(g, *o); });
+}
+
+VOLPERF_COMMAND(70, setup);
+
+}  // namespace
+}  // namespace volperf::cli
