@@ -27,16 +27,19 @@ if(NOT VOLPERF_GIT_REVISION)
 endif()
 configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
-# Kernels and migrations are compiled into the binary so an installed volperf never reads source files.
+# Kernels, migrations and the GPU catalog are compiled into the binary so an installed volperf never reads
+# source files. The catalog glob is not recursive: db/catalog/log/ holds the curation log, not data.
 file(GLOB_RECURSE VOLPERF_RESOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h ${CMAKE_SOURCE_DIR}/schema/*.sql)
+file(GLOB VOLPERF_CATALOG_RESOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/catalog/*.csv)
+list(APPEND VOLPERF_RESOURCES ${VOLPERF_CATALOG_RESOURCES})
 string(REPLACE ";" "|" VOLPERF_RESOURCE_LIST "${VOLPERF_RESOURCES}")
 set(VOLPERF_RESOURCES_CPP ${CMAKE_BINARY_DIR}/generated/resources_data.cpp)
 add_custom_command(OUTPUT ${VOLPERF_RESOURCES_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUT=${VOLPERF_RESOURCES_CPP} -DROOT=${CMAKE_SOURCE_DIR}
           "-DFILES=${VOLPERF_RESOURCE_LIST}" -P ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
   DEPENDS ${VOLPERF_RESOURCES} ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
-  COMMENT "Embedding kernels and schema migrations" VERBATIM)
+  COMMENT "Embedding kernels, schema migrations and the GPU catalog" VERBATIM)
 
 file(GLOB_RECURSE VOLPERF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM VOLPERF_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)

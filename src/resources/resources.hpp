@@ -1,5 +1,5 @@
 #pragma once
-// Kernels (kernels/*.cl) and migrations (schema/*.sql) embedded at build time.
+// Kernels (kernels/*.cl), migrations (schema/*.sql) and the GPU catalog (db/catalog/*.csv) embedded at build time.
 #include <string>
 #include <string_view>
 #include <vector>

@@ -1,0 +1,178 @@
+#include "plan/catalog.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/util.hpp"
+#include "plan/catalog_csv.hpp"
+#include "resources/resources.hpp"
+
+namespace volperf::plan {
+namespace {
+
+const std::vector<std::string> columns = {"vendor",         "name",          "architecture", "segment",
+                                          "stream_processors", "boost_clock_mhz", "bandwidth_gbs", "fp32_gflops",
+                                          "vram_gb",        "price_usd",     "release_date", "spec_source",
+                                          "price_source",   "flags",         "notes"};
+
+std::string format_range(double low, double high) {
+  std::ostringstream s;
+  s << low << " to " << high;
+  return s.str();
+}
+
+// One data record with the header's column positions; every accessor names the column in its errors.
+class Row {
+ public:
+  Row(const CsvRecord& record, const std::map<std::string, std::size_t>& index, const std::string& file)
+      : record_(record), index_(index), file_(file) {}
+
+  [[noreturn]] void fail(const std::string& column, const std::string& problem) const {
+    fail_input(file_, record_.line, "column '" + column + "': " + problem);
+  }
+
+  std::string text(const std::string& column, bool required = true) const {
+    std::string value = util::trim(record_.cells[index_.at(column)]);
+    if (required && value.empty()) fail(column, "empty; a value is required");
+    return value;
+  }
+
+  std::optional<double> number(const std::string& column, double low, double high, bool required = true) const {
+    const std::string value = text(column, required);
+    if (value.empty()) return std::nullopt;
+    double x = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), x);
+    if (ec != std::errc() || end != value.data() + value.size() || !std::isfinite(x))
+      fail(column, "'" + value + "' is not a number");
+    if (x < low || x > high) fail(column, value + " is outside the plausible range " + format_range(low, high));
+    return x;
+  }
+
+  std::string one_of(const std::string& column, const std::vector<std::string>& allowed) const {
+    const std::string value = text(column);
+    if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(column, "'" + value + "' is not one of " + list);
+  }
+
+  std::string date(const std::string& column) const {
+    const std::string value = text(column);
+    int y = 0, m = 0, d = 0;
+    char extra = 0;
+    static const int days[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    if (value.size() != 10 || std::sscanf(value.c_str(), "%4d-%2d-%2d%c", &y, &m, &d, &extra) != 3 ||
+        value[4] != '-' || value[7] != '-' || y < 1990 || y > 2100 || m < 1 || m > 12 || d < 1 || d > days[m - 1])
+      fail(column, "'" + value + "' is not a date YYYY-MM-DD");
+    return value;
+  }
+
+  std::vector<std::string> flags(const std::string& column) const {
+    std::vector<std::string> out;
+    std::stringstream s(text(column, false));
+    for (std::string token; std::getline(s, token, ';');) {
+      token = util::trim(token);
+      const bool valid = !token.empty() && std::all_of(token.begin(), token.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+      });
+      if (!valid) fail(column, "'" + token + "' is not a flag (lower-case letters, digits, '_'; ';' between)");
+      out.push_back(token);
+    }
+    return out;
+  }
+
+ private:
+  const CsvRecord& record_;
+  const std::map<std::string, std::size_t>& index_;
+  const std::string& file_;
+};
+
+std::map<std::string, std::size_t> header_index(const CsvRecord& header, const std::string& file) {
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < header.cells.size(); ++i) {
+    const std::string name = util::trim(header.cells[i]);
+    if (!index.emplace(name, i).second) fail_input(file, header.line, "column '" + name + "' appears twice");
+  }
+  for (const auto& c : columns)
+    if (!index.count(c)) fail_input(file, header.line, "missing column '" + c + "'");
+  return index;
+}
+
+CatalogGpu parse_row(const Row& row, long line) {
+  CatalogGpu g;
+  g.line = line;
+  g.vendor = row.one_of("vendor", {"NVIDIA", "AMD", "Intel"});
+  g.name = row.text("name");
+  g.architecture = row.text("architecture");
+  g.segment = row.one_of("segment", {"desktop", "workstation", "datacenter"});
+  const double sp = *row.number("stream_processors", 16, 100000);
+  if (sp != std::floor(sp)) row.fail("stream_processors", "must be a whole number");
+  g.stream_processors = static_cast<int>(sp);
+  g.boost_clock_mhz = *row.number("boost_clock_mhz", 100, 5000);
+  g.bandwidth_gbs = *row.number("bandwidth_gbs", 1, 50000);
+  g.fp32_gflops = *row.number("fp32_gflops", 10, 1e6);
+  g.vram_gb = *row.number("vram_gb", 0.25, 2048);
+  g.price_usd = row.number("price_usd", 1, 1e6, false);
+  g.release_date = row.date("release_date");
+  g.spec_source = row.text("spec_source");
+  g.price_source = row.text("price_source", false);
+  if (g.price_usd && g.price_source.empty()) row.fail("price_source", "empty although price_usd is given");
+  g.flags = row.flags("flags");
+  g.notes = row.text("notes", false);
+  return g;
+}
+
+}  // namespace
+
+std::vector<CatalogGpu> parse_catalog(std::string_view text, const std::string& file) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // spreadsheet programs write a UTF-8 BOM
+  const auto records = read_csv_records(text, file);
+  if (records.empty()) fail_input(file, "empty catalog; expected a header line");
+  const auto index = header_index(records.front(), file);
+  std::vector<CatalogGpu> gpus;
+  std::map<std::string, long> first_line;  // lower-case name -> line
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const CsvRecord& record = records[r];
+    if (record.cells.size() != records.front().cells.size())
+      fail_input(file, record.line, "expected " + std::to_string(records.front().cells.size()) + " cells, found " +
+                                        std::to_string(record.cells.size()));
+    const Row row(record, index, file);
+    CatalogGpu gpu = parse_row(row, record.line);
+    const auto [it, fresh] = first_line.emplace(util::to_lower(gpu.name), record.line);
+    if (!fresh) row.fail("name", "duplicate '" + gpu.name + "' (first at line " + std::to_string(it->second) + ")");
+    gpus.push_back(std::move(gpu));
+  }
+  if (gpus.empty()) fail_input(file, "no GPU rows after the header");
+  return gpus;
+}
+
+std::vector<CatalogGpu> load_catalog(const std::optional<std::string>& path) {
+  if (!path) return parse_catalog(resources::get(embedded_catalog), embedded_catalog);
+  std::ifstream in(*path, std::ios::binary);
+  if (!in) fail_input(*path, "cannot open the catalog file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_catalog(text.str(), *path);
+}
+
+double fp32_rule_gflops(const CatalogGpu& gpu) { return 2.0 * gpu.stream_processors * gpu.boost_clock_mhz / 1000.0; }
+
+std::vector<std::string> consistency_flags(const CatalogGpu& gpu) {
+  if (std::abs(gpu.fp32_gflops - fp32_rule_gflops(gpu)) / gpu.fp32_gflops > fp32_tolerance) return {"fp32_mismatch"};
+  return {};
+}
+
+std::vector<std::string> all_flags(const CatalogGpu& gpu) {
+  std::vector<std::string> out = gpu.flags;
+  for (auto& f : consistency_flags(gpu))
+    if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(std::move(f));
+  return out;
+}
+
+}  // namespace volperf::plan
