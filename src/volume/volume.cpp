@@ -18,4 +18,13 @@ unsigned bits_of(ValueType t) {
   }
 }
 
+unsigned bytes_of(ValueType t) { return bits_of(t) / 8; }
+
+std::optional<ValueType> parse_value_type(const std::string& name) {
+  if (name == "uint8" || name == "uchar") return ValueType::UInt8;
+  if (name == "uint16" || name == "ushort") return ValueType::UInt16;
+  if (name == "float" || name == "float32") return ValueType::Float32;
+  return std::nullopt;
+}
+
 }  // namespace volperf::volume

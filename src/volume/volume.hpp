@@ -3,6 +3,7 @@
 // compactly as uint8 or uint16 (float sources are mapped to uint16 from their recorded min/max).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,9 @@ namespace volperf::volume {
 enum class ValueType { UInt8, UInt16, Float32 };
 std::string to_string(ValueType type);  // "uint8", "uint16", "float"
 unsigned bits_of(ValueType type);       // 8, 16, 32
+unsigned bytes_of(ValueType type);      // 1, 2, 4
+// "uint8"/"uchar", "uint16"/"ushort", "float"/"float32"; nullopt for anything else.
+std::optional<ValueType> parse_value_type(const std::string& name);
 
 struct Volume {
   std::string name;         // data set name (file stem or generator kind)
@@ -21,6 +25,11 @@ struct Volume {
   ValueType source_type = ValueType::UInt8;       // as stored in the file
   std::uint64_t file_bytes = 0;  // uncompressed voxel bytes the descriptor implies (dims x bytes per voxel)
   double value_min = 0, value_max = 0;             // range of the source values
+  std::string data_path;         // file holding the voxels (the header itself for attached NRRD)
+  std::string encoding = "raw";  // "raw" or "gzip" on disk
+  std::uint64_t disk_bytes = 0;  // voxel bytes as stored on disk (compressed size for gzip); 0 if generated
+  std::string generator_kind;    // set for generated volumes (also read back from volperf's .nhdr)
+  std::uint64_t generator_seed = 0;
 
   ValueType storage = ValueType::UInt8;  // UInt8 or UInt16 only
   std::vector<std::uint8_t> data8;       // used when storage == UInt8
