@@ -200,6 +200,7 @@ void run_add(const Globals& g, const AddOptions& o) {
     Prepared p{{}, volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size), volume::content_hash(v)};
     std::vector<std::uint8_t>().swap(v.data8);
     std::vector<std::uint16_t>().swap(v.data16);
+    v.source_path = std::filesystem::absolute(file).lexically_normal().string();  // usable from any directory
     p.meta = std::move(v);
     ready.push_back(std::move(p));
   }
