@@ -17,6 +17,9 @@ find_package(Catch2 2 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# libcsv (Debian libcsv-dev) ships no CMake or pkg-config file.
+find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(CSV_LIBRARY csv REQUIRED)
 
 # The git revision is recorded in every run's provenance; a dirty tree is marked as such.
 execute_process(COMMAND git describe --always --dirty --abbrev=12
@@ -46,7 +49,8 @@ target_compile_definitions(volperf_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=110 CL_HPP_ENABLE_EXCEPTIONS
   CL_TARGET_OPENCL_VERSION=300)
 target_link_libraries(volperf_core PUBLIC SQLite::SQLite3 OpenCL::OpenCL Eigen3::Eigen CLI11::CLI11
-  nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG Threads::Threads)
+  nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG Threads::Threads ${CSV_LIBRARY})
+target_include_directories(volperf_core SYSTEM PUBLIC ${CSV_INCLUDE_DIR})
 target_compile_options(volperf_core PRIVATE -Wall -Wextra -Wno-ignored-attributes)
 
 # Subcommands register themselves from their own translation units, so the archive is linked whole.

@@ -2,7 +2,7 @@
 # As root it installs what is missing; otherwise it prints the exact apt-get line and stops.
 VOLPERF_PACKAGES="g++ cmake ninja-build git pkg-config libsqlite3-dev sqlite3 libeigen3-dev libcli11-dev \
 nlohmann-json3-dev catch2 ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo \
-zlib1g-dev libpng-dev"
+zlib1g-dev libpng-dev libcsv-dev"
 
 volperf_missing_packages() {
   local missing="" p

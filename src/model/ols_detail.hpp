@@ -1,0 +1,43 @@
+#pragma once
+// Internals shared by the OLS fit, its diagnostics and the leave-one-out shortcuts.
+#include <Eigen/Core>
+#include <Eigen/QR>
+#include <string>
+#include <vector>
+
+#include "model/ols.hpp"
+
+namespace volperf::model::detail {
+
+// The system actually solved: scaled columns (intercept first when fitted), demeaned within groups
+// when absorbing.
+struct Problem {
+  Eigen::MatrixXd design;
+  Eigen::VectorXd target;
+  Eigen::VectorXd scale;  // design column j = original column j / scale[j]
+  bool intercept = false, absorbing = false;
+  std::vector<int> group;
+  std::vector<int> group_rows;
+  Eigen::VectorXd group_mean_y;
+  Eigen::MatrixXd group_mean_x;
+};
+
+struct Solution {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  Eigen::Index rank = 0;
+  Eigen::VectorXd beta;      // scaled coordinates, natural column order, aliased columns 0
+  Eigen::VectorXd residual;  // target - design * beta, refined with beta
+  // Basic least-squares solution for another right-hand side with the same factors.
+  Eigen::VectorXd coefficients_for(const Eigen::VectorXd& rhs) const;
+};
+
+Problem prepare(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const OlsOptions& options);
+Solution solve(const Problem& problem);
+// The first rank columns of Q: an orthonormal basis of the fitted column space (rows = hat factors).
+Eigen::MatrixXd thin_q(const Solution& solution);
+
+double condition_number(const Solution& solution);
+std::vector<std::string> diagnose(const Eigen::MatrixXd& x, const Problem& problem, const Solution& solution,
+                                  const std::vector<std::string>& names, double condition_number);
+
+}  // namespace volperf::model::detail
