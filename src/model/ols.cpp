@@ -70,6 +70,7 @@ Problem prepare(const MatrixXd& x, const VectorXd& y, const OlsOptions& o) {
       d.row(i) -= p.group_mean_x.row(p.group[i]);
     }
   }
+  if (d.cols() == 0) throw std::invalid_argument("no columns to fit (absorbed effects need at least one column)");
   p.scale.resize(d.cols());
   for (Index j = 0; j < d.cols(); ++j) {
     p.scale[j] = power_of_two_scale(d.col(j));

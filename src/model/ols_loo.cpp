@@ -109,38 +109,44 @@ VectorXd group_loo_predictions(const MatrixXd& x, const VectorXd& y, const std::
 
   VectorXd predictions(x.rows());
   for (const auto& [id, all_rows] : members) {
-    // Block identity: held-out residuals = (I - H_GG)^-1 e_G with H_GG = B' + U U^T, where U holds the
-    // rows of Q and B' the absorbed-group averaging. Woodbury turns the m x m inverse into r x r.
+    // Block identity: held-out residuals = (I - H_GG)^-1 e_G with H_GG = P + U U^T, U the rows of Q and
+    // P the absorbed-group averaging (J / n_g on the rows of one absorbed group). B = I - P inverts
+    // block by block (Sherman-Morrison: I + J / (n_g - m_g)), and Woodbury leaves an r x r solve.
     std::vector<Index> rows;
-    std::vector<double> b;
-    std::map<int, int> absorbed_seen;
-    bool general = false;
+    std::map<int, int> in_group;  // absorbed group -> rows of it in G
     for (Index i : all_rows) {
-      if (p.absorbing) {
-        const int g = p.group[i], n_g = p.group_rows[g];
-        if (n_g == 1) {
-          predictions[i] = nan;
-          continue;
-        }
-        if (absorbed_seen[g]++) general = true;  // B' is not diagonal: take the slow path
-        b.push_back(1.0 - 1.0 / n_g);
-      } else {
-        b.push_back(1.0);
+      if (p.absorbing && p.group_rows[p.group[i]] == 1) {
+        predictions[i] = nan;  // nothing else estimates this row's absorbed effect
+        continue;
       }
       rows.push_back(i);
+      if (p.absorbing) ++in_group[p.group[i]];
     }
     if (rows.empty()) continue;
+    bool whole_group_out = false;
+    for (const auto& [g, m] : in_group) whole_group_out = whole_group_out || m == p.group_rows[g];
     const Index m = Index(rows.size());
-    MatrixXd u(m, r), binv_u(m, r);
-    VectorXd e(m), binv_e(m);
-    for (Index k = 0; k < m; ++k) {
-      u.row(k) = f.q1.row(rows[k]);
-      e[k] = f.residual[rows[k]];
-      binv_u.row(k) = u.row(k) / b[k];
-      binv_e[k] = e[k] / b[k];
-    }
+    MatrixXd u(m, r);
+    VectorXd e(m);
+    for (Index k = 0; k < m; ++k) u.row(k) = f.q1.row(rows[k]), e[k] = f.residual[rows[k]];
+    // B^-1 applied to the rows of a matrix, block by absorbed group.
+    auto b_inverse = [&](MatrixXd v) {
+      if (!p.absorbing) return v;
+      std::map<int, Eigen::RowVectorXd> sums;
+      for (Index k = 0; k < m; ++k) {
+        auto [it, fresh] = sums.try_emplace(p.group[rows[k]], Eigen::RowVectorXd::Zero(v.cols()));
+        it->second += v.row(k);
+      }
+      for (Index k = 0; k < m; ++k) {
+        const int g = p.group[rows[k]];
+        v.row(k) += sums[g] / double(p.group_rows[g] - in_group[g]);
+      }
+      return v;
+    };
     bool solved = false;
-    if (!general) {
+    if (!whole_group_out) {
+      const MatrixXd binv_u = b_inverse(u);
+      const VectorXd binv_e = b_inverse(MatrixXd(e)).col(0);
       const MatrixXd small = MatrixXd::Identity(r, r) - u.transpose() * binv_u;
       const Eigen::LLT<MatrixXd> llt(small);
       if (llt.info() == Eigen::Success && (r == 0 || llt.rcond() > pinned)) {

@@ -82,7 +82,7 @@ TEST_CASE("a constant column is named when an intercept is fitted, and is fine w
   CHECK(any_warning(fit, "'const' is constant"));
   CHECK(fit.rank == 2);
   CHECK(fit.predict(x.row(0)) == Approx(y[0]).epsilon(1e-12));
-  const auto no_intercept = fit_ols(x, y, {"a", "const"}, {.intercept = false});
+  const auto no_intercept = fit_ols(x, y, {"a", "const"}, {.intercept = false, .absorb = {}});
   CHECK(no_intercept.rank == 2);
   CHECK(no_intercept.warnings.empty());
   CHECK(no_intercept.coefficients[1] == Approx(0.75).epsilon(1e-12));  // 4 * 0.75 = the intercept 3
@@ -148,10 +148,10 @@ TEST_CASE("absorbed group effects equal explicit dummy columns", "[model]") {
     dummies(i, 2 + i % groups) = 1;
     y[i] = 0.5 * double(i % groups) + x(i, 0) - 3 * x(i, 1) + 0.1 * noise[i];
   }
-  const auto absorbed = fit_ols(x, y, {"a", "b"}, {.absorb = id});
+  const auto absorbed = fit_ols(x, y, {"a", "b"}, {.intercept = true, .absorb = id});
   std::vector<std::string> names = {"a", "b"};
   for (Index g = 0; g < groups; ++g) names.push_back("g" + std::to_string(g));
-  const auto explicit_fit = fit_ols(dummies, y, names, {.intercept = false});
+  const auto explicit_fit = fit_ols(dummies, y, names, {.intercept = false, .absorb = {}});
   for (int j = 0; j < 2; ++j) {
     CHECK(digits(absorbed.coefficients[j], explicit_fit.coefficients[j]) >= 11);
     CHECK(digits(absorbed.std_errors[j], explicit_fit.std_errors[j]) >= 11);
@@ -206,13 +206,21 @@ TEST_CASE("leave-one-group-out shortcut equals brute force, plain and with absor
     for (Index i = 0; i < n; ++i) CHECK(fast[i] == Approx(slow[i]).epsilon(1e-10));
   }
   SECTION("workload effects absorbed, one GPU out") {
-    const OlsOptions o{.absorb = workload};
+    const OlsOptions o{.intercept = true, .absorb = workload};
     const VectorXd fast = volperf::model::group_loo_predictions(x, y, device, o);
     const VectorXd slow = brute_force_group_loo(x, y, device, o);
     for (Index i = 0; i < n; ++i) CHECK(fast[i] == Approx(slow[i]).epsilon(1e-10));
   }
+  SECTION("family effects absorbed (two workloads each), one workload out: the block path") {
+    std::vector<int> family(workload.size());
+    for (std::size_t i = 0; i < family.size(); ++i) family[i] = workload[i] / 2;
+    const OlsOptions o{.intercept = true, .absorb = family};
+    const VectorXd fast = volperf::model::group_loo_predictions(x, y, workload, o);
+    const VectorXd slow = brute_force_group_loo(x, y, workload, o);
+    for (Index i = 0; i < n; ++i) CHECK(fast[i] == Approx(slow[i]).epsilon(1e-10));
+  }
   SECTION("workload effects absorbed, one workload out has no prediction") {
-    const VectorXd fast = volperf::model::group_loo_predictions(x, y, workload, {.absorb = workload});
+    const VectorXd fast = volperf::model::group_loo_predictions(x, y, workload, {.intercept = true, .absorb = workload});
     for (Index i = 0; i < n; ++i) CHECK(std::isnan(fast[i]));
   }
 }

@@ -1,0 +1,64 @@
+#pragma once
+// One table of (device, workload, time) for every model and report, read from the database: our own
+// collected averages (view volume_average of 'collect' runs, joined with device and volume) and
+// imported external timings (external_timing). Missing features are NaN; a model that needs one skips
+// the rows without it and says so.
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/database.hpp"
+
+namespace volperf::model {
+
+inline constexpr double missing = std::numeric_limits<double>::quiet_NaN();
+
+struct Device {
+  std::string key;           // the database fingerprint (stable across merges)
+  std::string name, vendor;  // vendor normalised: NVIDIA, AMD, Intel, or as reported
+  std::string architecture;  // empty when unknown
+  std::string device_type;   // gpu, cpu, accelerator, other
+  double vendor_bandwidth_gbs = missing;
+  double measured_bandwidth_gbs = missing;  // best 'ok' bandwidth micro-benchmark, when measured
+  double stream_processors = missing, clock_mhz = missing, fp32_gflops = missing;
+};
+
+struct Workload {
+  std::string name;    // volume name, or the imported workload ("application/kernel/size" for AIWC)
+  std::string family;  // workloads expected to scale alike: "volume" for ours, the name up to its last '/'
+  std::string source;  // "collected" or the external source name
+  double bytes = missing;   // file size of a volume, memory footprint of an external workload
+  double voxels = missing;  // resolution x*y*z
+  double fill = missing;    // fraction of voxels above the noise threshold
+};
+
+struct Observation {
+  int device = 0, workload = 0;
+  double time_ms = 0;
+};
+
+struct Dataset {
+  std::vector<Device> devices;
+  std::vector<Workload> workloads;
+  std::vector<Observation> rows;
+
+  // Index of the workload with this name and source (or -1).
+  int find_workload(const std::string& name, const std::string& source) const;
+};
+
+struct DatasetFilter {
+  std::optional<std::string> source;       // "collected", an external source name, or all when unset
+  std::optional<std::string> device_type;  // e.g. "gpu"; all types when unset
+};
+
+Dataset load_dataset(const store::Database& db, const DatasetFilter& filter = {});
+
+// "NVIDIA Corporation" -> "NVIDIA", "Advanced Micro Devices, Inc." -> "AMD", "Intel(R) Corporation" -> "Intel".
+std::string normalise_vendor(const std::string& vendor);
+
+// A workload's family: the name up to its last '/', or the name itself.
+std::string family_of(const std::string& workload_name);
+
+}  // namespace volperf::model

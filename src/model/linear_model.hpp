@@ -1,0 +1,65 @@
+#pragma once
+// Models that are one OLS fit (or one per workload) on named features: the thesis's two models and
+// the log-time models that improve on them.
+#include <map>
+#include <optional>
+
+#include "model/features.hpp"
+#include "model/model.hpp"
+#include "model/ols.hpp"
+
+namespace volperf::model {
+
+struct LinearSpec {
+  std::string name, description;
+  bool log_time = false;  // fit log(time): predictions are exp(.), never negative
+  enum class Pool {
+    All,             // one fit across devices and workloads (the thesis's unseen-volume model)
+    PerWorkload,     // one fit per workload across devices (the thesis's unseen-GPU model)
+    AbsorbWorkload,  // one effect per workload, shared device terms: time = work(w) x speed(d)
+    AbsorbFamily,    // one effect per workload family, shared terms (sizes within a family differ)
+  } pool = Pool::All;
+  std::vector<std::string> mandatory;   // always in the model
+  std::vector<std::string> candidates;  // chosen by inner cross-validation; empty = fixed features
+};
+
+class LinearModel : public Model {
+ public:
+  explicit LinearModel(LinearSpec spec) : spec_(std::move(spec)) {}
+  std::string name() const override { return spec_.name; }
+  std::string description() const override { return spec_.description; }
+  std::vector<std::string> feature_set() const override;
+  bool handles(Scheme scheme) const override;
+  void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext& context) override;
+  double predict_ms(const Device& device, const Workload& workload) const override;
+  std::vector<std::string> kept_features() const override { return kept_; }
+  double train_r2() const override { return train_r2_; }
+
+  // Fits exactly these features (no selection); used by fit() and by the ablation table.
+  void fit_features(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features);
+  // Inner cross-validated median relative error of a feature set on these rows.
+  double cv_score(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features,
+                  Scheme scheme) const;
+
+ private:
+  struct Part {
+    Design design;
+    OlsFit fit;
+    std::map<std::string, int> group;  // absorbed effect id by workload key or family
+    double tss = 0;                    // total sum of squares of the fitted target
+  };
+  std::optional<int> group_id(const Part& part, const Workload& w) const;
+  std::string group_key(const Workload& w) const;
+  std::optional<Part> fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
+                               const std::vector<std::string>& features) const;
+
+  LinearSpec spec_;
+  std::vector<std::string> kept_;
+  std::map<std::string, Part> parts_;  // "" for pooled fits, workload key for per-workload fits
+  double train_r2_ = missing;
+};
+
+// "source\x1fname": how models key a workload independently of dataset indices.
+std::string workload_key(const Workload& w);
+
+}  // namespace volperf::model

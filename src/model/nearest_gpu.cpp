@@ -1,0 +1,190 @@
+// nearest-gpu: an unseen GPU runs a workload like the most similar measured GPU of its vendor, corrected
+// by an OLS fit of how time ratios follow spec ratios. Device-device time correlations are high (Bruder
+// et al., TVCG 2020), so one well-chosen neighbour carries more information than a regression across
+// all devices. Similarity is distance in the two roofline ceilings, log bandwidth and log(cores x
+// clock); the correction terms are chosen by leave-one-GPU-out cross-validation inside the training
+// set and fitted on nearest-neighbour pairs among the training GPUs only.
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+#include <limits>
+#include <map>
+
+#include "model/linear_model.hpp"
+#include "model/model_impl.hpp"
+#include "model/ols.hpp"
+#include "model/selection.hpp"
+
+namespace volperf::model {
+namespace {
+
+const std::vector<std::string> similarity = {"log_bw", "log_cores_clock"};
+const std::vector<std::string> correction_pool = {"log_bw",           "log_mbw",         "log_cores_clock",
+                                                  "log_cores",        "log_clock",       "log_flops",
+                                                  "log_bw*log_size", "log_cores_clock*log_size"};
+
+struct Training {
+  std::map<std::string, Device> devices;                     // by key
+  std::map<std::string, std::map<std::string, double>> log_time;  // device key -> workload key -> log ms
+  std::map<std::string, Workload> workloads;                 // by workload key
+};
+
+Training collect(const Dataset& data, const std::vector<std::size_t>& rows) {
+  Training t;
+  for (std::size_t r : rows) {
+    const auto& o = data.rows[r];
+    const Device& d = data.devices[std::size_t(o.device)];
+    const Workload& w = data.workloads[std::size_t(o.workload)];
+    t.devices[d.key] = d;
+    t.workloads[workload_key(w)] = w;
+    t.log_time[d.key][workload_key(w)] = std::log(o.time_ms);
+  }
+  return t;
+}
+
+double distance(const Device& a, const Device& b) {
+  const Workload none;
+  double sum = 0;
+  for (const auto& f : similarity) {
+    const double d = numeric_feature(f, a, none) - numeric_feature(f, b, none);
+    if (std::isfinite(d)) sum += d * d;
+  }
+  return sum;
+}
+
+// The training device most like `target` among those that ran `workload` (any workload when empty),
+// preferring its vendor and skipping the excluded keys; nullptr when there is none.
+const Device* nearest(const Training& t, const Device& target, const std::string& workload,
+                      std::initializer_list<std::string_view> excluded) {
+  const Device* best = nullptr;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const auto& [key, d] : t.devices) {
+    if (std::find(excluded.begin(), excluded.end(), key) != excluded.end()) continue;
+    if (!workload.empty() && !t.log_time.at(key).count(workload)) continue;
+    // A different vendor is only a last resort: it costs more than any spec difference.
+    const double score = distance(target, d) + (d.vendor == target.vendor ? 0.0 : 1e6);
+    if (score < best_score) best_score = score, best = &d;
+  }
+  return best;
+}
+
+Eigen::RowVectorXd delta(const std::vector<std::string>& correction, const Device& to, const Device& from,
+                         const Workload& w) {
+  Eigen::RowVectorXd x(Eigen::Index(correction.size()));
+  for (std::size_t j = 0; j < correction.size(); ++j)
+    x[Eigen::Index(j)] = numeric_feature(correction[j], to, w) - numeric_feature(correction[j], from, w);
+  return x;
+}
+
+// Correction coefficients from each training device and its nearest other training device.
+Eigen::VectorXd fit_correction(const Training& t, const std::vector<std::string>& correction,
+                               const std::string& exclude) {
+  if (correction.empty()) return {};
+  std::vector<Eigen::RowVectorXd> xs;
+  std::vector<double> ys;
+  for (const auto& [key, b] : t.devices) {
+    if (key == exclude) continue;
+    const Device* a = nearest(t, b, "", {exclude, key});
+    if (!a) continue;
+    for (const auto& [w, y] : t.log_time.at(key)) {
+      const auto it = t.log_time.at(a->key).find(w);
+      if (it == t.log_time.at(a->key).end()) continue;
+      const auto x = delta(correction, b, *a, t.workloads.at(w));
+      if (!x.allFinite()) continue;
+      xs.push_back(x);
+      ys.push_back(y - it->second);
+    }
+  }
+  const Eigen::Index k = Eigen::Index(correction.size());
+  if (Eigen::Index(xs.size()) < k) return Eigen::VectorXd::Zero(k);
+  Eigen::MatrixXd x(Eigen::Index(xs.size()), k);
+  Eigen::VectorXd y(x.rows());
+  for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = xs[std::size_t(i)], y[i] = ys[std::size_t(i)];
+  OlsOptions options;
+  options.intercept = false;
+  return fit_ols(x, y, correction, options).coefficients;
+}
+
+class NearestGpu : public Model {
+ public:
+  std::string name() const override { return "nearest-gpu"; }
+  std::string description() const override {
+    return "log time of the measured GPU of the same vendor nearest in log bandwidth and log(cores x clock), plus "
+           "an OLS correction for the spec differences with terms chosen by nested leave-one-GPU-out CV";
+  }
+  std::vector<std::string> feature_set() const override {
+    auto all = similarity;
+    all.insert(all.end(), correction_pool.begin(), correction_pool.end());
+    return all;
+  }
+  bool handles(Scheme scheme) const override { return scheme == Scheme::Logo; }
+
+  void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext&) override {
+    train_ = collect(data, rows);
+    correction_ = forward_select({}, correction_pool, [&](const std::vector<std::string>& c) { return score(c); }, 3)
+                      .features;
+    theta_ = fit_correction(train_, correction_, "");
+    train_r2_ = in_sample_r2();
+  }
+
+  double predict_ms(const Device& device, const Workload& workload) const override {
+    return predict(train_, device, workload, theta_, "");
+  }
+
+  std::vector<std::string> kept_features() const override {
+    std::vector<std::string> kept;
+    for (const auto& f : similarity) kept.push_back("nearest:" + f);
+    kept.insert(kept.end(), correction_.begin(), correction_.end());
+    return kept;
+  }
+  double train_r2() const override { return train_r2_; }
+
+ private:
+  double predict(const Training& t, const Device& device, const Workload& workload, const Eigen::VectorXd& theta,
+                 const std::string& exclude) const {
+    const std::string w = workload_key(workload);
+    const Device* anchor = nearest(t, device, w, {exclude});
+    if (!anchor) return missing;
+    double value = t.log_time.at(anchor->key).at(w);
+    if (theta.size()) value += delta(correction_, device, *anchor, workload).dot(theta);
+    return std::exp(value);
+  }
+
+  // Leave-one-GPU-out inside the training set, the correction refitted without the held-out GPU.
+  double score(const std::vector<std::string>& correction) {
+    correction_ = correction;
+    std::vector<double> predicted, measured;
+    for (const auto& [key, d] : train_.devices) {
+      const Eigen::VectorXd theta = fit_correction(train_, correction, key);
+      for (const auto& [w, y] : train_.log_time.at(key)) {
+        predicted.push_back(predict(train_, d, train_.workloads.at(w), theta, key));
+        measured.push_back(std::exp(y));
+      }
+    }
+    return median_relative_error(predicted, measured);
+  }
+
+  double in_sample_r2() const {
+    double rss = 0, sum = 0, sum2 = 0, n = 0;
+    for (const auto& [key, times] : train_.log_time)
+      for (const auto& [w, y] : times) {
+        const double p = predict(train_, train_.devices.at(key), train_.workloads.at(w), theta_, key);
+        if (!std::isfinite(p)) continue;
+        rss += (std::log(p) - y) * (std::log(p) - y);
+        sum += y, sum2 += y * y, ++n;
+      }
+    const double tss = sum2 - sum * sum / std::max(n, 1.0);
+    return tss > 0 ? 1 - rss / tss : missing;
+  }
+
+  Training train_;
+  std::vector<std::string> correction_;
+  Eigen::VectorXd theta_;
+  double train_r2_ = missing;
+};
+
+}  // namespace
+
+std::unique_ptr<Model> make_nearest_gpu() { return std::make_unique<NearestGpu>(); }
+
+}  // namespace volperf::model

@@ -1,0 +1,49 @@
+#include "model/selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/stats.hpp"
+
+namespace volperf::model {
+
+double relative_error(double predicted, double measured) {
+  if (!std::isfinite(predicted)) return std::numeric_limits<double>::infinity();
+  return std::fabs(predicted - measured) / measured;
+}
+
+double median_relative_error(const std::vector<double>& predicted, const std::vector<double>& measured) {
+  if (predicted.empty()) return std::numeric_limits<double>::infinity();
+  std::vector<double> errors(predicted.size());
+  for (std::size_t i = 0; i < predicted.size(); ++i) errors[i] = relative_error(predicted[i], measured[i]);
+  return stats::median(std::move(errors));
+}
+
+int group_of(const Dataset& data, std::size_t row, Scheme scheme) {
+  return scheme == Scheme::Logo ? data.rows[row].device : data.rows[row].workload;
+}
+
+Selection forward_select(const std::vector<std::string>& mandatory, const std::vector<std::string>& candidates,
+                         const std::function<double(const std::vector<std::string>&)>& score,
+                         std::size_t max_features, double min_gain) {
+  Selection best{mandatory, score(mandatory)};
+  std::vector<std::string> pool = candidates;
+  while (best.features.size() < max_features && !pool.empty()) {
+    double round_score = std::numeric_limits<double>::infinity();
+    std::size_t pick = pool.size();
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      auto trial = best.features;
+      trial.push_back(pool[i]);
+      const double s = score(trial);
+      if (s < round_score) round_score = s, pick = i;
+    }
+    if (pick == pool.size() || !(round_score < best.score - min_gain)) break;
+    best.features.push_back(pool[pick]);
+    best.score = round_score;
+    pool.erase(pool.begin() + std::ptrdiff_t(pick));
+  }
+  return best;
+}
+
+}  // namespace volperf::model

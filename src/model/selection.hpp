@@ -1,0 +1,33 @@
+#pragma once
+// Scoring and greedy feature selection shared by the models' inner cross-validation.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/dataset.hpp"
+#include "model/model.hpp"
+
+namespace volperf::model {
+
+// |predicted - measured| / measured; +inf where there is no prediction.
+double relative_error(double predicted_ms, double measured_ms);
+
+// Median relative error over all rows; a row without a prediction counts as infinitely wrong, so a
+// feature set cannot look good by predicting fewer rows.
+double median_relative_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
+
+// The cross-validation group of a row: its device (Logo) or its workload (Lovo).
+int group_of(const Dataset& data, std::size_t row, Scheme scheme);
+
+struct Selection {
+  std::vector<std::string> features;
+  double score = 0;  // the inner-CV median relative error of that choice
+};
+
+// Forward selection: from `mandatory`, repeatedly add the candidate that lowers the score most, and
+// stop when no candidate lowers it by at least min_gain (absolute, e.g. 0.002 = 0.2 points).
+Selection forward_select(const std::vector<std::string>& mandatory, const std::vector<std::string>& candidates,
+                         const std::function<double(const std::vector<std::string>&)>& score,
+                         std::size_t max_features = 6, double min_gain = 0.002);
+
+}  // namespace volperf::model
