@@ -1,0 +1,109 @@
+// volperf report logo|lovo: cross-validated accuracy of the planner's models, as Markdown, JSON or HTML.
+#include <filesystem>
+#include <fstream>
+
+#include "cli/command.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "model/model.hpp"
+#include "report/report.hpp"
+#include "store/database.hpp"
+
+namespace volperf::cli {
+namespace {
+
+struct ReportOptions {
+  std::string model = "all", format = "md", out = "reports", source, device_type;
+  bool no_ablation = false;
+};
+
+std::vector<std::string> chosen_models(const std::string& option) {
+  if (option == "all") return model::model_names();
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= option.size()) {
+    const std::size_t comma = std::min(option.find(',', start), option.size());
+    const std::string name = option.substr(start, comma - start);
+    try {
+      model::make_model(name);
+    } catch (const std::invalid_argument& e) {
+      fail_usage(std::string("--model: ") + e.what());
+    }
+    out.push_back(name);
+    start = comma + 1;
+  }
+  return out;
+}
+
+void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) {
+  const auto models = chosen_models(o.model);
+  auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
+  model::DatasetFilter filter;
+  if (!o.source.empty()) filter.source = o.source;
+  if (!o.device_type.empty()) filter.device_type = o.device_type;
+  const auto data = model::load_dataset(db, filter);
+  if (data.rows.empty())
+    throw Error(ErrorKind::Input, g.db_path + ": no timings to report on" +
+                                      (o.source.empty() ? "" : " from source '" + o.source + "'") +
+                                      " (collect some, or 'volperf import' published ones)");
+  auto r = report::build(data, scheme, models, !o.no_ablation);
+  r.database = g.db_path;
+  if (!o.source.empty()) r.filter = "source " + o.source;
+  if (!o.device_type.empty()) r.filter += (r.filter.empty() ? "" : ", ") + std::string("device type ") + o.device_type;
+
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  const std::string ext = o.format == "json" ? "json" : o.format == "html" ? "html" : "md";
+  const std::string path = (std::filesystem::path(o.out) / (model::to_string(scheme) + "." + ext)).string();
+  std::ofstream file(path, std::ios::binary);
+  if (o.format == "json")
+    file << report::to_json(r).dump(2) << "\n";
+  else
+    file << (o.format == "html" ? report::to_html(r) : report::to_markdown(r));
+  if (!file) throw Error(ErrorKind::Runtime, path + ": cannot write the report");
+
+  const auto* best = r.best();
+  if (g.json) {
+    nlohmann::json summary = report::to_json(r)["summary"];
+    print_json({{"path", path}, {"best_model", best ? nlohmann::json(best->summary.model) : nlohmann::json(nullptr)},
+                {"summary", summary}});
+    return;
+  }
+  Table t({"model", "median rel. err", "mean rel. err", "R^2", "predicted", "fit+CV ms"});
+  for (const auto& v : r.validations)
+    t.add({v.summary.model, report::percent(v.summary.median_rel_error), report::percent(v.summary.mean_rel_error),
+           report::fixed(v.summary.r2, 3), std::to_string(v.summary.predicted) + "/" + std::to_string(v.summary.rows),
+           report::fixed(v.summary.fit_ms, 0)});
+  t.print();
+  if (!r.not_applicable.empty()) {
+    std::string names;
+    for (const auto& n : r.not_applicable) names += (names.empty() ? "" : ", ") + n;
+    log::info("not applicable to " + model::to_string(scheme) + ": " + names);
+  }
+  std::printf("wrote %s\n", path.c_str());
+}
+
+void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help, model::Scheme scheme) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* cmd = parent->add_subcommand(name, help);
+  cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
+  cmd->add_option("--format", o->format, "md, json or html")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
+  cmd->add_option("--out", o->out, "directory the report is written to")->capture_default_str();
+  cmd->add_option("--source", o->source, "only this data source: 'collected' or an imported source name");
+  cmd->add_option("--device-type", o->device_type, "only devices of this type (gpu, cpu, accelerator, other)");
+  cmd->add_flag("--no-ablation", o->no_ablation, "skip the feature ablation table");
+  cmd->callback([&g, o, scheme] { run_report(g, *o, scheme); });
+}
+
+void setup(CLI::App& parent, Globals& g) {
+  CLI::App* report = parent.add_subcommand("report", "Cross-validated accuracy reports of the planner's models");
+  report->require_subcommand(1, 1);
+  add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::Logo);
+  add_scheme(report, g, "lovo", "Leave one workload out: how well each model predicts an unseen volume or size",
+             model::Scheme::Lovo);
+}
+
+VOLPERF_COMMAND(60, setup);
+
+}  // namespace
+}  // namespace volperf::cli

@@ -1,0 +1,52 @@
+#include "model/predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace volperf::model {
+namespace {
+
+// Linear interpolation between order statistics (type 7, the default of R and NumPy).
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return missing;
+  const double h = q * double(sorted.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(h)), hi = std::min(sorted.size() - 1, lo + 1);
+  return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+}  // namespace
+
+Predictor Predictor::train(const std::string& name, const Dataset& data, Scheme scheme) {
+  Predictor p;
+  p.name_ = name;
+  p.model_ = make_model(name);
+  if (!p.model_->handles(scheme))
+    throw std::invalid_argument("model '" + name + "' cannot answer the " + to_string(scheme) + " question");
+  std::vector<std::size_t> all(data.rows.size());
+  std::iota(all.begin(), all.end(), 0);
+  p.model_->fit(data, all, {scheme});
+  const Validation v = cross_validate(name, data, scheme);
+  p.summary_ = v.summary;
+  for (const auto& h : v.predictions) {
+    if (!(h.predicted_ms > 0)) continue;
+    p.log_errors_.push_back(std::log(h.measured_ms / h.predicted_ms));
+    p.relative_errors_.push_back(h.rel_error);
+  }
+  std::sort(p.log_errors_.begin(), p.log_errors_.end());
+  std::sort(p.relative_errors_.begin(), p.relative_errors_.end());
+  return p;
+}
+
+Interval Predictor::interval(double predicted_ms, double coverage) const {
+  Interval i;
+  i.coverage = coverage;
+  if (!(predicted_ms > 0) || log_errors_.empty()) return i;
+  const double tail = (1 - coverage) / 2;
+  i.low_ms = predicted_ms * std::exp(quantile(log_errors_, tail));
+  i.high_ms = predicted_ms * std::exp(quantile(log_errors_, 1 - tail));
+  return i;
+}
+
+}  // namespace volperf::model

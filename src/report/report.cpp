@@ -1,0 +1,82 @@
+#include "report/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "build_info.hpp"
+#include "core/log.hpp"
+#include "core/util.hpp"
+
+namespace volperf::report {
+
+std::string percent(double fraction, int decimals) {
+  if (!std::isfinite(fraction)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f %%", decimals, 100 * fraction);
+  return buf;
+}
+
+std::string fixed(double value, int decimals) {
+  if (!std::isfinite(value)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+std::string title(model::Scheme scheme) {
+  return scheme == model::Scheme::Logo ? "Leave one GPU out: predicting an unseen GPU"
+                                       : "Leave one workload out: predicting an unseen volume or input size";
+}
+
+std::string how_to_read(model::Scheme scheme) {
+  const std::string held = scheme == model::Scheme::Logo ? "one GPU (device)" : "one workload (volume, or one kernel size)";
+  return "Each fold holds out " + held +
+         ", fits every model on the rest (choosing its features by a cross-validation inside that training "
+         "set only) and predicts the held-out timings. Relative error is |predicted - measured| / measured; "
+         "the median is the headline figure, the mean shows the tail. R^2 is over all held-out predictions "
+         "in ms (dominated by the slowest workloads) and in log ms (every workload counts alike). "
+         "'fit + CV' is the wall time of all fits and predictions of the cross-validation on this machine. "
+         "A model that cannot predict a row (e.g. a per-workload model and an unseen workload) leaves it "
+         "out of its figures; the 'predicted' column says how many it answered. naive-ratio is the "
+         "reference: scale a known device's time by the bandwidth ratio (or a known size's by the size ratio).";
+}
+
+const model::Validation* Report::find(const std::string& name) const {
+  for (const auto& v : validations)
+    if (v.summary.model == name) return &v;
+  return nullptr;
+}
+
+const model::Validation* Report::best() const {
+  const model::Validation* best = nullptr;
+  for (const auto& v : validations) {
+    if (v.summary.model == "naive-ratio" || v.summary.predicted < 0.9 * double(v.summary.rows)) continue;
+    if (!best || v.summary.median_rel_error < best->summary.median_rel_error) best = &v;
+  }
+  return best;
+}
+
+Report build(const model::Dataset& data, model::Scheme scheme, const std::vector<std::string>& models,
+             bool with_ablation) {
+  Report r;
+  r.scheme = scheme;
+  r.data = &data;
+  r.generated_at = util::utc_now_iso8601();
+  r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
+  for (const auto& name : models) {
+    if (!model::make_model(name)->handles(scheme)) {
+      r.not_applicable.push_back(name);
+      continue;
+    }
+    log::progress("cross-validating " + name);
+    r.validations.push_back(model::cross_validate(name, data, scheme));
+  }
+  if (with_ablation) {
+    log::progress("ablation");
+    r.ablation = model::ablation(data, scheme);
+  }
+  log::progress_done();
+  return r;
+}
+
+}  // namespace volperf::report
