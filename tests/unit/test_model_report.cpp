@@ -1,0 +1,82 @@
+// volperf report logo|lovo through the real binary on the imported AIWC data.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "support.hpp"
+
+using volperf::test::read_file;
+using volperf::test::run_volperf;
+using volperf::test::TempDir;
+
+namespace {
+
+std::string import_aiwc(TempDir& dir) {
+  const std::string db = dir.file("aiwc.sqlite"), src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
+  REQUIRE(run_volperf("--db " + db + " import --format aiwc --devices " + src + "aiwc-devices.csv --timings " + src +
+                      "aiwc-kernel-times.csv")
+              .exit_code == 0);
+  return db;
+}
+
+std::set<std::string> keys(const nlohmann::json& object) {
+  std::set<std::string> out;
+  for (const auto& [k, v] : object.items()) out.insert(k);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("report logo --format json has exactly the documented fold and summary fields", "[model]") {
+  TempDir dir;
+  const std::string db = import_aiwc(dir);
+  const auto r = run_volperf("--db " + db + " report logo --format json --model thesis-unseen-gpu,naive-ratio --out " +
+                             dir.file("out") + " --no-ablation");
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("wrote " + dir.file("out") + "/logo.json"));
+  const auto j = nlohmann::json::parse(read_file(dir.file("out/logo.json")));
+  REQUIRE(j["folds"].size() == 2 * 1144);
+  CHECK(keys(j["folds"][0]) == std::set<std::string>{"model", "device", "workload", "measured_ms", "predicted_ms", "rel_error"});
+  REQUIRE(j["summary"].size() == 2);
+  CHECK(keys(j["summary"][0]) == std::set<std::string>{"model", "median_rel_error", "mean_rel_error", "r2", "fit_ms"});
+  CHECK(j["summary"][0]["model"] == "thesis-unseen-gpu");
+  // The summary agrees with the folds it summarises.
+  std::vector<double> errors;
+  for (const auto& f : j["folds"])
+    if (f["model"] == "naive-ratio") errors.push_back(f["rel_error"].get<double>());
+  std::sort(errors.begin(), errors.end());
+  const double median = 0.5 * (errors[errors.size() / 2 - 1] + errors[errors.size() / 2]);
+  CHECK(j["summary"][1]["median_rel_error"].get<double>() == Approx(median));
+  CHECK(j["fold_features"].size() == 2 * 11);
+  CHECK(j["best_model"] == "thesis-unseen-gpu");  // naive-ratio is a reference, never "best"
+}
+
+TEST_CASE("report lovo writes self-contained HTML and Markdown with the ablation table", "[model]") {
+  TempDir dir;
+  const std::string db = import_aiwc(dir);
+  const std::string models = " --model thesis-unseen-volume,latency-throughput,naive-ratio --out " + dir.file("out");
+  REQUIRE(run_volperf("--db " + db + " report lovo --format html" + models).exit_code == 0);
+  const std::string html = read_file(dir.file("out/lovo.html"));
+  CHECK_THAT(html, Catch::StartsWith("<!DOCTYPE html>") && Catch::Contains("<svg") && Catch::Contains("Feature ablation"));
+  CHECK_THAT(html, !Catch::Contains("<script") && !Catch::Contains("https://") && !Catch::Contains("<link"));
+  std::string without_namespace = html;
+  for (std::size_t at; (at = without_namespace.find("http://www.w3.org/2000/svg")) != std::string::npos;)
+    without_namespace.erase(at, 26);
+  CHECK_THAT(without_namespace, !Catch::Contains("http://"));
+  REQUIRE(run_volperf("--db " + db + " report lovo --format md" + models).exit_code == 0);
+  const std::string md = read_file(dir.file("out/lovo.md"));
+  CHECK_THAT(md, Catch::Contains("| latency-throughput |") && Catch::Contains("bw, cores, log_size | linear"));
+  CHECK_THAT(md, Catch::Contains("Best model: **latency-throughput**"));
+}
+
+TEST_CASE("report refuses unknown models (exit 2) and an empty database (exit 3)", "[model]") {
+  TempDir dir;
+  const std::string db = dir.file("empty.sqlite");
+  REQUIRE(run_volperf("--db " + db + " db init").exit_code == 0);
+  const auto empty = run_volperf("--db " + db + " report logo --out " + dir.file("out"));
+  CHECK(empty.exit_code == 3);
+  CHECK_THAT(empty.err, Catch::Contains("no timings to report on"));
+  const auto unknown = run_volperf("--db " + db + " report logo --model magic --out " + dir.file("out"));
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.err, Catch::Contains("unknown model 'magic'"));
+}
