@@ -166,7 +166,7 @@ std::string render(const BarChart& c) {
       s << "<rect x=\"" << num(x) << "\" y=\"" << num(std::min(top_px, base)) << "\" width=\"" << num(bar * 0.95)
         << "\" height=\"" << num(std::fabs(base - top_px)) << "\" fill=\"" << color_of(c.series[i].color, i)
         << "\"><title>" << escape(c.series[i].label + " / " + c.categories[k] + ": " + tick_label(v)) << "</title></rect>";
-      if (clipped)  // the true value, written upwards inside the clipped bar
+      if (clipped)  // the true value, written down the clipped bar
         s << "<text transform=\"translate(" << num(x + bar * 0.6) << "," << num(top_px + 4)
           << ") rotate(90)\" font-size=\"9\" fill=\"#fff\">" << fixed_label(v) << "</text>";
     }
