@@ -6,6 +6,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/util.hpp"
 #include "model/ols.hpp"
 
 namespace volperf::cli {
@@ -26,7 +27,8 @@ std::string g10(double v) {
   return buf;
 }
 
-void run_fit(const Globals& g, const FitOptions& o) {
+void run_fit(const Globals& g, FitOptions o) {
+  for (auto& f : o.features) f = util::trim(f);  // "--features a, b" means a and b
   for (const auto& f : o.features)
     if (f == o.target) fail_usage("--target '" + o.target + "' is also listed in --features");
   const auto table = csv::Table::read(o.csv);
