@@ -1,0 +1,48 @@
+// Shared by the two ray-casting kernels: raycast.cl (one ray per work-item, for GPUs) and
+// raycast_packet.cl (PACKET rays per work-item in SIMD lanes, for CPU devices such as PoCL, which runs a
+// work-group on one thread and does not vectorise across work-items for loops like these).
+// Build options choose the variant, so each carries only the code and registers it needs (the thesis's
+// occupancy fix, section 4.2.2):
+//   MODE_DVR | MODE_MIP | MODE_LOS | MODE_ISO    rendering mode (the packet kernel has no MODE_ISO)
+//   SAMPLE_NEAREST (default trilinear)            reconstruction
+//   VOXEL_USHORT (default uchar)                  voxel type
+//   ERT, ESS, SHADING, COUNTERS                   early ray termination, brick skipping, DVR shading,
+//                                                 per-pixel counters
+//   BRICK=n, TF_SIZE=n, PACKET=8|16               brick edge, transfer-function entries, lanes
+// Conventions (src/render/camera.hpp): voxel coordinates with voxel centres on integers, the box
+// [0, dims - 1]; rays are parametrised by world length t; samples sit at t_enter + k * dt for
+// k = 0..kmax whether or not bricks are skipped, so skipping changes which samples are taken, never where.
+// The transfer function is a table of TF_SIZE premultiplied, opacity-corrected RGBA entries at values
+// i / (TF_SIZE - 1), read at the nearest entry.
+
+#ifdef VOXEL_USHORT
+#define VOXEL_SCALE (1.0f / 65535.0f)
+#else
+#define VOXEL_SCALE (1.0f / 255.0f)
+#endif
+#ifndef BRICK
+#define BRICK 16
+#endif
+#ifndef TF_SIZE
+#define TF_SIZE 4096
+#endif
+
+// Must match KernelParams in src/render/renderer.cpp.
+typedef struct {
+  float dt;             // world length of one step
+  float ert_threshold;  // DVR: accumulated opacity that ends a ray
+  float noise;          // values below it count as empty (DVR, MIP, LOS)
+  float iso;            // iso value (ISO)
+  float los_factor;     // LOS: image = los_factor * sum of values
+  float mip_max;        // MIP: the volume's maximum; a ray that reaches it cannot grow
+  float pad0, pad1;
+} params_t;
+
+// Blinn-Phong constants: ambient, diffuse, specular, exponent; iso surfaces are this colour.
+#define KA 0.15f
+#define KD 0.7f
+#define KS 0.25f
+#define SHININESS 32
+#define ISO_R 0.9f
+#define ISO_G 0.85f
+#define ISO_B 0.75f

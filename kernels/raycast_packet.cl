@@ -1,0 +1,290 @@
+// PACKET rays per work-item, one per SIMD lane, for CPU devices (see raycast_common.h). A work-item
+// covers a tile of 4 x (PACKET / 4) pixels; lanes keep their own ray state (sample index, brick, DDA)
+// under masks, and the loops run while any lane is active. The maths is that of raycast.cl.
+//
+// Volume layout: one 32-bit word per voxel holding the voxels a trilinear sample reads from one z slice,
+// so a sample is 2 gathers (uchar: the 2x2 footprint x, x+1, y, y+1) or 4 gathers (ushort: x, x+1)
+// instead of 8 scattered byte loads. Built by the host (Renderer), 4 bytes per voxel.
+
+#if PACKET == 16
+typedef float16 vf;
+typedef int16 vi;
+typedef uint16 vu;
+#define VF convert_float16
+#define AS_VI as_int16
+#define VI convert_int16
+#define LANES (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+#define GATHER(T, p, i)                                                                                   \
+  (T##16)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7], p[(i).s8], \
+          p[(i).s9], p[(i).sa], p[(i).sb], p[(i).sc], p[(i).sd], p[(i).se], p[(i).sf])
+#define VSTORE vstore16
+// any() of a mask by OR-folding halves: the built-in compiles to a chain of per-lane tests here.
+#define ANY(m) any_fold8((m).lo | (m).hi)
+#elif PACKET == 8
+typedef float8 vf;
+typedef int8 vi;
+typedef uint8 vu;
+#define VF convert_float8
+#define AS_VI as_int8
+#define VI convert_int8
+#define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
+#define GATHER(T, p, i) (T##8)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7])
+#define VSTORE vstore8
+#define ANY(m) any_fold8(m)
+#else
+#error PACKET must be 8 or 16
+#endif
+#define TILE_W 4
+#define TILE_H (PACKET / TILE_W)
+
+#ifdef MODE_ISO
+#error iso mode uses raycast.cl
+#endif
+
+#define INLINE inline __attribute__((always_inline))
+
+INLINE int any_fold8(int8 m) {
+  const int4 a = m.lo | m.hi;
+  const int2 b = a.lo | a.hi;
+  return (b.x | b.y) < 0;
+}
+
+INLINE vf lerp(vf a, vf b, vf t) { return fma(t, b - a, a); }
+
+// Values at (x, y, z) (voxel coordinates inside the box), normalised to 0..1, for every lane.
+INLINE vf sample_packet(__global const uint* vol, int4 dims, vf x, vf y, vf z) {
+  const int sy = dims.x, sz = dims.x * dims.y;
+#ifdef SAMPLE_NEAREST
+  const vi i = (clamp(VI(z + 0.5f), 0, dims.z - 1) * dims.y + clamp(VI(y + 0.5f), 0, dims.y - 1)) * sy +
+               clamp(VI(x + 0.5f), 0, dims.x - 1);
+#ifdef VOXEL_USHORT
+  return VF(GATHER(uint, vol, i) & 0xffffu) * VOXEL_SCALE;
+#else
+  return VF(GATHER(uint, vol, i) & 0xffu) * VOXEL_SCALE;
+#endif
+#else
+  const vi ix = clamp(VI(x), 0, dims.x - 2), iy = clamp(VI(y), 0, dims.y - 2), iz = clamp(VI(z), 0, dims.z - 2);
+  const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
+  const vi base = (iz * dims.y + iy) * sy + ix;
+#ifdef VOXEL_USHORT
+  const vu w00 = GATHER(uint, vol, base), w10 = GATHER(uint, vol, base + sy);
+  const vu w01 = GATHER(uint, vol, base + sz), w11 = GATHER(uint, vol, base + sz + sy);
+  const vf c00 = lerp(VF(w00 & 0xffffu), VF(w00 >> 16), fx), c10 = lerp(VF(w10 & 0xffffu), VF(w10 >> 16), fx);
+  const vf c01 = lerp(VF(w01 & 0xffffu), VF(w01 >> 16), fx), c11 = lerp(VF(w11 & 0xffffu), VF(w11 >> 16), fx);
+#else
+  const vu w0 = GATHER(uint, vol, base), w1 = GATHER(uint, vol, base + sz);
+  const vf c00 = lerp(VF(w0 & 0xffu), VF((w0 >> 8) & 0xffu), fx);
+  const vf c10 = lerp(VF((w0 >> 16) & 0xffu), VF(w0 >> 24), fx);
+  const vf c01 = lerp(VF(w1 & 0xffu), VF((w1 >> 8) & 0xffu), fx);
+  const vf c11 = lerp(VF((w1 >> 16) & 0xffu), VF(w1 >> 24), fx);
+#endif
+  return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz) * VOXEL_SCALE;
+#endif
+}
+
+#ifdef SHADING
+// Blinn-Phong with a headlight from central differences, as in raycast.cl; writes the colour factor and
+// the specular term per lane.
+INLINE void shade_packet(__global const uint* vol, int4 dims, float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
+                         vf rz, vf* lit, vf* spec) {
+  const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
+  const vf gx = (sample_packet(vol, dims, fmin(x + 1.0f, hx), y, z) - sample_packet(vol, dims, fmax(x - 1.0f, 0.0f), y, z)) *
+                (0.5f * inv_spacing.x);
+  const vf gy = (sample_packet(vol, dims, x, fmin(y + 1.0f, hy), z) - sample_packet(vol, dims, x, fmax(y - 1.0f, 0.0f), z)) *
+                (0.5f * inv_spacing.y);
+  const vf gz = (sample_packet(vol, dims, x, y, fmin(z + 1.0f, hz)) - sample_packet(vol, dims, x, y, fmax(z - 1.0f, 0.0f))) *
+                (0.5f * inv_spacing.z);
+  const vf len = sqrt(gx * gx + gy * gy + gz * gz);
+  // Light and viewer at the eye: the half vector is the view direction, and two-sided means |n . v|.
+  const vf n_dot_v = fabs(gx * rx + gy * ry + gz * rz) / fmax(len, 1e-30f);
+  const vi flat = !(len > 1e-6f);
+  *lit = select(KA + KD * n_dot_v, (vf)(1.0f), flat);
+  vf s = n_dot_v * n_dot_v;  // ^2
+  s = s * s;                 // ^4
+  s = s * s;                 // ^8
+  s = s * s;                 // ^16
+  s = s * s;                 // ^32 = SHININESS
+  *spec = select(KS * s, (vf)(0.0f), flat);
+}
+#endif
+
+__kernel void raycast_packet(__global const uint* vol, const int4 dims, __global const int* brick_visible,
+                             const int4 brick_dims, __global const float* tf, __global float4* image,
+                             const int width, const int height, const float4 eye, const float4 forward,
+                             const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
+                             __global uint4* counters) {
+  const vi lane = LANES;
+  const vi px = (int)get_global_id(0) * TILE_W + (lane & (TILE_W - 1));
+  const vi py = (int)get_global_id(1) * TILE_H + lane / TILE_W;
+  const vi live = (px < width) & (py < height);
+
+  // Rays through the pixel centres; right and up come scaled by the field of view and aspect.
+  const vf u = 2.0f * (VF(px) + 0.5f) / width - 1.0f, v = 1.0f - 2.0f * (VF(py) + 0.5f) / height;
+  vf rx = forward.x + u * right.x + v * up.x, ry = forward.y + u * right.y + v * up.y,
+     rz = forward.z + u * right.z + v * up.z;
+  const vf inv_len = rsqrt(rx * rx + ry * ry + rz * rz);
+  rx *= inv_len;
+  ry *= inv_len;
+  rz *= inv_len;
+  vf dx = rx * inv_spacing.x, dy = ry * inv_spacing.y, dz = rz * inv_spacing.z;
+  // Tiny instead of zero components keep every quantity below finite (fast-math builds assume no inf).
+  dx = select(dx, copysign((vf)(1e-20f), dx), isless(fabs(dx), (vf)(1e-20f)));
+  dy = select(dy, copysign((vf)(1e-20f), dy), isless(fabs(dy), (vf)(1e-20f)));
+  dz = select(dz, copysign((vf)(1e-20f), dz), isless(fabs(dz), (vf)(1e-20f)));
+  const vf ix = 1.0f / dx, iy = 1.0f / dy, iz = 1.0f / dz;
+  const float ox = eye.x, oy = eye.y, oz = eye.z;
+  const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
+
+  const vf ax = -ox * ix, bx_ = (hx - ox) * ix, ay = -oy * iy, by_ = (hy - oy) * iy, az = -oz * iz, bz_ = (hz - oz) * iz;
+  const vf t_enter = fmax(fmax(fmax(fmin(ax, bx_), fmin(ay, by_)), fmin(az, bz_)), 0.0f);
+  const vf t_exit = fmin(fmin(fmax(ax, bx_), fmax(ay, by_)), fmax(az, bz_));
+  const vi hit = live & (t_enter <= t_exit);
+  const float dt = prm.dt;
+  const vi kmax = VI(fmax(t_exit - t_enter, 0.0f) / dt);
+
+  vi active = hit, k = 0;
+  vi n_samples = 0, n_skipped = 0, n_visited = 0, stopped = 0;
+#if defined(MODE_DVR)
+  vf acc_r = 0.0f, acc_g = 0.0f, acc_b = 0.0f, acc_a = 0.0f;
+#elif defined(MODE_MIP)
+  vf vmax = 0.0f;
+#elif defined(MODE_LOS)
+  vf sum = 0.0f;
+#endif
+
+#ifdef ESS
+  // Per-lane 3D DDA over the brick grid from the entry point; samples are assigned to bricks by their t.
+  const float inv_brick = 1.0f / BRICK;
+  vi bx = clamp(VI(clamp(ox + dx * t_enter, 0.0f, hx) * inv_brick), 0, brick_dims.x - 1);
+  vi by = clamp(VI(clamp(oy + dy * t_enter, 0.0f, hy) * inv_brick), 0, brick_dims.y - 1);
+  vi bz = clamp(VI(clamp(oz + dz * t_enter, 0.0f, hz) * inv_brick), 0, brick_dims.z - 1);
+  const vi pos_x = dx > 0.0f, pos_y = dy > 0.0f, pos_z = dz > 0.0f;  // -1 where the ray goes up the axis
+  const vi sx = select((vi)(-1), (vi)(1), pos_x), sy = select((vi)(-1), (vi)(1), pos_y),
+           sz = select((vi)(-1), (vi)(1), pos_z);
+  const vf tdx = fabs(BRICK * ix), tdy = fabs(BRICK * iy), tdz = fabs(BRICK * iz);
+  vf tnx = (VF(bx - pos_x) * BRICK - ox) * ix;  // t where the ray leaves the brick along x
+  vf tny = (VF(by - pos_y) * BRICK - oy) * iy;
+  vf tnz = (VF(bz - pos_z) * BRICK - oz) * iz;
+  // Last sample index inside the current brick (t_enter + k * dt < brick exit), and its visibility.
+#define BRICK_END() VI(fmin(ceil((fmin(fmin(tnx, tny), tnz) - t_enter) / dt) - 1.0f, VF(kmax)))
+#define BRICK_VISIBLE()                                                                         \
+  (GATHER(int, brick_visible,                                                                   \
+          (clamp(bz, 0, brick_dims.z - 1) * brick_dims.y + clamp(by, 0, brick_dims.y - 1)) *    \
+                  brick_dims.x +                                                                \
+              clamp(bx, 0, brick_dims.x - 1)) != 0)
+  vi kend = BRICK_END();
+  {
+    const vi skip = active & ~BRICK_VISIBLE();
+    k = select(k, kend + 1, skip);
+    n_skipped -= skip;
+    n_visited -= active;
+  }
+#endif
+
+  while (true) {
+    active &= k <= kmax;
+#ifdef ESS
+    // Lanes past their brick move on until they stand in a visible brick with a sample left, or leave.
+    vi need = active & (k > kend);
+    while (ANY(need)) {
+      const vi step_x = need & (tnx <= tny) & (tnx <= tnz);
+      const vi step_y = need & ~step_x & (tny <= tnz);
+      const vi step_z = need & ~step_x & ~step_y;
+      bx += sx & step_x;
+      by += sy & step_y;
+      bz += sz & step_z;
+      tnx = select(tnx, tnx + tdx, step_x);
+      tny = select(tny, tny + tdy, step_y);
+      tnz = select(tnz, tnz + tdz, step_z);
+      const vi left = need & ((bx < 0) | (by < 0) | (bz < 0) | (bx >= brick_dims.x) | (by >= brick_dims.y) |
+                              (bz >= brick_dims.z));
+      active &= ~left;
+      need &= ~left;
+      kend = select(kend, BRICK_END(), need);
+      const vi skip = need & ~BRICK_VISIBLE();
+      k = select(k, max(k, kend + 1), skip);
+      n_skipped -= skip;
+      n_visited -= need;
+      active &= ~(need & (k > kmax));
+      need &= active & (k > kend);
+    }
+#endif
+    if (!ANY(active)) break;
+
+    const vf t = fma(VF(k), (vf)(dt), t_enter);
+    const vf x = fma(dx, t, (vf)(ox)), y = fma(dy, t, (vf)(oy)), z = fma(dz, t, (vf)(oz));
+    const vf s = sample_packet(vol, dims, x, y, z);
+    n_samples -= active;
+    const vi counts = active & (s >= prm.noise);
+#if defined(MODE_DVR)
+    const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1) * 4;
+    const vf a = select((vf)(0.0f), GATHER(float, tf, entry + 3), counts);
+    // A bit test rather than a > 0: fast-math compares may drop NaN, which must reach the image.
+    const vi visible = counts & (AS_VI(a) != 0);
+    if (ANY(visible)) {  // the colour is only fetched when some lane composites something
+      vf cr = GATHER(float, tf, entry), cg = GATHER(float, tf, entry + 1), cb = GATHER(float, tf, entry + 2);
+#ifdef SHADING
+      vf lit, spec;
+      shade_packet(vol, dims, inv_spacing, x, y, z, rx, ry, rz, &lit, &spec);
+      cr = fma(cr, lit, a * spec);
+      cg = fma(cg, lit, a * spec);
+      cb = fma(cb, lit, a * spec);
+#endif
+      const vf w = select((vf)(0.0f), 1.0f - acc_a, visible);
+      acc_r = fma(w, cr, acc_r);
+      acc_g = fma(w, cg, acc_g);
+      acc_b = fma(w, cb, acc_b);
+      acc_a = fma(w, a, acc_a);
+    }
+#ifdef ERT
+    const vi stop = active & (acc_a >= prm.ert_threshold);
+#endif
+#elif defined(MODE_MIP)
+    vmax = select(vmax, fmax(vmax, s), counts);
+#ifdef ERT
+    const vi stop = active & (vmax >= prm.mip_max);
+#endif
+#elif defined(MODE_LOS)
+    sum += select((vf)(0.0f), s, counts);
+#ifdef ERT
+    const vi stop = active & (sum * prm.los_factor >= 1.0f);
+#endif
+#endif
+#ifdef ERT
+    stopped |= stop;
+    active &= ~stop;
+#endif
+    k -= active;  // the next sample for lanes still going
+  }
+
+#if defined(MODE_DVR)
+  const vf out_r = acc_r, out_g = acc_g, out_b = acc_b, out_a = acc_a;
+#elif defined(MODE_MIP)
+  const vf out_r = select((vf)(0.0f), vmax, hit), out_g = out_r, out_b = out_r, out_a = select((vf)(0.0f), (vf)(1.0f), hit);
+#elif defined(MODE_LOS)
+  const vf out_r = select((vf)(0.0f), fmin(sum * prm.los_factor, 1.0f), hit), out_g = out_r, out_b = out_r,
+           out_a = select((vf)(0.0f), (vf)(1.0f), hit);
+#endif
+  float pr[PACKET], pg[PACKET], pb[PACKET], pa[PACKET];  // lanes to pixels
+  VSTORE(out_r, 0, pr);
+  VSTORE(out_g, 0, pg);
+  VSTORE(out_b, 0, pb);
+  VSTORE(out_a, 0, pa);
+#ifdef COUNTERS
+  int ns[PACKET], nt[PACKET], nk[PACKET], nv[PACKET];
+  VSTORE(n_samples, 0, ns);
+  VSTORE(stopped & 1, 0, nt);
+  VSTORE(n_skipped, 0, nk);
+  VSTORE(n_visited, 0, nv);
+#endif
+  const int x0 = get_global_id(0) * TILE_W, y0 = get_global_id(1) * TILE_H;
+  for (int l = 0; l < PACKET; ++l) {
+    const int x = x0 + l % TILE_W, y = y0 + l / TILE_W;
+    if (x < width && y < height) {
+      image[y * width + x] = (float4)(pr[l], pg[l], pb[l], pa[l]);
+#ifdef COUNTERS
+      counters[y * width + x] = (uint4)(ns[l], nt[l], nk[l], nv[l]);
+#endif
+    }
+  }
+}

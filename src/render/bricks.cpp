@@ -1,0 +1,105 @@
+#include "render/bricks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/util.hpp"
+
+namespace volperf::render {
+
+std::array<double, 6> BrickGrid::bounds(std::size_t i) const {
+  const std::uint32_t b[3] = {std::uint32_t(i % dims[0]), std::uint32_t(i / dims[0] % dims[1]),
+                              std::uint32_t(i / (std::size_t(dims[0]) * dims[1]))};
+  std::array<double, 6> out;
+  for (int a = 0; a < 3; ++a) {
+    out[a] = double(b[a]) * brick_size;
+    out[3 + a] = std::min(double(b[a] + 1) * brick_size, volume_dims[a] - 1.0);
+  }
+  return out;
+}
+
+namespace {
+
+template <class T>
+void brick_ranges(const volume::Volume& v, const std::vector<T>& data, double scale, BrickGrid& g) {
+  const std::uint32_t B = g.brick_size;
+  std::vector<T> lo(g.count(), std::numeric_limits<T>::max()), hi(g.count(), 0);
+  // Each voxel belongs to the brick that contains it and, when it lies on a brick's lower face, also to
+  // the previous brick (its apron), so a voxel feeds up to 2 bricks per axis.
+  for (std::uint32_t z = 0; z < v.dims[2]; ++z) {
+    const std::uint32_t bz1 = std::min(z / B, g.dims[2] - 1), bz0 = (z % B == 0 && z > 0) ? z / B - 1 : bz1;
+    for (std::uint32_t y = 0; y < v.dims[1]; ++y) {
+      const std::uint32_t by1 = std::min(y / B, g.dims[1] - 1), by0 = (y % B == 0 && y > 0) ? y / B - 1 : by1;
+      const T* row = data.data() + v.index(0, y, z);
+      for (std::uint32_t x = 0; x < v.dims[0]; ++x) {
+        const std::uint32_t bx1 = std::min(x / B, g.dims[0] - 1), bx0 = (x % B == 0 && x > 0) ? x / B - 1 : bx1;
+        const T value = row[x];
+        for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
+          for (std::uint32_t by = by0; by <= by1; ++by)
+            for (std::uint32_t bx = bx0; bx <= bx1; ++bx) {
+              const std::size_t i = g.index(bx, by, bz);
+              lo[i] = std::min(lo[i], value);
+              hi[i] = std::max(hi[i], value);
+            }
+      }
+    }
+  }
+  g.min.resize(g.count());
+  g.max.resize(g.count());
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    g.min[i] = float(lo[i] * scale);
+    g.max[i] = float(hi[i] * scale);
+  }
+}
+
+}  // namespace
+
+BrickGrid build_brick_grid(const volume::Volume& v, int brick_size) {
+  BrickGrid g;
+  g.brick_size = brick_size;
+  g.volume_dims = v.dims;
+  for (int a = 0; a < 3; ++a) g.dims[a] = (v.dims[a] - 1) / brick_size + 1;
+  if (v.storage == volume::ValueType::UInt8)
+    brick_ranges(v, v.data8, 1.0 / 255.0, g);
+  else
+    brick_ranges(v, v.data16, 1.0 / 65535.0, g);
+  return g;
+}
+
+std::vector<std::uint8_t> brick_visibility(const BrickGrid& g, const RenderConfig& c) {
+  std::vector<std::uint8_t> visible(g.count(), 0);
+  const float threshold = float(c.noise_threshold);
+  if (c.mode == Mode::Dvr) {
+    const std::vector<float> table = c.tf.kernel_table(kernel_table_size, 1.0);
+    const int last = kernel_table_size - 1;
+    // Prefix count of entries with alpha > 0, so each brick's range query is O(1).
+    std::vector<int> count(kernel_table_size + 1, 0);
+    // A NaN entry counts as visible: broken input must reach the image (and be reported), not vanish.
+    for (int i = 0; i < kernel_table_size; ++i) count[i + 1] = count[i] + (!(table[4 * i + 3] <= 0) ? 1 : 0);
+    for (std::size_t b = 0; b < g.count(); ++b) {
+      const float lo = std::max(g.min[b], threshold), hi = g.max[b];
+      if (hi < lo) continue;
+      // The kernel reads the entry nearest to the sample value, so these are the entries [lo, hi] reaches.
+      const int i0 = std::clamp(int(lo * last + 0.5f), 0, last);
+      const int i1 = std::clamp(int(hi * last + 0.5f), 0, last);
+      visible[b] = count[i1 + 1] - count[i0] > 0;
+    }
+  } else if (c.mode == Mode::Iso) {
+    for (std::size_t b = 0; b < g.count(); ++b) visible[b] = g.min[b] <= c.iso_value && c.iso_value <= g.max[b];
+  } else {
+    for (std::size_t b = 0; b < g.count(); ++b) visible[b] = g.max[b] > 0 && g.max[b] >= threshold;
+  }
+  return visible;
+}
+
+std::string visibility_key(const RenderConfig& c) {
+  nlohmann::json j = {{"mode", to_string(c.mode)}, {"brick_size", c.brick_size}, {"downsample", c.downsample}};
+  if (c.mode == Mode::Dvr) j["tf"] = c.tf.to_json()["points"];
+  if (c.mode == Mode::Iso)
+    j["iso_value"] = c.iso_value;
+  else
+    j["noise_threshold"] = c.noise_threshold;
+  return util::hex64(util::fnv1a64(j.dump()));
+}
+
+}  // namespace volperf::render

@@ -1,0 +1,279 @@
+#include "render/renderer.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/util.hpp"
+#include "render/camera.hpp"
+#include "render/downsample.hpp"
+
+namespace volperf::render {
+
+struct Renderer::Level {
+  std::unique_ptr<volume::Volume> owned;  // down-sampled copy; null at factor 1
+  const volume::Volume* volume = nullptr;
+  cl::Buffer voxels, packed;  // as stored (raycast.cl) and packed footprints (raycast_packet.cl), on first use
+  std::uint64_t voxel_bytes = 0, packed_bytes = 0;
+  std::map<int, BrickGrid> grids;
+  std::string visibility_key;
+  std::vector<std::uint8_t> visible;
+  cl::Buffer visible_buffer;
+};
+
+// Must match params_t in kernels/raycast.cl.
+struct KernelParams {
+  cl_float dt, ert_threshold, noise, iso, los_factor, mip_max, pad0, pad1;
+};
+
+namespace {
+
+void check_renderable(const volume::Volume& v) {
+  const std::string name = v.source_path.empty() ? v.name : v.source_path;
+  for (auto d : v.dims)
+    if (d < 2) fail_input(name, "every dimension must be at least 2 voxels to ray cast, got " +
+                                    std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                                    std::to_string(v.dims[2]));
+  if (v.voxel_count() >= (std::uint64_t(1) << 31)) fail_input(name, "more than 2^31 voxels cannot be addressed by the kernel");
+  const std::size_t expect = v.voxel_count();
+  if ((v.storage == volume::ValueType::UInt8 ? v.data8.size() : v.data16.size()) != expect)
+    fail_input(name, "voxel array size does not match the dimensions");
+}
+
+std::string upper(std::string s) {
+  for (char& ch : s) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+cl_float4 f4(const Vec3& v) { return {{cl_float(v[0]), cl_float(v[1]), cl_float(v[2]), 0.0f}}; }
+
+cl::Buffer upload(cl::Context& ctx, const void* data, std::size_t bytes, const std::string& what) {
+  try {
+    return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, const_cast<void*>(data));
+  } catch (const cl::Error& e) {
+    throw Error(ErrorKind::Runtime, "cannot upload " + what + " (" + std::to_string(bytes) +
+                                        " bytes) to the device: " + device::cl_error_name(e.err()));
+  }
+}
+
+// One 32-bit word per voxel with the voxels a trilinear sample at that base reads in its z slice:
+// uint8 (x, y), (x+1, y), (x, y+1), (x+1, y+1) in bytes 0..3; uint16 (x, y), (x+1, y) in halves.
+// Neighbours beyond the last voxel repeat it (the kernel never weights them).
+std::vector<std::uint32_t> pack_footprints(const volume::Volume& v) {
+  std::vector<std::uint32_t> out(v.voxel_count());
+  const std::uint32_t nx = v.dims[0], ny = v.dims[1];
+  for (std::uint32_t z = 0; z < v.dims[2]; ++z)
+    for (std::uint32_t y = 0; y < ny; ++y) {
+      const std::uint32_t y1 = std::min(y + 1, ny - 1);
+      for (std::uint32_t x = 0; x < nx; ++x) {
+        const std::uint32_t x1 = std::min(x + 1, nx - 1);
+        const std::uint64_t i = v.index(x, y, z);
+        if (v.storage == volume::ValueType::UInt8) {
+          const auto& d = v.data8;
+          out[i] = std::uint32_t(d[i]) | std::uint32_t(d[v.index(x1, y, z)]) << 8 |
+                   std::uint32_t(d[v.index(x, y1, z)]) << 16 | std::uint32_t(d[v.index(x1, y1, z)]) << 24;
+        } else {
+          out[i] = std::uint32_t(v.data16[i]) | std::uint32_t(v.data16[v.index(x1, y, z)]) << 16;
+        }
+      }
+    }
+  return out;
+}
+
+}  // namespace
+
+Renderer::Renderer(device::Session& session, const volume::Volume& volume) : session_(session), source_(volume) {
+  check_renderable(volume);
+  voxels(level(1), packet_width(RenderConfig{}));
+}
+
+Renderer::~Renderer() = default;
+
+Renderer::Level& Renderer::level(int downsample) {
+  auto& slot = levels_[downsample];
+  if (slot) return *slot;
+  auto lv = std::make_unique<Level>();
+  if (downsample == 1) {
+    lv->volume = &source_;
+  } else {
+    lv->owned = std::make_unique<volume::Volume>(render::downsample(source_, downsample));
+    lv->volume = lv->owned.get();
+    check_renderable(*lv->volume);
+  }
+  slot = std::move(lv);
+  return *slot;
+}
+
+const cl::Buffer& Renderer::voxels(Level& lv, int lanes) {
+  const volume::Volume& v = *lv.volume;
+  if (lanes) {
+    if (!lv.packed()) {
+      const auto words = pack_footprints(v);
+      lv.packed_bytes = words.size() * sizeof(std::uint32_t);
+      lv.packed = upload(session_.context(), words.data(), lv.packed_bytes, "volume '" + v.name + "'");
+    }
+    return lv.packed;
+  }
+  if (!lv.voxels()) {
+    const void* raw = v.storage == volume::ValueType::UInt8 ? static_cast<const void*>(v.data8.data())
+                                                             : static_cast<const void*>(v.data16.data());
+    lv.voxel_bytes = v.storage_bytes();
+    lv.voxels = upload(session_.context(), raw, lv.voxel_bytes, "volume '" + v.name + "'");
+  }
+  return lv.voxels;
+}
+
+const volume::Volume& Renderer::rendered_volume(int downsample) { return *level(downsample).volume; }
+
+const BrickGrid& Renderer::brick_grid(int downsample, int brick_size) {
+  Level& lv = level(downsample);
+  auto it = lv.grids.find(brick_size);
+  if (it == lv.grids.end()) it = lv.grids.emplace(brick_size, build_brick_grid(*lv.volume, brick_size)).first;
+  return it->second;
+}
+
+const std::vector<std::uint8_t>& Renderer::visibility(const RenderConfig& c) {
+  Level& lv = level(c.downsample);
+  const std::string key = visibility_key(c);
+  if (key != lv.visibility_key) {
+    lv.visible = brick_visibility(brick_grid(c.downsample, c.brick_size), c);
+    const std::vector<cl_int> flags(lv.visible.begin(), lv.visible.end());  // 32-bit: the packet kernel gathers them
+    lv.visible_buffer = upload(session_.context(), flags.data(), flags.size() * sizeof(cl_int), "brick visibility");
+    lv.visibility_key = key;
+    ++visibility_builds_;
+  }
+  return lv.visible;
+}
+
+int Renderer::packet_width(const RenderConfig& c) const {
+  if (c.mode == Mode::Iso) return 0;
+  if (packet >= 0) return packet;
+  return session_.info().type == device::DeviceType::Cpu ? 16 : 0;
+}
+
+std::string Renderer::build_options(const RenderConfig& c) const {
+  std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
+  if (const int w = packet_width(c)) o += " -D PACKET=" + std::to_string(w);
+  if (c.sampling == Sampling::Nearest) o += " -D SAMPLE_NEAREST";
+  if (source_.storage == volume::ValueType::UInt16) o += " -D VOXEL_USHORT";
+  if (c.ert) o += " -D ERT";
+  if (c.ess) o += " -D ESS -D BRICK=" + std::to_string(c.brick_size);
+  if (c.shading && c.mode == Mode::Dvr) o += " -D SHADING";
+  o += " -D TF_SIZE=" + std::to_string(kernel_table_size);
+  return o;
+}
+
+FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options) {
+  validate(c);
+  Level& lv = level(c.downsample);
+  const volume::Volume& v = *lv.volume;
+  const BrickGrid& grid = brick_grid(c.downsample, c.brick_size);
+  visibility(c);
+  const Camera cam = make_camera(c, v.dims, v.spacing);
+  const std::size_t pixels = std::size_t(c.width) * c.height;
+  cl::Context& ctx = session_.context();
+
+  const std::string tf_key = util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step)));
+  if (tf_key != tf_key_) {
+    const std::vector<float> table = c.tf.kernel_table(kernel_table_size, c.step);
+    tf_bytes_ = table.size() * sizeof(float);
+    tf_buffer_ = upload(ctx, table.data(), tf_bytes_, "transfer-function table");
+    tf_key_ = tf_key;
+  }
+  if (pixels != image_pixels_) {
+    image_buffer_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, pixels * sizeof(cl_float4));
+    image_pixels_ = pixels;
+  }
+  if (options.counters && pixels != counter_pixels_) {
+    counter_buffer_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, pixels * sizeof(cl_uint4));
+    counter_pixels_ = pixels;
+  }
+  if (!options.counters && counter_pixels_ == 0) {  // the argument must be a valid buffer
+    counter_buffer_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint4));
+    counter_pixels_ = 1;
+  }
+
+  const double tan_y = cam.tan_half_fov_y, tan_x = tan_y * cam.aspect;
+  const Vec3 right = {cam.right[0] * tan_x, cam.right[1] * tan_x, cam.right[2] * tan_x};
+  const Vec3 up = {cam.up[0] * tan_y, cam.up[1] * tan_y, cam.up[2] * tan_y};
+  const Vec3 inv_spacing = {1 / v.spacing[0], 1 / v.spacing[1], 1 / v.spacing[2]};
+  const double mip_max = *std::max_element(grid.max.begin(), grid.max.end());
+  const double largest_dim = std::max({v.dims[0], v.dims[1], v.dims[2]});
+  const KernelParams prm = {cl_float(cam.step_world(c.step)), cl_float(c.ert_threshold), cl_float(c.noise_threshold),
+                            cl_float(c.iso_value), cl_float(c.los_scale * c.step / largest_dim), cl_float(mip_max),
+                            0.0f, 0.0f};
+
+  const int lanes = packet_width(c);
+  std::string opts = build_options(c);
+  if (options.counters) opts += " -D COUNTERS";
+  cl::Kernel kernel = lanes ? cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast_packet.cl"}, opts),
+                                         "raycast_packet")
+                            : cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast.cl"}, opts),
+                                         "raycast");
+  int arg = 0;
+  kernel.setArg(arg++, voxels(lv, lanes));
+  kernel.setArg(arg++, cl_int4{{cl_int(v.dims[0]), cl_int(v.dims[1]), cl_int(v.dims[2]), 0}});
+  kernel.setArg(arg++, lv.visible_buffer);
+  kernel.setArg(arg++, cl_int4{{cl_int(grid.dims[0]), cl_int(grid.dims[1]), cl_int(grid.dims[2]), 0}});
+  kernel.setArg(arg++, tf_buffer_);
+  kernel.setArg(arg++, image_buffer_);
+  kernel.setArg(arg++, cl_int(c.width));
+  kernel.setArg(arg++, cl_int(c.height));
+  kernel.setArg(arg++, f4(cam.world_to_voxel(cam.eye_world)));
+  kernel.setArg(arg++, f4(cam.forward));
+  kernel.setArg(arg++, f4(right));
+  kernel.setArg(arg++, f4(up));
+  kernel.setArg(arg++, f4(inv_spacing));
+  kernel.setArg(arg++, sizeof(prm), &prm);
+  kernel.setArg(arg++, counter_buffer_);
+
+  // Work-items cover 1x1 pixels (scalar) or 4 x lanes/4 (packet); the grid is rounded up to work-groups.
+  const std::size_t tile_w = lanes ? 4 : 1, tile_h = lanes ? lanes / 4 : 1;
+  const std::size_t items_x = (std::size_t(c.width) + tile_w - 1) / tile_w, items_y = (std::size_t(c.height) + tile_h - 1) / tile_h;
+  const std::size_t gx = (items_x + work_group[0] - 1) / work_group[0] * work_group[0];
+  const std::size_t gy = (items_y + work_group[1] - 1) / work_group[1] * work_group[1];
+  cl::Event event;
+  cl::CommandQueue& q = session_.queue();
+  q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(gx, gy), cl::NDRange(work_group[0], work_group[1]),
+                         nullptr, &event);
+  event.wait();
+
+  FrameResult r;
+  r.kernel_ms = session_.profiling() ? device::event_seconds(event) * 1e3 : 0.0;
+  r.image = Image(c.width, c.height);
+  q.enqueueReadBuffer(image_buffer_, CL_TRUE, 0, pixels * sizeof(cl_float4), r.image.rgba.data());
+  r.invalid_reason = r.image.invalid_reason();
+  r.valid = r.invalid_reason.empty();
+  if (options.counters) {
+    std::vector<cl_uint4> host(pixels);
+    q.enqueueReadBuffer(counter_buffer_, CL_TRUE, 0, pixels * sizeof(cl_uint4), host.data());
+    FrameCounters fc;
+    r.samples_per_pixel.resize(pixels);
+    for (std::size_t i = 0; i < pixels; ++i) {
+      const cl_uint4& h = host[i];
+      r.samples_per_pixel[i] = h.s[0];
+      fc.rays += h.s[0] > 0 || h.s[3] > 0;
+      fc.samples += h.s[0];
+      fc.rays_terminated_early += h.s[1];
+      fc.bricks_skipped += h.s[2];
+      fc.bricks_visited += h.s[3];
+    }
+    r.counters = fc;
+  }
+  return r;
+}
+
+MemoryUse Renderer::memory() const {
+  MemoryUse m;
+  for (const auto& [factor, lv] : levels_) {
+    m.volume += lv->voxel_bytes + lv->packed_bytes;
+    m.bricks += lv->visible.size() * sizeof(cl_int);
+  }
+  m.image = image_pixels_ * sizeof(cl_float4);
+  m.transfer_function = tf_bytes_;
+  m.counters = counter_pixels_ * sizeof(cl_uint4);
+  return m;
+}
+
+}  // namespace volperf::render

@@ -1,0 +1,92 @@
+#pragma once
+// The OpenCL ray caster's host side: uploads a volume once, keeps its brick grid, and renders frames for
+// any RenderConfig with the kernel time taken from OpenCL profiling events.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "device/session.hpp"
+#include "render/bricks.hpp"
+#include "render/config.hpp"
+#include "render/image.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::render {
+
+struct RenderOptions {
+  bool counters = false;  // per-pixel counters (costs a little kernel time; timing runs leave it off)
+};
+
+struct FrameCounters {
+  std::uint64_t rays = 0;                   // pixels whose ray hit the volume's box
+  std::uint64_t samples = 0;                // volume samples taken (gradient samples not counted)
+  std::uint64_t rays_terminated_early = 0;  // ERT stopped the ray (DVR opacity, MIP max, LOS saturation)
+  std::uint64_t bricks_skipped = 0;         // invisible bricks crossed by rays, summed over rays
+  std::uint64_t bricks_visited = 0;         // bricks crossed by rays (ESS only), summed over rays
+};
+
+struct FrameResult {
+  double kernel_ms = 0;  // CL_PROFILING_COMMAND_START..END of the ray-casting kernel
+  Image image;
+  bool valid = true;
+  std::string invalid_reason;  // set when the image has NaN or infinity
+  std::optional<FrameCounters> counters;
+  std::vector<std::uint32_t> samples_per_pixel;  // with counters only
+};
+
+struct MemoryUse {
+  std::uint64_t volume = 0, bricks = 0, image = 0, transfer_function = 0, counters = 0;
+  std::uint64_t total() const { return volume + bricks + image + transfer_function + counters; }
+};
+
+class Renderer {
+ public:
+  // Uploads the volume; `volume` must outlive the renderer. Throws Error(Input) for volumes the kernel
+  // cannot address (a dimension below 2, more than 2^31 voxels) and Error(Runtime) when the device
+  // cannot hold it.
+  Renderer(device::Session& session, const volume::Volume& volume);
+  ~Renderer();
+
+  FrameResult render(const RenderConfig& config, const RenderOptions& options = {});
+
+  // The volume actually rendered at a down-sampling factor (the source itself at 1).
+  const volume::Volume& rendered_volume(int downsample);
+  // Brick min/max grid of the rendered volume (built on first use, then kept).
+  const BrickGrid& brick_grid(int downsample, int brick_size);
+  // Visible bricks for a configuration; recomputed only when the transfer function, threshold, iso value,
+  // mode, brick size or down-sampling changes.
+  const std::vector<std::uint8_t>& visibility(const RenderConfig& config);
+  std::size_t visibility_builds() const { return visibility_builds_; }
+
+  // Device memory held now: the volume level(s) uploaded, brick visibility, image, TF table, counters.
+  MemoryUse memory() const;
+
+  // Kernel variant: 0 = one ray per work-item (raycast.cl, GPUs), 8 or 16 = that many rays per
+  // work-item in SIMD lanes (raycast_packet.cl, CPU devices). Iso mode always uses the first.
+  int packet_width(const RenderConfig& config) const;
+  std::string build_options(const RenderConfig& config) const;
+  // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); work_group in work-items
+  // (a work-item of the packet kernel covers 4 x packet/4 pixels).
+  int packet = -1;
+  std::array<std::size_t, 2> work_group{8, 8};
+
+ private:
+  struct Level;
+  Level& level(int downsample);
+  const cl::Buffer& voxels(Level& level, int lanes);  // uploads the layout a kernel variant reads, once
+
+  device::Session& session_;
+  const volume::Volume& source_;
+  std::map<int, std::unique_ptr<Level>> levels_;
+  std::size_t visibility_builds_ = 0;
+  cl::Buffer tf_buffer_, image_buffer_, counter_buffer_;
+  std::string tf_key_;
+  std::size_t image_pixels_ = 0, counter_pixels_ = 0;
+  std::uint64_t tf_bytes_ = 0;
+};
+
+}  // namespace volperf::render

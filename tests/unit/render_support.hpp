@@ -1,0 +1,47 @@
+#pragma once
+// Shared by the renderer tests: one OpenCL session per test process and image comparison.
+#include <cstdio>
+#include <string>
+
+#include "device/discovery.hpp"
+#include "device/session.hpp"
+#include "render/config.hpp"
+#include "render/image.hpp"
+
+namespace volperf::test {
+
+inline device::Session& render_session() {
+  static device::Session session(device::select(device::discover(), "").front());
+  return session;
+}
+
+// A small configuration: the defaults (comparison settings) at a test-sized image.
+inline render::RenderConfig small_config(render::Mode mode, int size = 48) {
+  render::RenderConfig c;
+  c.mode = mode;
+  c.width = c.height = size;
+  return c;
+}
+
+struct ImageDiff {
+  double rmse = 0, max = 0, fraction = 0;  // fraction of pixels off by more than 0.05
+  std::string describe() const {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "rmse %.5f, max %.4f, %.2f%% of pixels > 0.05", rmse, max, 100 * fraction);
+    return buf;
+  }
+};
+
+inline ImageDiff diff(const render::Image& a, const render::Image& b) {
+  return {render::rmse_rgb(a, b), render::max_abs_rgb(a, b), render::fraction_differing(a, b, 0.05)};
+}
+
+// Fraction of pixels whose alpha exceeds 0.5 (the image "coverage").
+inline double coverage(const render::Image& image) {
+  std::size_t n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) n += image.pixel(x, y)[3] > 0.5f;
+  return double(n) / (double(image.width) * image.height);
+}
+
+}  // namespace volperf::test
