@@ -1,5 +1,5 @@
 // PACKET rays per work-item, one per SIMD lane, for CPU devices (see raycast_common.h). A work-item
-// covers a tile of 4 x (PACKET / 4) pixels; lanes keep their own ray state (sample index, brick, DDA)
+// covers a tile of TILE_W x (PACKET / TILE_W) pixels; lanes keep their own ray state (sample index, brick, DDA)
 // under masks, and the loops run while any lane is active. The maths is that of raycast.cl.
 //
 // Volume layout: one 32-bit word per voxel holding the voxels a trilinear sample reads from one z slice,
@@ -34,7 +34,9 @@ typedef uint8 vu;
 #else
 #error PACKET must be 8 or 16
 #endif
-#define TILE_W 4
+#ifndef TILE_W
+#define TILE_W 4  // lanes per image row in a work-item's tile (a power of two)
+#endif
 #define TILE_H (PACKET / TILE_W)
 
 #ifdef MODE_ISO

@@ -152,9 +152,11 @@ int Renderer::packet_width(const RenderConfig& c) const {
   return session_.info().type == device::DeviceType::Cpu ? 16 : 0;
 }
 
+int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
+
 std::string Renderer::build_options(const RenderConfig& c) const {
   std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
-  if (const int w = packet_width(c)) o += " -D PACKET=" + std::to_string(w);
+  if (const int w = packet_width(c)) o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
   if (c.sampling == Sampling::Nearest) o += " -D SAMPLE_NEAREST";
   if (source_.storage == volume::ValueType::UInt16) o += " -D VOXEL_USHORT";
   if (c.ert) o += " -D ERT";
@@ -229,7 +231,7 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   kernel.setArg(arg++, counter_buffer_);
 
   // Work-items cover 1x1 pixels (scalar) or 4 x lanes/4 (packet); the grid is rounded up to work-groups.
-  const std::size_t tile_w = lanes ? 4 : 1, tile_h = lanes ? lanes / 4 : 1;
+  const std::size_t tile_w = lanes ? tile_width(lanes) : 1, tile_h = lanes ? lanes / tile_w : 1;
   const std::size_t items_x = (std::size_t(c.width) + tile_w - 1) / tile_w, items_y = (std::size_t(c.height) + tile_h - 1) / tile_h;
   const std::size_t gx = (items_x + work_group[0] - 1) / work_group[0] * work_group[0];
   const std::size_t gy = (items_y + work_group[1] - 1) / work_group[1] * work_group[1];

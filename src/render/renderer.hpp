@@ -72,12 +72,14 @@ class Renderer {
   // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); work_group in work-items
   // (a work-item of the packet kernel covers 4 x packet/4 pixels).
   int packet = -1;
+  int packet_tile_width = 4;  // a packet covers packet_tile_width x (lanes / packet_tile_width) pixels
   std::array<std::size_t, 2> work_group{8, 8};
 
  private:
   struct Level;
   Level& level(int downsample);
-  const cl::Buffer& voxels(Level& level, int lanes);  // uploads the layout a kernel variant reads, once
+  const cl::Buffer& voxels(Level& level, int lanes);
+  int tile_width(int lanes) const;  // uploads the layout a kernel variant reads, once
 
   device::Session& session_;
   const volume::Volume& source_;

@@ -8,6 +8,7 @@
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
+#include "volume/generate.hpp"
 
 using namespace volperf;
 using render::Mode;
@@ -194,4 +195,19 @@ TEST_CASE("device memory is accounted for", "[render]") {
   CHECK(m.transfer_function == 4096u * 16u);
   CHECK(m.bricks == renderer.brick_grid(1, 16).count() * 4);
   CHECK(m.total() == m.volume + m.bricks + m.image + m.transfer_function + m.counters);
+}
+
+TEST_CASE("the generated sphere volume renders at its geometric size", "[render]") {
+  // volume::generate("sphere"): value 1 within 0.4 x the smallest extent of the centre, else 0; the 0.5
+  // iso-surface of the trilinear field lies within half a voxel of that radius.
+  const auto vol = volume::generate("sphere", {50, 50, 50}, 0);
+  const double radius = volume::sphere_radius_voxels(vol.dims), distance = 49.0;  // 2 half-extents
+  render::Renderer renderer(test::render_session(), vol);
+  auto cfg = test::small_config(Mode::Iso, 80);
+  const auto s = silhouette(renderer.render(cfg).image);
+  const double expected = std::tan(std::asin(radius / distance)) * cfg.height / 2;
+  const double per_voxel = std::tan(std::asin((radius + 0.5) / distance)) * cfg.height / 2 - expected;
+  CHECK(std::sqrt(s.area / std::numbers::pi) == Approx(expected).margin(per_voxel + 0.5));
+  CHECK(s.cx == Approx(40.0).margin(0.3));
+  CHECK(s.cy == Approx(40.0).margin(0.3));
 }

@@ -1,0 +1,274 @@
+// volperf render VOLUME: render with the OpenCL ray caster, time it, write the image, compare against the
+// CPU reference, or sweep the step size (speed against error).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "cli/command.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "device/discovery.hpp"
+#include "render/downsample.hpp"
+#include "render/reference.hpp"
+#include "render/series.hpp"
+#include "volume/io.hpp"
+
+namespace volperf::cli {
+namespace {
+
+using nlohmann::json;
+
+struct RenderOptions {
+  std::string volume, device, out, tf = "ramp", mode = "dvr", sampling = "trilinear", image = "512x512";
+  std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group;
+  std::vector<std::uint32_t> dims;
+  std::string type, endian;
+  std::vector<double> spacing;
+  render::RenderConfig config;
+  bool no_ert = false, no_ess = false, compare_reference = false;
+  int frames = 20, warmup = 1, packet = -1;
+};
+
+std::vector<double> parse_numbers(const std::string& text, char separator, const std::string& option) {
+  std::vector<double> out;
+  std::stringstream s(text);
+  for (std::string cell; std::getline(s, cell, separator);) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != cell.size() || !std::isfinite(v)) fail_usage(option + ": '" + text + "' is not a list of numbers");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::optional<volume::RawSpec> raw_spec(const RenderOptions& o) {
+  if (o.dims.empty() && o.type.empty()) return std::nullopt;
+  if (o.dims.size() != 3 || o.type.empty()) fail_usage("a bare raw file needs both --dims X Y Z and --type T");
+  volume::RawSpec spec;
+  spec.dims = {o.dims[0], o.dims[1], o.dims[2]};
+  spec.type = *volume::parse_value_type(o.type);
+  spec.big_endian = o.endian == "big";
+  if (o.spacing.size() == 3) spec.spacing = {o.spacing[0], o.spacing[1], o.spacing[2]};
+  return spec;
+}
+
+// The command line on top of the defaults (the comparison settings).
+render::RenderConfig build_config(RenderOptions& o) {
+  render::RenderConfig c = o.config;
+  try {
+    c.mode = render::parse_mode(o.mode);
+    c.sampling = render::parse_sampling(o.sampling);
+  } catch (const std::invalid_argument& e) {
+    fail_usage(e.what());
+  }
+  const auto size = parse_numbers(o.image, 'x', "--image");
+  if (size.size() != 2 || size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]))
+    fail_usage("--image: expected WxH, got '" + o.image + "'");
+  c.width = int(size[0]);
+  c.height = int(size[1]);
+  const auto rot = parse_numbers(o.rotate, ',', "--rotate");
+  if (rot.size() != 2) fail_usage("--rotate: expected X,Y degrees, got '" + o.rotate + "'");
+  c.rotate_x_deg = rot[0];
+  c.rotate_y_deg = rot[1];
+  c.ert = !o.no_ert;
+  c.ess = !o.no_ess;
+  c.tf = render::resolve_transfer_function(o.tf);  // exit 3 for a bad file
+  try {
+    render::validate(c);
+  } catch (const std::invalid_argument& e) {
+    fail_usage(e.what());
+  }
+  return c;
+}
+
+json counters_json(const render::Series& s) {
+  json j = {{"samples_per_frame", s.mean_samples()}, {"samples_per_s", s.samples_per_second()}};
+  if (s.counters.empty()) return j;
+  double rays = 0, early = 0, skipped = 0, visited = 0;
+  for (const auto& c : s.counters) {
+    rays += double(c.rays);
+    early += double(c.rays_terminated_early);
+    skipped += double(c.bricks_skipped);
+    visited += double(c.bricks_visited);
+  }
+  const double n = double(s.counters.size());
+  j["rays_per_frame"] = rays / n;
+  j["rays_terminated_early_per_frame"] = early / n;
+  j["bricks_skipped_per_frame"] = skipped / n;
+  j["bricks_visited_per_frame"] = visited / n;
+  return j;
+}
+
+void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const render::RenderConfig& base);
+
+void run_render(const Globals& g, RenderOptions& o) {
+  if (o.frames < 1) fail_usage("--frames must be at least 1");
+  render::RenderConfig config = build_config(o);  // bad options and files fail before any device work
+  const volume::Volume vol = volume::load(o.volume, raw_spec(o));
+  const auto selected = device::select(device::discover(), o.device);
+  const device::DeviceInfo& info = selected.front();
+  volume::check_fits_device(vol, info, false);
+  device::Session session(info);
+  render::Renderer renderer(session, vol);
+  renderer.packet = o.packet;
+  if (!o.work_group.empty()) {
+    const auto wg = parse_numbers(o.work_group, ',', "--work-group");
+    if (wg.size() != 2 || wg[0] < 1 || wg[1] < 1) fail_usage("--work-group: expected X,Y");
+    renderer.work_group = {std::size_t(wg[0]), std::size_t(wg[1])};
+  }
+  if (!o.sweep.empty()) return run_sweep(g, o, renderer, config);
+
+  log::progress("rendering " + std::to_string(o.frames) + " frames");
+  const render::Series s = render::run_series(renderer, config, {.frames = o.frames, .warmup = o.warmup});
+  log::progress_done();
+  if (!s.valid) throw Error(ErrorKind::Runtime, o.volume + ": invalid image in " + s.invalid_reason);
+  const auto summary = stats::summarize(s.kernel_ms);
+  if (!o.out.empty()) render::write_image(s.first.image, o.out);
+
+  const auto& visible = renderer.visibility(config);
+  std::size_t shown = 0;
+  for (auto v : visible) shown += v;
+  const auto mem = renderer.memory();
+  json doc = {{"volume", {{"path", o.volume}, {"name", vol.name}, {"dims", vol.dims}, {"bits", volume::bits_of(vol.storage)},
+                          {"storage_bytes", vol.storage_bytes()}}},
+              {"device", {{"selector", info.selector()}, {"name", info.name}, {"type", device::to_string(info.type)},
+                          {"fingerprint", info.fingerprint}}},
+              {"kernel", {{"variant", renderer.packet_width(config) ? "packet" : "scalar"},
+                          {"rays_per_work_item", std::max(1, renderer.packet_width(config))},
+                          {"work_group", renderer.work_group},
+                          {"build_options", renderer.build_options(config)}}},
+              {"config", render::to_json(config)},
+              {"config_hash", render::config_hash(config)},
+              {"frames", o.frames},
+              {"kernel_ms", s.kernel_ms},
+              {"median_ms", summary.median},
+              {"min_ms", summary.min},
+              {"mad_ms", summary.mad},
+              {"mean_ms", summary.mean},
+              {"visible_bricks", shown},
+              {"total_bricks", visible.size()},
+              {"memory_bytes", {{"volume", mem.volume}, {"bricks", mem.bricks}, {"image", mem.image},
+                                {"transfer_function", mem.transfer_function}, {"counters", mem.counters},
+                                {"total", mem.total()}}},
+              {"valid", s.valid}};
+  const json counts = counters_json(s);
+  for (const auto& [key, value] : counts.items()) doc[key] = value;
+  if (!o.out.empty()) doc["out"] = o.out;
+  if (o.compare_reference) {
+    log::progress("rendering the CPU reference");
+    const auto ref = render::render_reference(renderer.rendered_volume(config.downsample), config);
+    log::progress_done();
+    doc["image_rmse"] = render::rmse_rgb(s.first.image, ref);
+    doc["image_max_abs"] = render::max_abs_rgb(s.first.image, ref);
+  }
+  if (g.json) return print_json(doc);
+
+  std::printf("%s: %ux%ux%u %s, %s %s, tf %s, %dx%d, step %g, ERT %s, ESS %s\n", o.volume.c_str(), vol.dims[0], vol.dims[1],
+              vol.dims[2], volume::to_string(vol.storage).c_str(), o.mode.c_str(), o.sampling.c_str(),
+              config.tf.name().c_str(), config.width, config.height, config.step, config.ert ? "on" : "off",
+              config.ess ? "on" : "off");
+  std::printf("device %s '%s', kernel %s\n", info.selector().c_str(), info.name.c_str(),
+              doc["kernel"]["variant"].get<std::string>().c_str());
+  std::printf("frame ms over %d frames: median %.2f, min %.2f, MAD %.2f\n", o.frames, summary.median, summary.min, summary.mad);
+  std::printf("samples %.3g per frame, %.1f M samples/s; rays terminated early %.0f per frame; bricks visible %zu of %zu\n",
+              s.mean_samples(), s.samples_per_second() / 1e6,
+              doc.value("rays_terminated_early_per_frame", 0.0), shown, visible.size());
+  std::printf("device memory: volume %s, bricks %s, image %s, transfer function %s (volume file %s)\n",
+              format_bytes(double(mem.volume)).c_str(), format_bytes(double(mem.bricks)).c_str(),
+              format_bytes(double(mem.image)).c_str(), format_bytes(double(mem.transfer_function)).c_str(),
+              format_bytes(double(vol.storage_bytes())).c_str());
+  if (o.compare_reference)
+    std::printf("image RMSE against the CPU reference: %.5f (max %.4f)\n", doc["image_rmse"].get<double>(),
+                doc["image_max_abs"].get<double>());
+  if (!o.out.empty()) std::printf("image written to %s\n", o.out.c_str());
+}
+
+void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const render::RenderConfig& base) {
+  if (o.sweep != "step") fail_usage("--sweep: only 'step' is supported, got '" + o.sweep + "'");
+  std::vector<double> steps = parse_numbers(o.sweep_steps, ',', "--sweep-steps");
+  std::sort(steps.begin(), steps.end());
+  struct Row {
+    double step, median, min, samples, rmse;
+  };
+  std::vector<Row> rows;
+  render::Image finest;
+  for (double step : steps) {
+    render::RenderConfig c = base;
+    c.step = step;
+    try {
+      render::validate(c);
+    } catch (const std::invalid_argument& e) {
+      fail_usage(std::string("--sweep-steps: ") + e.what());
+    }
+    log::progress("step " + std::to_string(step));
+    const auto s = render::run_series(renderer, c, {.frames = o.frames, .warmup = o.warmup});
+    if (!s.valid) throw Error(ErrorKind::Runtime, o.volume + ": invalid image at step " + std::to_string(step) + " in " + s.invalid_reason);
+    if (rows.empty()) finest = s.first.image;
+    const auto sum = stats::summarize(s.kernel_ms);
+    rows.push_back({step, sum.median, sum.min, s.mean_samples(), render::rmse_rgb(s.first.image, finest)});
+  }
+  log::progress_done();
+  if (g.json) {
+    json list = json::array();
+    for (const auto& r : rows)
+      list.push_back({{"step", r.step}, {"median_ms", r.median}, {"min_ms", r.min}, {"samples_per_frame", r.samples},
+                      {"image_rmse_vs_finest", r.rmse}});
+    return print_json({{"volume", o.volume}, {"sweep", "step"}, {"finest_step", steps.front()},
+                       {"config", render::to_json(base)}, {"rows", list}});
+  }
+  Table t({"step", "median ms", "min ms", "samples/frame", "M samples/s", "RMSE vs step " + format_fixed(steps.front(), 2)});
+  for (const auto& r : rows)
+    t.add({format_fixed(r.step, 2), format_fixed(r.median, 2), format_fixed(r.min, 2), format_fixed(r.samples / 1e6, 2) + " M",
+           format_fixed(r.samples / (r.median * 1e3), 1), format_fixed(r.rmse, 5)});
+  t.print();
+}
+
+void setup(CLI::App& parent, Globals& g) {
+  auto o = std::make_shared<RenderOptions>();
+  auto& c = o->config;
+  CLI::App* cmd = parent.add_subcommand("render", "Render a volume with the OpenCL ray caster and time it");
+  cmd->add_option("VOLUME", o->volume, "volume file (.dat, .nhdr, .nrrd, or raw with --dims and --type)")->required();
+  cmd->add_option("--dims", o->dims, "bare raw file: size X Y Z")->expected(3);
+  cmd->add_option("--type", o->type, "bare raw file: uint8, uint16 or float")->check(CLI::IsMember({"uint8", "uint16", "float"}));
+  cmd->add_option("--endian", o->endian, "bare raw file: little (default) or big")->check(CLI::IsMember({"little", "big"}));
+  cmd->add_option("--spacing", o->spacing, "bare raw file: voxel spacing X Y Z")->expected(3);
+  cmd->add_option("--mode", o->mode, "dvr, mip, los or iso")->capture_default_str();
+  cmd->add_option("--sampling", o->sampling, "trilinear or nearest")->capture_default_str();
+  cmd->add_option("--tf", o->tf, "transfer function: a preset (ramp, bone, soft, highlight, opaque) or a CSV file")->capture_default_str();
+  cmd->add_option("--image", o->image, "image size WxH")->capture_default_str();
+  cmd->add_option("--step", c.step, "sample distance in voxels")->capture_default_str();
+  cmd->add_option("--rotate", o->rotate, "orbit X,Y in degrees (x first, then y)")->capture_default_str();
+  cmd->add_option("--distance", c.distance, "eye to centre in largest half-extents")->capture_default_str();
+  cmd->add_option("--fov", c.fov_y_deg, "vertical field of view in degrees")->capture_default_str();
+  cmd->add_flag("--no-ert", o->no_ert, "no early ray termination");
+  cmd->add_option("--ert-threshold", c.ert_threshold, "opacity that ends a DVR ray")->capture_default_str();
+  cmd->add_flag("--no-ess", o->no_ess, "no empty-space skipping");
+  cmd->add_option("--brick-size", c.brick_size, "empty-space-skipping brick edge in voxels")->capture_default_str();
+  cmd->add_option("--noise-threshold", c.noise_threshold, "normalised values below it are empty")->capture_default_str();
+  cmd->add_option("--iso", c.iso_value, "iso value (normalised 0..1)")->capture_default_str();
+  cmd->add_flag("--shading", c.shading, "Blinn-Phong shading in DVR");
+  cmd->add_option("--downsample", c.downsample, "render the volume averaged over F^3 blocks (1, 2, 4, 8)")->capture_default_str();
+  cmd->add_option("--los-scale", c.los_scale, "line-of-sight intensity scale")->capture_default_str();
+  cmd->add_option("--frames", o->frames, "timed frames, rotating 1 degree about y per frame")->capture_default_str();
+  cmd->add_option("--warmup", o->warmup, "untimed frames first")->capture_default_str();
+  cmd->add_option("--out", o->out, "write frame 0 as .png or .ppm");
+  cmd->add_flag("--compare-reference", o->compare_reference, "also report image_rmse against the CPU reference");
+  cmd->add_option("--sweep", o->sweep, "'step': frame time and error against the finest step for --sweep-steps");
+  cmd->add_option("--sweep-steps", o->sweep_steps, "step sizes for --sweep step")->capture_default_str();
+  cmd->add_option("--packet", o->packet, "rays per work-item: 0, 8 or 16 (default: 16 on CPUs, else 0)")
+      ->check(CLI::IsMember({-1, 0, 8, 16}));
+  cmd->add_option("--work-group", o->work_group, "work-group X,Y in work-items (default 8,8)");
+  cmd->add_option("--device", o->device, "OpenCL device (index, P:D, fingerprint or name)");
+  cmd->callback([&g, o] { run_render(g, *o); });
+}
+
+VOLPERF_COMMAND(40, setup);
+
+}  // namespace
+}  // namespace volperf::cli
