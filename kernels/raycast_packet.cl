@@ -53,12 +53,13 @@ INLINE int any_fold8(int8 m) {
 
 INLINE vf lerp(vf a, vf b, vf t) { return fma(t, b - a, a); }
 
+INLINE vi word_index(int4 dims, vi x, vi y, vi z) { return (z * dims.y + y) * dims.x + x; }
+
 // Values at (x, y, z) (voxel coordinates inside the box), normalised to 0..1, for every lane.
 INLINE vf sample_packet(__global const uint* vol, int4 dims, vf x, vf y, vf z) {
-  const int sy = dims.x, sz = dims.x * dims.y;
 #ifdef SAMPLE_NEAREST
-  const vi i = (clamp(VI(z + 0.5f), 0, dims.z - 1) * dims.y + clamp(VI(y + 0.5f), 0, dims.y - 1)) * sy +
-               clamp(VI(x + 0.5f), 0, dims.x - 1);
+  const vi i = word_index(dims, clamp(VI(x + 0.5f), 0, dims.x - 1), clamp(VI(y + 0.5f), 0, dims.y - 1),
+                          clamp(VI(z + 0.5f), 0, dims.z - 1));
 #ifdef VOXEL_USHORT
   return VF(GATHER(uint, vol, i) & 0xffffu) * VOXEL_SCALE;
 #else
@@ -67,14 +68,14 @@ INLINE vf sample_packet(__global const uint* vol, int4 dims, vf x, vf y, vf z) {
 #else
   const vi ix = clamp(VI(x), 0, dims.x - 2), iy = clamp(VI(y), 0, dims.y - 2), iz = clamp(VI(z), 0, dims.z - 2);
   const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
-  const vi base = (iz * dims.y + iy) * sy + ix;
 #ifdef VOXEL_USHORT
-  const vu w00 = GATHER(uint, vol, base), w10 = GATHER(uint, vol, base + sy);
-  const vu w01 = GATHER(uint, vol, base + sz), w11 = GATHER(uint, vol, base + sz + sy);
+  const vu w00 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w10 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz));
+  const vu w01 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
+  const vu w11 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz + 1));
   const vf c00 = lerp(VF(w00 & 0xffffu), VF(w00 >> 16), fx), c10 = lerp(VF(w10 & 0xffffu), VF(w10 >> 16), fx);
   const vf c01 = lerp(VF(w01 & 0xffffu), VF(w01 >> 16), fx), c11 = lerp(VF(w11 & 0xffffu), VF(w11 >> 16), fx);
 #else
-  const vu w0 = GATHER(uint, vol, base), w1 = GATHER(uint, vol, base + sz);
+  const vu w0 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w1 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
   const vf c00 = lerp(VF(w0 & 0xffu), VF((w0 >> 8) & 0xffu), fx);
   const vf c10 = lerp(VF((w0 >> 16) & 0xffu), VF(w0 >> 24), fx);
   const vf c01 = lerp(VF(w1 & 0xffu), VF((w1 >> 8) & 0xffu), fx);

@@ -107,6 +107,12 @@ Renderer::Level& Renderer::level(int downsample) {
 
 const cl::Buffer& Renderer::voxels(Level& lv, int lanes) {
   const volume::Volume& v = *lv.volume;
+  const std::uint64_t bytes = lanes ? v.voxel_count() * 4 : v.storage_bytes();
+  if (session_.info().max_alloc_bytes && bytes > session_.info().max_alloc_bytes)
+    fail_input(v.source_path.empty() ? v.name : v.source_path,
+               "the " + std::string(lanes ? "packed " : "") + "volume needs one " + std::to_string(bytes) +
+                   "-byte buffer, more than the device's largest allocation (" +
+                   std::to_string(session_.info().max_alloc_bytes) + " bytes)");
   if (lanes) {
     if (!lv.packed()) {
       const auto words = pack_footprints(v);
@@ -156,7 +162,9 @@ int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, l
 
 std::string Renderer::build_options(const RenderConfig& c) const {
   std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
-  if (const int w = packet_width(c)) o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
+  if (const int w = packet_width(c)) {
+    o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
+  }
   if (c.sampling == Sampling::Nearest) o += " -D SAMPLE_NEAREST";
   if (source_.storage == volume::ValueType::UInt16) o += " -D VOXEL_USHORT";
   if (c.ert) o += " -D ERT";

@@ -69,10 +69,10 @@ class Renderer {
   // work-item in SIMD lanes (raycast_packet.cl, CPU devices). Iso mode always uses the first.
   int packet_width(const RenderConfig& config) const;
   std::string build_options(const RenderConfig& config) const;
-  // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); work_group in work-items
-  // (a work-item of the packet kernel covers 4 x packet/4 pixels).
+  // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); a packet covers
+  // packet_tile_width x (lanes / packet_tile_width) pixels; work_group is in work-items.
   int packet = -1;
-  int packet_tile_width = 4;  // a packet covers packet_tile_width x (lanes / packet_tile_width) pixels
+  int packet_tile_width = 4;
   std::array<std::size_t, 2> work_group{8, 8};
 
  private:
