@@ -1,0 +1,99 @@
+#pragma once
+// Per-frame features for dynamic frame prediction (thesis §3.2.2), computed on the CPU before the frame is
+// rendered. The thesis renders the bounding geometry of the visible bricks into a depth texture and reads
+// its 1x1 mipmap; here a low-resolution grid of rays walks the same brick visibility grid the kernel
+// skips with (3D DDA, same camera), which gives the same averages (entry/exit depth, footprint) plus what
+// a texture cannot: the path length through visible bricks, i.e. how many samples the kernel will take.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/bricks.hpp"
+#include "render/config.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::frame {
+
+// Column order of features everywhere (CSV, JSON, database, model design matrices).
+enum Feature : int {
+  RotX,              // camera orbit about x, degrees (the thesis's rotation attributes, as configured)
+  RotY,              // camera orbit about y, degrees
+  Depth,             // mean over footprint pixels of the visible geometry's (entry + exit) / 2, / far plane
+  Footprint,         // fraction of image pixels whose ray meets a visible brick (image coverage)
+  Alpha,             // average transfer-function alpha (thesis: the early-ray-termination attribute)
+  Thickness,         // mean over footprint pixels of (exit - entry) / far plane
+  VisibleFraction,   // visible bricks / bricks
+  Distance,          // camera distance, largest half-extents
+  Megapixels,        // image width x height / 1e6
+  EstSamples,        // M samples: path length through visible bricks / step, over the whole image
+  EstSamplesErt,     // the same, each ray stopped where its estimated opacity reaches the ERT threshold
+  EstBrickSteps,     // M brick-DDA steps of the kernel (bricks crossed, up to the estimated ERT stop)
+  EstComposited,     // M samples of EstSamplesErt whose transfer-function opacity is > 0 (the kernel composites
+                     // only those; a transparent sample in a visible brick is cheaper)
+  EstSampleSpread,   // EstSamplesErt, each sample weighted by the voxels one image pixel spans where it is
+                     // taken: rays far apart share fewer cache lines, so a sample costs more when zoomed out
+  feature_count
+};
+
+const std::array<std::string, feature_count>& feature_names();
+int feature_index(const std::string& name);  // -1 when unknown
+
+using FeatureVector = std::array<double, feature_count>;
+
+// What the pre-pass did, for the cost assertions: rays cast and brick cells walked.
+struct ProbeWork {
+  std::uint64_t rays = 0, brick_steps = 0;
+};
+
+struct ProbeResult {
+  FeatureVector features{};
+  ProbeWork work;
+  double us = 0;  // wall time of the per-frame pre-pass (camera-dependent part)
+};
+
+// Rays along the larger image side. 24 x 24 keeps the samples estimate within 1.4-3 % (median) of the
+// kernel's own count on neghip, hydrogen_atom and bonsai at about 25-40 us; 32 x 32 halves the 90th
+// percentile error of small footprints at twice the cost (README: resolution study).
+inline constexpr int default_probe_resolution = 24;
+
+// Per-brick value histograms of the rendered volume (once per volume, like the brick grid), so a
+// transfer-function change can estimate each brick's opacity per sample without touching voxels.
+inline constexpr int brick_histogram_bins = 32;
+
+class FeatureProbe {
+ public:
+  // `grid` and `volume` (the rendered level) must outlive the probe. resolution: rays along the larger
+  // image side (the other side in proportion, at least 1).
+  FeatureProbe(const volume::Volume& volume, const render::BrickGrid& grid, int resolution = default_probe_resolution);
+
+  // Features of the frame `config` will render with brick visibility `visible` (Renderer::visibility,
+  // rebuilt only on transfer-function changes; its cost belongs to the renderer, not to prediction).
+  ProbeResult compute(const render::RenderConfig& config, const std::vector<std::uint8_t>& visible);
+
+  int resolution() const { return resolution_; }
+  // Rays of the pre-pass for an image: resolution along the larger side.
+  std::array<int, 2> probe_size(int width, int height) const;
+  // Wall time of the last per-brick opacity update (runs only when the transfer function or step changes).
+  double last_tf_us() const { return tf_us_; }
+  std::size_t tf_updates() const { return tf_updates_; }
+  const std::vector<float>& brick_alpha() const { return brick_alpha_; }
+
+ private:
+  void update_opacity(const render::RenderConfig& config);
+
+  const volume::Volume& volume_;
+  const render::BrickGrid& grid_;
+  int resolution_;
+  std::vector<std::uint32_t> histograms_;  // brick_histogram_bins per brick
+  std::vector<std::uint32_t> brick_voxels_;
+  std::vector<float> brick_alpha_;  // expected opacity of one sample in the brick (step-corrected)
+  std::vector<double> brick_log_transmittance_;  // log(1 - brick_alpha_)
+  std::vector<double> brick_shown_;  // share of the brick's voxels the transfer function gives opacity > 0
+  render::TransferFunction tf_;  // what the opacities were computed for
+  double tf_step_ = 0, tf_noise_ = 0;
+  double tf_us_ = 0;
+  std::size_t tf_updates_ = 0;
+};
+
+}  // namespace volperf::frame

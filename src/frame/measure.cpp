@@ -1,0 +1,62 @@
+#include "frame/measure.hpp"
+
+#include "core/error.hpp"
+#include "core/stats.hpp"
+
+namespace volperf::frame {
+
+FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const render::RenderConfig& config) {
+  FrameRecord r;
+  r.config = config;
+  const std::size_t updates = probe.tf_updates();
+  const ProbeResult p = probe.compute(config, renderer.visibility(config));
+  r.features = p.features;
+  r.work = p.work;
+  r.feature_us = p.us;
+  r.tf_us = probe.tf_updates() != updates ? probe.last_tf_us() : 0.0;
+  return r;
+}
+
+// Timings are taken in rounds over all sequences rather than back to back: on a shared machine the load
+// comes in bursts (a compile next door slows every kernel for seconds), and a configuration's median over
+// rounds seconds apart is far less affected by one burst than the median of repeats inside it; measuring
+// the training and test sequences in the same rounds keeps a burst from shifting one against the other.
+std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& renderer, FeatureProbe& probe,
+                                                        const std::vector<std::vector<render::RenderConfig>>& sequences,
+                                                        const MeasureOptions& o) {
+  std::vector<std::vector<FrameRecord>> out(sequences.size());
+  int total = 0, done = 0;
+  for (const auto& s : sequences) total += int(s.size()) * o.repeats;
+  for (int round = 0; round < o.repeats; ++round)
+    for (std::size_t q = 0; q < sequences.size(); ++q)
+      for (std::size_t i = 0; i < sequences[q].size(); ++i) {
+        const render::RenderConfig& c = sequences[q][i];
+        if (round == 0) {
+          out[q].push_back(probe_frame(renderer, probe, c));  // features before the frame is first rendered
+          out[q].back().seq = int(i);
+          for (int w = 0; w < o.warmup; ++w) renderer.render(c);
+        }
+        const render::FrameResult f = renderer.render(c);
+        if (!f.valid) throw Error(ErrorKind::Runtime, "frame " + std::to_string(i) + ": " + f.invalid_reason);
+        out[q][i].kernel_ms.push_back(f.kernel_ms);
+        if (o.progress) o.progress(++done, total);
+      }
+  for (std::size_t q = 0; q < sequences.size(); ++q)
+    for (std::size_t i = 0; i < sequences[q].size(); ++i) {
+      FrameRecord& r = out[q][i];
+      const auto s = stats::summarize(r.kernel_ms);
+      r.median_ms = s.median;
+      r.mad_ms = s.mad;
+      r.min_ms = s.min;
+      r.ms = o.statistic == MeasureOptions::Statistic::Min ? s.min : s.median;
+      if (o.count) r.counted = renderer.render(sequences[q][i], {.counters = true}).counters;
+    }
+  return out;
+}
+
+std::vector<FrameRecord> measure_sequence(render::Renderer& renderer, FeatureProbe& probe,
+                                          const std::vector<render::RenderConfig>& configs, const MeasureOptions& o) {
+  return measure_sequences(renderer, probe, {configs}, o).front();
+}
+
+}  // namespace volperf::frame

@@ -1,0 +1,249 @@
+#include "frame/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/stats.hpp"
+#include "frame/nnls.hpp"
+
+namespace volperf::frame {
+
+std::string Term::name() const { return log ? "log(" + feature_names()[feature] + ")" : feature_names()[feature]; }
+
+double Term::value(const FeatureVector& f) const { return log ? std::log(std::max(0.0, f[feature]) + offset) : f[feature]; }
+
+Term parse_term(const std::string& text) {
+  Term t;
+  std::string name = text;
+  if (text.size() > 5 && text.rfind("log(", 0) == 0 && text.back() == ')') {
+    t.log = true;
+    name = text.substr(4, text.size() - 5);
+  }
+  t.feature = feature_index(name);
+  if (t.feature < 0) throw std::invalid_argument("unknown feature '" + name + "'");
+  return t;
+}
+
+std::string to_string(Form form) {
+  return form == Form::Log ? "log" : form == Form::Linear ? "linear" : "nonnegative";
+}
+
+Form parse_form(const std::string& text) {
+  for (Form f : {Form::Linear, Form::Log, Form::NonNegative})
+    if (to_string(f) == text) return f;
+  throw std::invalid_argument("unknown model form '" + text + "'; expected linear, log or nonnegative");
+}
+
+namespace {
+
+Eigen::MatrixXd design(const std::vector<Term>& terms, const std::vector<FrameRecord>& rows) {
+  Eigen::MatrixXd x(Eigen::Index(rows.size()), Eigen::Index(terms.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < terms.size(); ++j) x(Eigen::Index(i), Eigen::Index(j)) = terms[j].value(rows[i].features);
+  return x;
+}
+
+Eigen::VectorXd target(Form form, const std::vector<FrameRecord>& rows) {
+  Eigen::VectorXd y(Eigen::Index(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) y[Eigen::Index(i)] = form == Form::Log ? std::log(rows[i].ms) : rows[i].ms;
+  return y;
+}
+
+// Log offsets from the training frames: 1 % of the largest value (1e-6 when all are zero).
+std::vector<Term> with_offsets(std::vector<Term> terms, const std::vector<FrameRecord>& train) {
+  for (Term& t : terms) {
+    if (!t.log) continue;
+    double hi = 0;
+    for (const auto& r : train) hi = std::max(hi, r.features[t.feature]);
+    t.offset = hi > 0 ? 0.01 * hi : 1e-6;
+  }
+  return terms;
+}
+
+double training_floor(const std::vector<FrameRecord>& train) {
+  double lo = INFINITY;
+  for (const auto& r : train) lo = std::min(lo, r.ms);
+  return floor_fraction * lo;
+}
+
+std::vector<std::string> term_names(const std::vector<Term>& terms) {
+  std::vector<std::string> out;
+  for (const auto& t : terms) out.push_back(t.name());
+  return out;
+}
+
+// NNLS with the intercept as a constrained column of ones, reported in OlsFit's shape (intercept first;
+// a coefficient held at zero is marked aliased, with no standard error).
+model::OlsFit fit_nonnegative(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::vector<std::string>& names) {
+  Eigen::MatrixXd a(x.rows(), x.cols() + 1);
+  a.col(0).setOnes();
+  a.rightCols(x.cols()) = x;
+  std::vector<std::string> all = {"(intercept)"};
+  all.insert(all.end(), names.begin(), names.end());
+  const NnlsFit nn = fit_nnls(a, y, all);
+  model::OlsFit f;
+  f.names = all;
+  f.coefficients = nn.coefficients;
+  f.std_errors = Eigen::VectorXd::Constant(a.cols(), NAN);
+  f.aliased.assign(std::size_t(a.cols()), true);
+  for (Eigen::Index j = 0, k = 0; j < a.cols(); ++j)
+    if (nn.free[std::size_t(j)]) {
+      f.aliased[std::size_t(j)] = false;
+      f.std_errors[j] = nn.passive.std_errors[k++];
+    } else {
+      f.warnings.push_back(all[std::size_t(j)] + " held at 0 by the non-negativity constraint");
+    }
+  f.rows = a.rows();
+  f.rank = nn.passive.rank;
+  f.df_residual = a.rows() - f.rank;
+  f.condition_number = nn.passive.condition_number;
+  f.fitted = a * f.coefficients;
+  f.residuals = y - f.fitted;
+  const double mean = y.mean(), tss = (y.array() - mean).square().sum();
+  f.r_squared = tss > 0 ? 1.0 - f.residuals.squaredNorm() / tss : NAN;
+  f.residual_sd = f.df_residual > 0 ? std::sqrt(f.residuals.squaredNorm() / double(f.df_residual)) : NAN;
+  for (const auto& w : nn.passive.warnings) f.warnings.push_back(w);
+  return f;
+}
+
+model::OlsFit fit_form(Form form, const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::vector<std::string>& names) {
+  return form == Form::NonNegative ? fit_nonnegative(x, y, names) : model::fit_ols(x, y, names);
+}
+
+}  // namespace
+
+FramePredictor FramePredictor::fit(const ModelSpec& spec, const std::vector<FrameRecord>& train) {
+  if (train.size() < spec.terms.size() + 2)
+    throw std::invalid_argument("model '" + spec.name + "' needs at least " + std::to_string(spec.terms.size() + 2) +
+                                " training frames, got " + std::to_string(train.size()));
+  if (spec.form == Form::NonNegative)
+    for (const Term& t : spec.terms)
+      if (!nonnegative_term(t))
+        throw std::invalid_argument("the non-negative form takes amounts only, not '" + t.name() + "'");
+  FramePredictor p;
+  p.spec_ = spec;
+  p.spec_.terms = with_offsets(spec.terms, train);
+  p.fit_ = fit_form(spec.form, design(p.spec_.terms, train), target(spec.form, train), term_names(p.spec_.terms));
+  p.floor_ms_ = training_floor(train);
+  std::vector<double> measured, predicted;
+  for (const auto& r : train) {
+    measured.push_back(r.ms);
+    predicted.push_back(p.predict_ms(r.features));
+  }
+  p.train_r2_ = r_squared(measured, predicted);
+  return p;
+}
+
+double FramePredictor::base_ms(const FeatureVector& f) const {
+  const Eigen::Index k = Eigen::Index(spec_.terms.size());
+  Eigen::RowVectorXd x(k);
+  for (Eigen::Index j = 0; j < k; ++j) x[j] = spec_.terms[std::size_t(j)].value(f);
+  const double v = fit_.predict(x);
+  return spec_.form == Form::Log ? std::exp(v) : v;
+}
+
+double r_squared(const std::vector<double>& m, const std::vector<double>& p) {
+  if (m.empty()) return NAN;
+  double mean = 0;
+  for (double v : m) mean += v;
+  mean /= double(m.size());
+  double ss_res = 0, ss_tot = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    ss_res += (m[i] - p[i]) * (m[i] - p[i]);
+    ss_tot += (m[i] - mean) * (m[i] - mean);
+  }
+  return ss_tot > 0 ? 1.0 - ss_res / ss_tot : NAN;
+}
+
+double median_relative_error(const std::vector<double>& m, const std::vector<double>& p) {
+  std::vector<double> e;
+  for (std::size_t i = 0; i < m.size(); ++i) e.push_back(std::abs(p[i] - m[i]) / m[i]);
+  return e.empty() ? NAN : stats::median(e);
+}
+
+double loo_r2(const ModelSpec& spec, const std::vector<FrameRecord>& train) {
+  if (train.size() < spec.terms.size() + 3) return -INFINITY;
+  const auto terms = with_offsets(spec.terms, train);
+  const Eigen::MatrixXd x = design(terms, train);
+  const Eigen::VectorXd y = target(spec.form, train);
+  Eigen::VectorXd loo(y.size());
+  if (spec.form == Form::NonNegative) {
+    // No hat-matrix shortcut under constraints: refit without each row (70 small NNLS fits).
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+      Eigen::MatrixXd xi(x.rows() - 1, x.cols());
+      Eigen::VectorXd yi(y.size() - 1);
+      for (Eigen::Index r = 0, k = 0; r < y.size(); ++r)
+        if (r != i) {
+          xi.row(k) = x.row(r);
+          yi[k++] = y[r];
+        }
+      loo[i] = fit_nonnegative(xi, yi, term_names(terms)).predict(x.row(i));
+    }
+  } else {
+    loo = model::loo_predictions(x, y);
+  }
+  const double floor = training_floor(train);
+  std::vector<double> measured, predicted;
+  for (std::size_t i = 0; i < train.size(); ++i) {
+    double v = spec.form == Form::Log ? std::exp(loo[Eigen::Index(i)]) : loo[Eigen::Index(i)];
+    if (spec.floor) v = std::max(floor, v);
+    measured.push_back(train[i].ms);
+    predicted.push_back(v);
+  }
+  const double r2 = r_squared(measured, predicted);
+  return std::isfinite(r2) ? r2 : -INFINITY;
+}
+
+Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, const std::vector<FrameRecord>& train,
+                       int max_terms, double min_gain) {
+  Selection s;
+  double best = start.terms.empty() ? -INFINITY : loo_r2(start, train);
+  if (!start.terms.empty()) s.path.push_back({"", best});
+  while (int(start.terms.size()) < max_terms) {
+    double round_best = -INFINITY;
+    const Term* pick = nullptr;
+    for (const Term& c : candidates) {
+      if (std::find_if(start.terms.begin(), start.terms.end(), [&](const Term& t) { return t.feature == c.feature; }) !=
+          start.terms.end())
+        continue;  // one form per feature
+      ModelSpec trial = start;
+      trial.terms.push_back(c);
+      const double r2 = loo_r2(trial, train);
+      if (r2 > round_best) {
+        round_best = r2;
+        pick = &c;
+      }
+    }
+    if (!pick || !(round_best >= best + min_gain || (start.terms.empty() && std::isfinite(round_best)))) break;
+    start.terms.push_back(*pick);
+    best = round_best;
+    s.path.push_back({pick->name(), best});
+  }
+  s.spec = start;
+  return s;
+}
+
+bool nonnegative_term(const Term& t) { return !t.log && t.feature != RotX && t.feature != RotY; }
+
+std::vector<Term> candidate_terms(Form form) {
+  std::vector<Term> out;
+  for (int f = 0; f < feature_count; ++f) {
+    const bool rotation = f == RotX || f == RotY;
+    if (form == Form::NonNegative) {
+      // Rotations are angles, not amounts; alpha and depth make frames faster or slower depending on the
+      // volume, so a sign constraint on them would be arbitrary.
+      if (!rotation && f != Alpha && f != Depth && f != Distance) out.push_back({f, false});
+      continue;
+    }
+    out.push_back({f, false});
+    if (form == Form::Log && !rotation) out.push_back({f, true});
+  }
+  return out;
+}
+
+ModelSpec thesis_spec() {
+  return {"thesis-ols", Form::Linear, {{RotX}, {RotY}, {Depth}, {Footprint}, {Alpha}}, false};
+}
+
+}  // namespace volperf::frame

@@ -1,0 +1,114 @@
+// volperf frame through the command line: real files, real kernels, a real database.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "store/database.hpp"
+#include "support.hpp"
+#include "volume/generate.hpp"
+#include "volume/io.hpp"
+
+using volperf::test::run_volperf;
+using volperf::test::TempDir;
+
+namespace {
+
+std::string write_phantom(const TempDir& dir) {
+  const auto v = volperf::volume::generate("phantom", {40, 40, 32}, 3);
+  return volperf::volume::write_volume_set(v, dir.path().string(), "phantom").nhdr;
+}
+
+const std::string quick = " --image 32x24 --repeats 2 --warmup 0 --train 12";
+
+}  // namespace
+
+TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the ablation, and stores the frames", "[frame][cli]") {
+  TempDir dir;
+  const auto vol = write_phantom(dir);
+  const auto db = dir.file("f.sqlite"), csv = dir.file("frames.csv");
+  const auto r = run_volperf("--db " + db + " --json frame --volume " + vol + quick + " --test 8 --sequence realistic --csv " + csv);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["schema_version"] == 1);
+  for (const char* f : {"train_r2", "test_r2", "test_median_rel_error", "predict_us", "median_frame_ms", "feature_us"})
+    CHECK(j[f].is_number());
+  CHECK(j["r2_on"] == "milliseconds");
+  CHECK(j["median_frame_ms"].get<double>() > 0);
+  REQUIRE(j["frames"].size() == 20);
+  int test_frames = 0;
+  for (const auto& f : j["frames"]) {
+    CHECK(f["measured_ms"].get<double>() > 0);
+    CHECK(f["predicted_ms"].get<double>() > 0);
+    for (const char* k : {"rot_x", "rot_y", "depth", "footprint", "alpha", "est_samples_ert"}) CHECK(f[k].is_number());
+    CHECK(f["probe_rays"] == 24 * 18);  // the default pre-pass resolution, whatever the image size
+    test_frames += f["role"] == "test";
+  }
+  CHECK(test_frames == 8);
+  CHECK(j["model"]["form"] == "log");
+  CHECK(j["model"]["floor_ms"].get<double>() > 0);
+  CHECK(j["thesis"]["model"]["terms"].size() == 5);
+  CHECK(j["ablation"].size() >= 8);
+  CHECK(j["settings"]["sequence"] == "realistic");
+
+  const std::string text = volperf::test::read_file(csv);
+  CHECK(text.rfind("role,seq,measured_ms,predicted_ms", 0) == std::string::npos);  // mad_ms sits between
+  CHECK(text.rfind("role,seq,measured_ms,mad_ms,min_ms,predicted_ms,model_ms,thesis_ms", 0) == 0);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 21);
+
+  auto handle = volperf::store::Database::open(db, {.create = false, .read_only = true});
+  CHECK(handle.scalar_int("SELECT count(*) FROM frame") == 20);
+  CHECK(handle.scalar_int("SELECT count(*) FROM frame WHERE role = 'test' AND sequence = 'realistic'") == 8);
+  CHECK(handle.scalar_int("SELECT count(*) FROM frame_model") == 2);
+  CHECK(handle.scalar_int("SELECT count(*) FROM run WHERE kind = 'frame' AND status = 'complete'") == 1);
+}
+
+TEST_CASE("volperf frame prints the summary, cost line and ablation as text", "[frame][cli]") {
+  TempDir dir;
+  const auto vol = write_phantom(dir);
+  const auto r = run_volperf("--db " + dir.file("f.sqlite") + " frame --volume " + vol + quick + " --test 4 --form log --terms 'footprint,log(est_samples)'");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.find("thesis OLS") != std::string::npos);
+  CHECK(r.out.find("of the median frame") != std::string::npos);
+  CHECK(r.out.find("ablation") != std::string::npos);
+  CHECK(r.out.find("log(est_samples)") != std::string::npos);
+}
+
+TEST_CASE("volperf frame: bad options exit 2, bad volumes exit 3, and no database is created", "[frame][cli]") {
+  TempDir dir;
+  const auto vol = write_phantom(dir);
+  const auto db = dir.file("untouched.sqlite");
+  const std::string pre = "--db " + db + " frame --volume ";
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  volperf::test::write_file(dir.file("bad.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4\nencoding: raw\n");
+  const std::vector<Case> cases = {
+      {pre + vol + " --sequence zigzag", 2, "--sequence"},
+      {pre + vol + " --train 3", 2, "--train"},
+      {pre + vol + " --test 1", 2, "--test"},
+      {pre + vol + " --image 32", 2, "--image"},
+      {pre + vol + " --image 0x0", 2, "--image"},
+      {pre + vol + " --repeats 0", 2, "--repeats"},
+      {pre + vol + " --probe 2", 2, "--probe"},
+      {pre + vol + " --terms 'log(nonsense)'", 2, "unknown feature 'nonsense'"},
+      {pre + vol + " --form cubic", 2, "--form"},
+      {pre + vol + " --form nonnegative --terms 'log(footprint)'", 2, "plain amounts only"},
+      {pre + vol + " --statistic mean", 2, "--statistic"},
+      {pre + dir.file("missing.nhdr"), 3, "missing.nhdr"},
+      {pre + dir.file("bad.nhdr"), 3, "bad.nhdr"},
+      {"--db " + db + " frame", 2, "--volume"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_volperf(c.args);
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.exit_code == c.code);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  CHECK_FALSE(std::filesystem::exists(db));
+}
