@@ -1,4 +1,5 @@
-// volperf report logo|lovo: cross-validated accuracy of the planner's models, as Markdown, JSON or HTML.
+// volperf report logo|lovo: cross-validated accuracy of the planner's models, as Markdown, JSON or HTML;
+// volperf report summary: the collection report (thesis figures 4.8, 4.9, 4.11, model errors, provenance).
 #include <filesystem>
 #include <fstream>
 
@@ -7,6 +8,7 @@
 #include "core/log.hpp"
 #include "model/model.hpp"
 #include "report/report.hpp"
+#include "report/summary.hpp"
 #include "store/database.hpp"
 
 namespace volperf::cli {
@@ -83,6 +85,58 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
   std::printf("wrote %s\n", path.c_str());
 }
 
+std::string write_report(const std::string& dir, const std::string& stem, const std::string& format,
+                         const std::string& text) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string ext = format == "json" ? "json" : format == "html" ? "html" : "md";
+  const std::string path = (std::filesystem::path(dir) / (stem + "." + ext)).string();
+  std::ofstream file(path, std::ios::binary);
+  file << text;
+  if (!file) throw Error(ErrorKind::Runtime, path + ": cannot write the report");
+  return path;
+}
+
+void run_summary(const Globals& g, const ReportOptions& o) {
+  report::SummaryOptions options;
+  options.models = chosen_models(o.model);
+  if (!o.device_type.empty()) options.device_type = o.device_type;
+  auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
+  const auto summary = report::build_summary(db, options);
+  const std::string text = o.format == "json" ? report::summary_json(summary).dump(2) + "\n"
+                           : o.format == "html" ? report::summary_html(summary)
+                                                : report::summary_markdown(summary);
+  const std::string path = write_report(o.out, "summary", o.format, text);
+  const auto* logo = summary.best(model::Scheme::Logo);
+  const auto* lovo = summary.best(model::Scheme::Lovo);
+  if (g.json) {
+    print_json({{"path", path},
+                {"devices", summary.data.devices.size()},
+                {"volumes", summary.data.workloads.size()},
+                {"best_logo", logo ? nlohmann::json(logo->summary.model) : nlohmann::json(nullptr)},
+                {"best_lovo", lovo ? nlohmann::json(lovo->summary.model) : nlohmann::json(nullptr)}});
+    return;
+  }
+  for (const auto* note : {&summary.logo_note, &summary.lovo_note})
+    if (!note->empty()) log::info(*note);
+  std::printf("%zu device(s), %zu volume(s); best unseen-GPU model: %s; best unseen-volume model: %s\nwrote %s\n",
+              summary.data.devices.size(), summary.data.workloads.size(), logo ? logo->summary.model.c_str() : "-",
+              lovo ? lovo->summary.model.c_str() : "-", path.c_str());
+}
+
+void add_summary(CLI::App* parent, Globals& g) {
+  auto o = std::make_shared<ReportOptions>();
+  o->format = "html";
+  CLI::App* cmd = parent->add_subcommand(
+      "summary", "The collection report: measured vs. predicted per volume and GPU (thesis Fig. 4.8, 4.9, 4.11), "
+                 "errors per GPU and model, speed vs. error, provenance");
+  cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
+  cmd->add_option("--format", o->format, "html, md or json")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
+  cmd->add_option("--out", o->out, "directory the report is written to")->capture_default_str();
+  cmd->add_option("--device-type", o->device_type, "only devices of this type (gpu, cpu, accelerator, other)");
+  cmd->callback([&g, o] { run_summary(g, *o); });
+}
+
 void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help, model::Scheme scheme) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = parent->add_subcommand(name, help);
@@ -96,11 +150,12 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
 }
 
 void setup(CLI::App& parent, Globals& g) {
-  CLI::App* report = parent.add_subcommand("report", "Cross-validated accuracy reports of the planner's models");
+  CLI::App* report = parent.add_subcommand("report", "Reports: the collection (summary) and the models' cross-validated accuracy (logo, lovo)");
   report->require_subcommand(1, 1);
   add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::Logo);
   add_scheme(report, g, "lovo", "Leave one workload out: how well each model predicts an unseen volume or size",
              model::Scheme::Lovo);
+  add_summary(report, g);
 }
 
 VOLPERF_COMMAND(60, setup);

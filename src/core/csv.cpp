@@ -65,7 +65,7 @@ Table Table::read(const std::string& path) {
   return parse(text.str(), path);
 }
 
-Table Table::parse(std::string_view text, const std::string& file) {
+Table Table::parse(std::string_view text, const std::string& file, const std::vector<std::string>& required) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
   csv_parser parser;
   if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0)
@@ -100,6 +100,7 @@ Table Table::parse(std::string_view text, const std::string& file) {
     if (name.empty()) fail_input(file, header_line, "the header has an empty column name");
     if (!seen.insert(name).second) fail_input(file, header_line, "column '" + name + "' appears twice in the header");
   }
+  for (const auto& column : required) t.require(column);
   for (std::size_t i = 1; i < c.records.size(); ++i) {
     Row& row = c.records[i];
     if (row.cells.size() != t.header_.size())

@@ -21,8 +21,9 @@ class Table {
  public:
   // Reads and parses a file; every problem is an ErrorKind::Input naming the file (and line).
   static Table read(const std::string& path);
-  // Parses text already in memory; `file` names it in messages.
-  static Table parse(std::string_view text, const std::string& file);
+  // Parses text already in memory; `file` names it in messages. Columns in `required` must be in the
+  // header: checked before the rows, so a missing column is reported as that, not as a field count.
+  static Table parse(std::string_view text, const std::string& file, const std::vector<std::string>& required = {});
 
   const std::string& file() const { return file_; }
   const std::vector<std::string>& header() const { return header_; }

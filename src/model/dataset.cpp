@@ -76,15 +76,19 @@ struct DeviceIndex {
   }
 };
 
-void load_collected(const store::Database& db, DeviceIndex& devices, Dataset& data) {
+void load_collected(const store::Database& db, const DatasetFilter& filter, DeviceIndex& devices, Dataset& data) {
   // Several collect runs of one device and volume are averaged into one observation.
   auto s = db.prepare(R"(
     SELECT va.device_id, v.volume_id, v.name, v.file_bytes, v.dim_x * v.dim_y * v.dim_z, v.fill_fraction,
-           avg(va.mean_ms)
+           avg(CASE WHEN ?1 IS NULL THEN va.mean_ms
+                    ELSE va.mean_ms * ?1 / coalesce(json_extract(r.parameters, '$.image[0]') *
+                                                    json_extract(r.parameters, '$.image[1]'), ?2) END)
     FROM volume_average va JOIN run r USING (run_id) JOIN volume v USING (volume_id)
     WHERE r.kind = 'collect' AND r.status IN ('complete', 'partial') AND va.device_id IS NOT NULL
     GROUP BY va.device_id, v.volume_id
     ORDER BY v.name, v.volume_id, va.device_id)");
+  s.bind(1, filter.image_pixels);
+  s.bind(2, default_collect_pixels);
   std::map<std::int64_t, int> workload_of_volume;
   std::map<std::string, int> name_uses;
   while (s.step()) {
@@ -139,7 +143,7 @@ void load_external(const store::Database& db, const DatasetFilter& filter, Devic
 Dataset load_dataset(const store::Database& db, const DatasetFilter& filter) {
   Dataset data;
   DeviceIndex devices(db, filter, data);
-  if (!filter.source || *filter.source == "collected") load_collected(db, devices, data);
+  if (!filter.source || *filter.source == "collected") load_collected(db, filter, devices, data);
   if (!filter.source || *filter.source != "collected") load_external(db, filter, devices, data);
   return data;
 }

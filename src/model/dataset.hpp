@@ -48,9 +48,16 @@ struct Dataset {
   int find_workload(const std::string& name, const std::string& source) const;
 };
 
+// Image size collect uses by default; a run whose parameters lack "image" is taken to be this size.
+inline constexpr double default_collect_pixels = 512.0 * 512.0;
+
 struct DatasetFilter {
   std::optional<std::string> source;       // "collected", an external source name, or all when unset
   std::optional<std::string> device_type;  // e.g. "gpu"; all types when unset
+  // When set, each collected run's average is scaled to this many image pixels (t x pixels / run pixels,
+  // ray-casting time taken as proportional to the rays cast) before runs are averaged, so runs at
+  // different image sizes are comparable. Unset: averages as recorded.
+  std::optional<double> image_pixels;
 };
 
 Dataset load_dataset(const store::Database& db, const DatasetFilter& filter = {});

@@ -1,7 +1,6 @@
 #include "plan/catalog.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cmath>
 #include <fstream>
@@ -10,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/util.hpp"
-#include "plan/catalog_csv.hpp"
+#include "core/csv.hpp"
 #include "resources/resources.hpp"
 
 namespace volperf::plan {
@@ -27,18 +26,17 @@ std::string format_range(double low, double high) {
   return s.str();
 }
 
-// One data record with the header's column positions; every accessor names the column in its errors.
+// One data record; every accessor names the column in its errors ("file:line: column 'x': ...").
 class Row {
  public:
-  Row(const CsvRecord& record, const std::map<std::string, std::size_t>& index, const std::string& file)
-      : record_(record), index_(index), file_(file) {}
+  Row(const csv::Table& table, const csv::Row& row) : table_(table), row_(row) {}
 
   [[noreturn]] void fail(const std::string& column, const std::string& problem) const {
-    fail_input(file_, record_.line, "column '" + column + "': " + problem);
+    table_.fail(row_, table_.require(column), problem);
   }
 
   std::string text(const std::string& column, bool required = true) const {
-    std::string value = util::trim(record_.cells[index_.at(column)]);
+    std::string value = util::trim(table_.text(row_, table_.require(column)));
     if (required && value.empty()) fail(column, "empty; a value is required");
     return value;
   }
@@ -46,12 +44,10 @@ class Row {
   std::optional<double> number(const std::string& column, double low, double high, bool required = true) const {
     const std::string value = text(column, required);
     if (value.empty()) return std::nullopt;
-    double x = 0;
-    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), x);
-    if (ec != std::errc() || end != value.data() + value.size() || !std::isfinite(x))
-      fail(column, "'" + value + "' is not a number");
-    if (x < low || x > high) fail(column, value + " is outside the plausible range " + format_range(low, high));
-    return x;
+    const auto x = csv::parse_double(value);
+    if (!x) fail(column, "'" + value + "' is not a number");
+    if (*x < low || *x > high) fail(column, value + " is outside the plausible range " + format_range(low, high));
+    return *x;
   }
 
   std::string one_of(const std::string& column, const std::vector<std::string>& allowed) const {
@@ -88,21 +84,9 @@ class Row {
   }
 
  private:
-  const CsvRecord& record_;
-  const std::map<std::string, std::size_t>& index_;
-  const std::string& file_;
+  const csv::Table& table_;
+  const csv::Row& row_;
 };
-
-std::map<std::string, std::size_t> header_index(const CsvRecord& header, const std::string& file) {
-  std::map<std::string, std::size_t> index;
-  for (std::size_t i = 0; i < header.cells.size(); ++i) {
-    const std::string name = util::trim(header.cells[i]);
-    if (!index.emplace(name, i).second) fail_input(file, header.line, "column '" + name + "' appears twice");
-  }
-  for (const auto& c : columns)
-    if (!index.count(c)) fail_input(file, header.line, "missing column '" + c + "'");
-  return index;
-}
 
 CatalogGpu parse_row(const Row& row, long line) {
   CatalogGpu g;
@@ -131,18 +115,11 @@ CatalogGpu parse_row(const Row& row, long line) {
 }  // namespace
 
 std::vector<CatalogGpu> parse_catalog(std::string_view text, const std::string& file) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // spreadsheet programs write a UTF-8 BOM
-  const auto records = read_csv_records(text, file);
-  if (records.empty()) fail_input(file, "empty catalog; expected a header line");
-  const auto index = header_index(records.front(), file);
+  const auto table = csv::Table::parse(text, file, columns);  // header, field counts, quoting, BOM
   std::vector<CatalogGpu> gpus;
   std::map<std::string, long> first_line;  // lower-case name -> line
-  for (std::size_t r = 1; r < records.size(); ++r) {
-    const CsvRecord& record = records[r];
-    if (record.cells.size() != records.front().cells.size())
-      fail_input(file, record.line, "expected " + std::to_string(records.front().cells.size()) + " cells, found " +
-                                        std::to_string(record.cells.size()));
-    const Row row(record, index, file);
+  for (const auto& record : table.rows()) {
+    const Row row(table, record);
     CatalogGpu gpu = parse_row(row, record.line);
     const auto [it, fresh] = first_line.emplace(util::to_lower(gpu.name), record.line);
     if (!fresh) row.fail("name", "duplicate '" + gpu.name + "' (first at line " + std::to_string(it->second) + ")");

@@ -145,9 +145,14 @@ std::string render(const BarChart& c) {
   std::size_t longest = 0;
   for (const auto& cat : c.categories) longest = std::max(longest, cat.size());
   const double label_room = 24 + 4.6 * double(longest);
-  const int height = c.height + int(label_room);
-  header(s, c.width, height, c.title);
-  const double left = 64, right = c.width - 150.0, top = 34, bottom = c.height;
+  const int height = std::max(c.height + int(label_room), 54 + 16 * int(c.series.size()));
+  // The legend sits right of the plot: as wide as its longest label (about 6.2 px per character at 11 px).
+  std::size_t longest_label = 0;
+  for (const auto& series : c.series) longest_label = std::max(longest_label, series.label.size());
+  const double legend_room = std::max(150.0, 30 + 6.2 * double(longest_label));
+  const int width = c.width + int(std::max(0.0, legend_room - 150.0));
+  header(s, width, height, c.title);
+  const double left = 64, right = width - legend_room, top = 34, bottom = c.height;
   std::vector<double> all;
   for (const auto& series : c.series)
     for (double v : series.values) all.push_back(c.y_max > 0 ? std::min(v, c.y_max) : v);

@@ -124,7 +124,7 @@ TEST_CASE("catalog parsing rejects bad cells with file, line and column", "[cata
   CHECK_THAT(parse_error(with(row_b, "2023-02-01", "2023-02-30")), Catch::StartsWith("t.csv:3: column 'release_date'"));
   CHECK_THAT(parse_error(with(row_b, ",1024,", ",1024.5,")), Catch::StartsWith("t.csv:3: column 'stream_processors'"));
   CHECK_THAT(parse_error(with(row_b, ",16,,", ",16,450,")), Catch::StartsWith("t.csv:3: column 'price_source'"));
-  CHECK_THAT(parse_error(with(row_b, "RDNA 2.0,", "")), Catch::StartsWith("t.csv:3: expected 15 cells, found 14"));
+  CHECK_THAT(parse_error(with(row_b, "RDNA 2.0,", "")), Catch::StartsWith("t.csv:3: 14 fields where the header has 15"));
   CHECK_THAT(parse_error(with(row_b, "Test GPU B", "TEST gpu a")),
              Catch::StartsWith("t.csv:3: column 'name': duplicate") && Catch::Contains("first at line 2"));
   CHECK_THAT(parse_error(header + row_a + "AMD,\"open"), Catch::StartsWith("t.csv:3:") && Catch::Contains("quoted"));

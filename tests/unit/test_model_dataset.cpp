@@ -60,7 +60,7 @@ TEST_CASE("dataset: collected volume averages with measured bandwidth beside imp
   CHECK(all.workloads[std::size_t(imported)].family == "app/kern");
   CHECK(all.workloads[std::size_t(imported)].bytes == 4096);
 
-  CHECK(model::load_dataset(db, {.source = "collected", .device_type = std::nullopt}).rows.size() == 1);
-  CHECK(model::load_dataset(db, {.source = "paper", .device_type = std::nullopt}).rows.size() == 1);
-  CHECK(model::load_dataset(db, {.source = std::nullopt, .device_type = "cpu"}).rows.empty());
+  CHECK(model::load_dataset(db, {.source = "collected", .device_type = std::nullopt, .image_pixels = std::nullopt}).rows.size() == 1);
+  CHECK(model::load_dataset(db, {.source = "paper", .device_type = std::nullopt, .image_pixels = std::nullopt}).rows.size() == 1);
+  CHECK(model::load_dataset(db, {.source = std::nullopt, .device_type = "cpu", .image_pixels = std::nullopt}).rows.empty());
 }

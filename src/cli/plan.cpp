@@ -1,0 +1,160 @@
+// volperf plan: which GPUs render this volume at this frame rate, how sure is that, what does it cost.
+#include <cmath>
+#include <cstdio>
+
+#include "cli/command.hpp"
+#include "cli/plan_output.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/util.hpp"
+#include "model/model.hpp"
+#include "plan/planner.hpp"
+#include "store/database.hpp"
+#include "volume/io.hpp"
+#include "volume/stats.hpp"
+
+namespace volperf::cli {
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+struct PlanOptions {
+  std::string volume, image = "512x512", vendor, model, catalog;
+  std::optional<double> file_size, fps, budget_ms, max_price;
+  std::vector<std::uint32_t> dims;
+  std::optional<unsigned> bits;
+  std::optional<int> top;
+};
+
+void parse_image(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  std::size_t used_w = 0, used_h = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(text);
+    w = std::stoi(text.substr(0, x), &used_w);
+    h = std::stoi(text.substr(x + 1), &used_h);
+  } catch (const std::exception&) {
+    fail_usage("--image must be WIDTHxHEIGHT (e.g. 1024x1024), not '" + text + "'");
+  }
+  if (used_w != x || used_h != text.size() - x - 1)
+    fail_usage("--image must be WIDTHxHEIGHT (e.g. 1024x1024), not '" + text + "'");
+  if (w < 1 || h < 1) fail_usage("--image " + text + ": width and height must be at least 1");
+  if (w > 16384 || h > 16384) fail_usage("--image " + text + " is larger than 16384x16384");
+}
+
+plan::PlanRequest request_from(const PlanOptions& o) {
+  plan::PlanRequest r;
+  if (o.volume.empty() == !o.file_size) fail_usage(o.volume.empty() ? "give --volume FILE or --file-size BYTES"
+                                                                    : "--volume and --file-size exclude each other");
+  if (o.fps && o.budget_ms) fail_usage("--fps and --budget-ms exclude each other: give one target");
+  if (o.fps && !(*o.fps > 0 && std::isfinite(*o.fps))) fail_usage("--fps must be a positive number, not " + number_text(*o.fps));
+  if (o.budget_ms && !(*o.budget_ms > 0 && std::isfinite(*o.budget_ms)))
+    fail_usage("--budget-ms must be a positive number of milliseconds, not " + number_text(*o.budget_ms));
+  if (o.top && *o.top < 1) fail_usage("--top must be at least 1");
+  if (o.max_price && !(*o.max_price > 0)) fail_usage("--max-price must be a positive number of US dollars");
+  parse_image(o.image, r.width, r.height);
+  if (o.fps) r.fps = *o.fps, r.budget_ms = 1000.0 / *o.fps;
+  if (o.budget_ms) r.budget_ms = *o.budget_ms;
+  r.max_price = o.max_price;
+  r.top = o.top;
+  if (!o.vendor.empty()) {
+    for (const char* v : {"NVIDIA", "AMD", "Intel"})
+      if (util::to_lower(o.vendor) == util::to_lower(v)) r.vendor = v;
+    if (!r.vendor) fail_usage("--vendor: '" + o.vendor + "' is not one of NVIDIA, AMD, Intel");
+  }
+  if (!o.model.empty()) {
+    try {
+      if (!model::make_model(o.model)->handles(model::Scheme::Logo))
+        fail_usage("--model " + o.model + " cannot predict an unseen GPU");
+    } catch (const std::invalid_argument& e) {
+      fail_usage(std::string("--model: ") + e.what());
+    }
+    r.model = o.model;
+  }
+
+  if (!o.volume.empty()) {
+    if (!o.dims.empty() || o.bits) fail_usage("--dims and --bits describe --file-size; a --volume file has its own");
+    const volume::Volume v = volume::load(o.volume);
+    r.label = v.name;
+    r.shape = {double(v.file_bytes), v.dims, volume::bits_of(v.source_type)};
+    r.content_hash = volume::content_hash(v);
+    r.fill = volume::compute_stats(v).fill_fraction;
+    return r;
+  }
+  if (!(*o.file_size >= 1) || *o.file_size != std::floor(*o.file_size))
+    fail_usage("--file-size must be a whole number of bytes, at least 1");
+  r.shape.file_bytes = *o.file_size;
+  r.label = plan::format_size(*o.file_size) + " volume";
+  if (o.dims.empty() != !o.bits) fail_usage("--dims X Y Z and --bits B go together");
+  if (!o.dims.empty()) {
+    if (o.dims.size() != 3 || o.dims[0] == 0 || o.dims[1] == 0 || o.dims[2] == 0)
+      fail_usage("--dims needs three positive sizes X Y Z");
+    if (*o.bits != 8 && *o.bits != 16 && *o.bits != 32) fail_usage("--bits must be 8, 16 or 32");
+    const double implied = double(o.dims[0]) * o.dims[1] * o.dims[2] * *o.bits / 8;
+    if (implied != *o.file_size)
+      fail_usage("--file-size " + format_fixed(*o.file_size, 0) + " disagrees with --dims " + std::to_string(o.dims[0]) +
+                 " " + std::to_string(o.dims[1]) + " " + std::to_string(o.dims[2]) + " --bits " + std::to_string(*o.bits) +
+                 " (" + format_fixed(implied, 0) + " bytes)");
+    r.shape.dims = std::array<std::uint32_t, 3>{o.dims[0], o.dims[1], o.dims[2]};
+    r.shape.bits = *o.bits;
+    r.label = std::to_string(o.dims[0]) + "x" + std::to_string(o.dims[1]) + "x" + std::to_string(o.dims[2]) + " " +
+              std::to_string(*o.bits) + "-bit volume";
+  }
+  return r;
+}
+
+// Read-write so cross-validations can be cached; a database we may not write is read as it is.
+store::Database open_database(const std::string& path, bool& writable) {
+  try {
+    writable = true;
+    return store::Database::open(path, {.create = false, .read_only = false});
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Database) throw;
+    writable = false;
+    log::verbose(std::string("opening read-only: ") + e.what());
+    return store::Database::open(path, {.create = false, .read_only = true});
+  }
+}
+
+void run_plan(const Globals& g, const PlanOptions& o) {
+  const plan::PlanRequest request = request_from(o);  // usage errors before any file is touched
+  const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
+  bool writable = false;
+  auto db = open_database(g.db_path, writable);
+  const plan::PlanResult result = plan::plan(db, writable, catalog, request);
+  if (g.json) {
+    print_json(plan_json(result));
+  } else {
+    print_plan(result);
+  }
+  for (const auto& w : result.warnings) log::warn(w);
+}
+
+void setup(CLI::App& parent, Globals& g) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* cmd = parent.add_subcommand(
+      "plan", "Which GPUs render a volume at a frame rate: every catalog GPU and measured device ranked by predicted "
+              "frame time, with intervals, target check, memory check and price");
+  cmd->add_option("--volume", o->volume, "a volume file (.dat, .nhdr, .nrrd); matched against the collected volumes");
+  cmd->add_option("--file-size", o->file_size, "or: the volume's size in bytes (dims x bytes per voxel)");
+  cmd->add_option("--dims", o->dims, "with --file-size: the volume's X Y Z")->expected(3);
+  cmd->add_option("--bits", o->bits, "with --file-size: bits per voxel (8, 16 or 32)");
+  cmd->add_option("--fps", o->fps, "target frames per second");
+  cmd->add_option("--budget-ms", o->budget_ms, "or: target milliseconds per frame");
+  cmd->add_option("--image", o->image, "image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--vendor", o->vendor, "only this vendor: NVIDIA, AMD or Intel");
+  cmd->add_option("--max-price", o->max_price, "only GPUs with a launch price of at most this many US dollars");
+  cmd->add_option("--top", o->top, "only the K fastest rows");
+  cmd->add_option("--model", o->model, "with 3 or more measured GPUs: this registry model instead of the best by CV");
+  cmd->add_option("--catalog", o->catalog, "a catalog CSV file instead of the embedded one");
+  cmd->callback([&g, o] { run_plan(g, *o); });
+}
+
+VOLPERF_COMMAND(55, setup);
+
+}  // namespace
+}  // namespace volperf::cli

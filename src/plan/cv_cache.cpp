@@ -1,0 +1,115 @@
+#include "plan/cv_cache.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "build_info.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/util.hpp"
+#include "model/linear_model.hpp"
+#include "model/validate.hpp"
+
+namespace volperf::plan {
+namespace {
+
+// Bump when what is stored, or how it is computed outside the model code, changes.
+constexpr int cache_format = 1;
+
+void put(std::string& s, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g;", v);
+  s += buf;
+}
+
+void put(std::string& s, const std::string& v) { s += v + '\x1f'; }
+
+}  // namespace
+
+std::string fingerprint(const model::Dataset& data, const std::string& model_name, model::Scheme scheme) {
+  std::string s;
+  put(s, std::to_string(cache_format));
+  put(s, std::string(build::version) + " " + build::git_revision);
+  put(s, model_name);
+  put(s, model::to_string(scheme));
+  for (const auto& d : data.devices) {
+    for (const auto* t : {&d.key, &d.name, &d.vendor, &d.architecture, &d.device_type}) put(s, *t);
+    for (double v : {d.vendor_bandwidth_gbs, d.measured_bandwidth_gbs, d.stream_processors, d.clock_mhz, d.fp32_gflops})
+      put(s, v);
+  }
+  for (const auto& w : data.workloads) {
+    for (const auto* t : {&w.name, &w.family, &w.source}) put(s, *t);
+    for (double v : {w.bytes, w.voxels, w.fill}) put(s, v);
+  }
+  for (const auto& o : data.rows) {
+    put(s, double(o.device));
+    put(s, double(o.workload));
+    put(s, o.time_ms);
+  }
+  return util::hex64(util::fnv1a64(s));
+}
+
+CrossValidated CvCache::get(const std::string& model_name, const model::Dataset& data, model::Scheme scheme,
+                            const std::string& data_kind) {
+  const std::string key = fingerprint(data, model_name, scheme);
+  CrossValidated out;
+  out.model = model_name;
+  out.scheme = scheme;
+  if (has_table_) {
+    try {
+      auto s = db_.prepare(
+          "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms FROM plan_cache "
+          "WHERE fingerprint = ?");
+      s.bind_all(key);
+      if (s.step()) {
+        out.rows = std::size_t(s.int64(0));
+        out.predicted = std::size_t(s.int64(1));
+        out.median_rel_error = s.real_or_null(2).value_or(model::missing);
+        out.mean_rel_error = s.real_or_null(3).value_or(model::missing);
+        out.log_errors = nlohmann::json::parse(s.text(4)).get<std::vector<double>>();
+        out.cv_ms = s.real(5);
+        out.from_cache = true;
+        return out;
+      }
+    } catch (const Error& e) {  // an older database opened read-only has no plan_cache yet
+      has_table_ = false;
+      log::verbose(std::string("plan cache unavailable: ") + e.what());
+    }
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const model::Validation v = model::cross_validate(model_name, data, scheme);
+  out.cv_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.rows = v.summary.rows;
+  out.predicted = v.summary.predicted;
+  out.median_rel_error = v.summary.median_rel_error;
+  out.mean_rel_error = v.summary.mean_rel_error;
+  for (const auto& p : v.predictions)
+    if (p.predicted_ms > 0) out.log_errors.push_back(std::log(p.measured_ms / p.predicted_ms));
+  std::sort(out.log_errors.begin(), out.log_errors.end());
+
+  if (writable_ && has_table_) {
+    try {
+      store::Transaction tx(db_);
+      db_.prepare("DELETE FROM plan_cache WHERE model = ? AND scheme = ? AND data_kind = ?")
+          .bind_all(model_name, model::to_string(scheme), data_kind)
+          .run();
+      auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+      db_.prepare(
+             "INSERT OR REPLACE INTO plan_cache (fingerprint, model, scheme, data_kind, rows, predicted, "
+             "median_rel_error, mean_rel_error, log_errors, cv_ms, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+          .bind_all(key, model_name, model::to_string(scheme), data_kind, std::int64_t(out.rows),
+                    std::int64_t(out.predicted), optional(out.median_rel_error), optional(out.mean_rel_error),
+                    nlohmann::json(out.log_errors).dump(), out.cv_ms, util::utc_now_iso8601())
+          .run();
+      tx.commit();
+    } catch (const Error& e) {  // busy or read-only: the answer stands, it is just not kept
+      log::verbose(std::string("plan cache not written: ") + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace volperf::plan

@@ -1,0 +1,44 @@
+#pragma once
+// Cross-validations the planner needs on every query, computed once per training data and kept in the
+// database (table plan_cache, schema 0006). The key is a fingerprint of the model, the question, this
+// build and every training row with its features, so any new timing, merge or rebuild misses the cache
+// and recomputes; a database that cannot be written is simply not cached into.
+#include <string>
+#include <vector>
+
+#include "model/dataset.hpp"
+#include "model/model.hpp"
+#include "store/database.hpp"
+
+namespace volperf::plan {
+
+struct CrossValidated {
+  std::string model;
+  model::Scheme scheme = model::Scheme::Logo;
+  std::size_t rows = 0, predicted = 0;
+  double median_rel_error = model::missing, mean_rel_error = model::missing;
+  double cv_ms = 0;                 // wall time of the cross-validation when it was computed
+  std::vector<double> log_errors;   // sorted held-out log(measured / predicted), predictions > 0 only
+  bool from_cache = false;
+};
+
+// FNV-1a 64 of the cache format, this build, the model, the scheme and the data (hex).
+std::string fingerprint(const model::Dataset& data, const std::string& model, model::Scheme scheme);
+
+class CvCache {
+ public:
+  // `writable`: store new results (otherwise only read what is there).
+  CvCache(const store::Database& db, bool writable) : db_(db), writable_(writable) {}
+
+  // The cross-validation of `model` on `data` under `scheme`, from the cache or computed (and stored,
+  // replacing the previous row of the same model, scheme and data_kind).
+  CrossValidated get(const std::string& model, const model::Dataset& data, model::Scheme scheme,
+                     const std::string& data_kind);
+
+ private:
+  const store::Database& db_;
+  bool writable_;
+  bool has_table_ = true;
+};
+
+}  // namespace volperf::plan

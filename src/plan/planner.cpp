@@ -1,0 +1,141 @@
+#include "plan/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "core/util.hpp"
+#include "plan/gpu_stage.hpp"
+#include "plan/measured.hpp"
+#include "plan/rows.hpp"
+#include "plan/size_stage.hpp"
+#include "plan/subset.hpp"
+
+namespace volperf::plan {
+namespace {
+
+// The requested volume's index among the collected workloads (matched by content hash), or -1.
+int find_collected(const store::Database& db, const model::Dataset& data, const std::optional<std::string>& hash) {
+  if (!hash) return -1;
+  auto s = db.prepare("SELECT volume_id, name FROM volume WHERE content_hash = ?");
+  s.bind_all(*hash);
+  if (!s.step()) return -1;
+  const std::string id = std::to_string(s.int64(0)), name = s.text(1);
+  for (const auto& candidate : {name, name + "#" + id}) {
+    const int w = data.find_workload(candidate, "collected");
+    if (w >= 0) return w;
+  }
+  return -1;
+}
+
+double collected_pixels(const store::Database& db) {
+  auto s = db.prepare(R"(
+    SELECT json_extract(parameters, '$.image[0]') * json_extract(parameters, '$.image[1]') AS px, count(*) AS n
+    FROM run WHERE kind = 'collect' AND parameters IS NOT NULL AND json_valid(parameters)
+    GROUP BY px HAVING px IS NOT NULL ORDER BY n DESC, px DESC LIMIT 1)");
+  return s.step() ? s.real(0) : model::default_collect_pixels;
+}
+
+std::string image_text(double pixels) {
+  const double side = std::sqrt(pixels);
+  char buf[48];
+  if (side == std::floor(side)) std::snprintf(buf, sizeof buf, "%.0fx%.0f", side, side);
+  else std::snprintf(buf, sizeof buf, "%.0f pixels", pixels);
+  return buf;
+}
+
+model::Workload requested_workload(const PlanRequest& req, const model::Dataset& data, int known) {
+  if (known >= 0) return data.workloads[std::size_t(known)];
+  model::Workload w;
+  w.name = "(requested volume)";
+  w.family = "volume";
+  w.source = "collected";
+  w.bytes = req.shape.file_bytes;
+  if (req.shape.dims) w.voxels = double((*req.shape.dims)[0]) * (*req.shape.dims)[1] * (*req.shape.dims)[2];
+  w.fill = req.fill;
+  return w;
+}
+
+}  // namespace
+
+PlanResult plan(const store::Database& db, bool cache_writable, const std::vector<CatalogGpu>& catalog,
+                const PlanRequest& req) {
+  PlanResult r;
+  r.request = req;
+  r.need = memory_need(req.shape, req.width, req.height);
+  CvCache cache(db, cache_writable);
+
+  auto collected = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt, .image_pixels = reference_pixels});
+  if (collected.rows.empty())
+    throw Error(ErrorKind::Input, db.path() + ": no ray-caster timings to plan from; run 'volperf collect' first");
+  for (const auto& name : enrich_from_catalog(collected, catalog))
+    r.warnings.push_back("measured GPU '" + name + "' has no vendor bandwidth and no catalog match");
+
+  const int known = find_collected(db, collected, req.content_hash);
+  const model::Workload request = requested_workload(req, collected, known);
+  r.basis.workload_measured = known >= 0;
+  SizeStage size = size_stage(cache, collected, request, known);
+  r.basis.size_fit = size.summary;
+  if (size.used_fit) r.basis.errors.push_back(size.source);
+  r.warnings.insert(r.warnings.end(), size.warnings.begin(), size.warnings.end());
+
+  TimesByKey times;
+  for (std::size_t d = 0; d < collected.devices.size(); ++d) {
+    const auto& dev = collected.devices[d];
+    times[dev.key] = size.times[d];
+    r.basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
+    r.basis.measured_gpus += dev.device_type == "gpu";
+  }
+  r.basis.measured_devices = collected.devices.size();
+
+  const auto gpus = subset(collected, [](const model::Device& d, const model::Workload&) { return d.device_type == "gpu"; });
+  const bool use_model = r.basis.measured_gpus >= std::size_t(min_model_gpus);
+  if (req.model && !use_model)
+    r.warnings.push_back("--model " + *req.model + " needs " + std::to_string(min_model_gpus) +
+                         " or more measured GPUs; with " + std::to_string(r.basis.measured_gpus) +
+                         " the answer scales by bandwidth instead");
+  GpuStage stage = use_model ? model_stage(cache, gpus, times, request, known, req.model)
+                             : scaling_stage(db, cache, collected, times);
+  r.basis.method = stage.method;
+  r.basis.model = stage.model;
+  r.basis.validated = stage.validated;
+  r.basis.candidates = stage.candidates;
+  r.basis.errors.insert(r.basis.errors.end(), stage.sources.begin(), stage.sources.end());
+  r.warnings.insert(r.warnings.end(), stage.warnings.begin(), stage.warnings.end());
+  if (stage.validated) {
+    r.basis.note = "cross-validated: " + stage.model + " leaving out one of " + std::to_string(r.basis.measured_gpus) +
+                   " measured GPUs at a time";
+  } else {
+    r.basis.note = "error not validated: " + std::to_string(r.basis.measured_devices) + " measured device(s)";
+    if (r.basis.measured_gpus == 0)
+      r.warnings.push_back("no GPU was measured: every GPU time is a CPU timing scaled by bandwidth, an "
+                           "order-of-magnitude estimate until GPUs are collected");
+  }
+
+  r.basis.collected_pixels = collected_pixels(db);
+  const double pixels = double(req.width) * req.height;
+  if (pixels != r.basis.collected_pixels)
+    r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +
+                         ": times scaled from the collected " + image_text(r.basis.collected_pixels) +
+                         " by pixel count (x" + std::to_string(pixels / r.basis.collected_pixels).substr(0, 5) +
+                         "), a rule, not validated");
+
+  double min_bytes = INFINITY, max_bytes = 0;
+  for (const auto& w : collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  if (known < 0 && (request.bytes < min_bytes || request.bytes > max_bytes)) {
+    const double factor = request.bytes > max_bytes ? request.bytes / max_bytes : min_bytes / request.bytes;
+    r.warnings.push_back("volume size " + format_size(request.bytes) + " lies outside the collected " +
+                         format_size(min_bytes) + " to " + format_size(max_bytes) + ": the size step extrapolates by x" +
+                         std::to_string(int(std::round(factor))) + " (collect a volume of about this size)");
+  }
+
+  RowContext context{req, r.need, pixels / reference_pixels, collected, size, stage, device_limits(db)};
+  std::vector<PlanRow> rows = catalog_rows(context, catalog);
+  const auto measured = measured_rows(context);
+  rows.insert(rows.end(), measured.begin(), measured.end());
+  finish(r, std::move(rows));
+  return r;
+}
+
+}  // namespace volperf::plan

@@ -1,0 +1,110 @@
+#pragma once
+// volperf plan: which GPUs render this volume at this frame rate, how sure is that, and what does it cost.
+//
+// The answer is built in two steps from the database's own ray-caster timings (collect runs):
+//  1. the requested volume's time on every measured device: its measurement when that volume was
+//     collected there, else a size fit over the device's collected volumes (latency-throughput from the
+//     model registry; the cube-root rule with only one size);
+//  2. the catalog GPUs: with three or more measured GPUs, a registry model fitted on them (the best by
+//     leave-one-GPU-out cross-validation unless one is named), whose held-out errors give the interval;
+//     with fewer, the time of the nearest measured device scaled by measured bandwidth / catalog
+//     bandwidth, plainly marked "error not validated", with a proxy band from imported cross-GPU
+//     data when there is any.
+// Times are computed at reference_pixels and scaled to the requested image by pixel count.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/dataset.hpp"
+#include "plan/catalog.hpp"
+#include "plan/memory.hpp"
+#include "store/database.hpp"
+
+namespace volperf::plan {
+
+inline constexpr double reference_pixels = model::default_collect_pixels;
+inline constexpr int min_model_gpus = 3;  // measured GPUs a model needs before its error means anything
+
+struct PlanRequest {
+  std::string label;  // the volume's name, or "FILE_BYTES-byte volume"
+  VolumeShape shape;
+  std::optional<std::string> content_hash;  // --volume: matched against the collected volumes
+  double fill = model::missing;
+  int width = 512, height = 512;
+  std::optional<double> budget_ms;  // from --fps or --budget-ms
+  std::optional<double> fps;        // as given
+  std::optional<std::string> vendor;
+  std::optional<double> max_price;
+  std::optional<int> top;
+  std::optional<std::string> model;  // registry model for the >= 3 GPU path; best by CV when unset
+  double coverage = 0.8;
+};
+
+struct PlanRow {
+  std::string name, vendor, architecture, device_type = "gpu";
+  std::string source;  // "catalog" or "measured"
+  double predicted_ms = model::missing, low_ms = model::missing, high_ms = model::missing;
+  double confidence = model::missing;  // P(frame time <= budget) from the error distribution; NaN: none
+  bool meets_target = false;           // predicted within the budget and the volume fits
+  std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "measured" or "none"
+  MemoryCheck memory;
+  double vram_gb = model::missing;
+  std::optional<double> price_usd;
+  double fps_per_dollar = model::missing;
+  std::string model;   // what produced the time
+  std::string detail;  // how, in words (anchor and ratio, measured, size fit)
+  std::vector<std::string> extrapolation;  // reasons the prediction lies outside the data it rests on
+};
+
+struct ErrorSource {
+  std::string kind;         // "cv", "proxy", "size-fit-cv"
+  std::string description;  // where the errors come from, in words
+  std::string model, data;  // model name and data description
+  std::size_t devices = 0, timings = 0, errors = 0;
+  double median_rel_error = model::missing;
+  bool from_cache = false;
+  double cv_ms = 0;
+};
+
+struct ModelScore {  // the >= 3 GPU path: each candidate's leave-one-GPU-out figures
+  std::string model;
+  double median_rel_error = model::missing;
+  std::size_t predicted = 0, rows = 0;
+  bool from_cache = false;
+};
+
+struct PlanBasis {
+  std::string method;  // "model" or "bandwidth-scaling"
+  std::string model;   // the step-2 model (or "bandwidth-scaling")
+  std::size_t measured_devices = 0, measured_gpus = 0;
+  std::vector<std::string> measured;  // "name (type)"
+  bool validated = false;             // the interval is the model's own cross-validated error
+  std::string note;                   // e.g. "error not validated: 1 measured device(s)"
+  bool workload_measured = false;     // the requested volume itself was collected
+  std::string size_fit;               // how step 1 answered (form, or the cube-root rule)
+  std::vector<ErrorSource> errors;    // what the intervals are built from
+  std::vector<ModelScore> candidates;
+  double collected_pixels = model::missing;  // image size of the collected runs (most common)
+};
+
+struct PlanResult {
+  PlanRequest request;
+  PlanBasis basis;
+  MemoryNeed need;
+  std::vector<PlanRow> rows;        // ranked by predicted time, after filters and --top
+  std::size_t considered = 0;       // rows before filters
+  std::size_t filtered_out = 0, without_price = 0, without_prediction = 0;
+  bool meets_any = false;
+  std::optional<std::size_t> cheapest_meeting;  // index into rows
+  std::string message;              // the one-line answer
+  std::vector<std::string> warnings;
+};
+
+// `cache_writable`: cross-validations computed now may be stored in plan_cache. Throws Error(Input)
+// when the database has no ray-caster timings to plan from.
+PlanResult plan(const store::Database& db, bool cache_writable, const std::vector<CatalogGpu>& catalog,
+                const PlanRequest& request);
+
+}  // namespace volperf::plan

@@ -1,0 +1,176 @@
+#include "plan/rows.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/util.hpp"
+
+namespace volperf::plan {
+namespace {
+
+std::string ms_text(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ms >= 100 ? "%.0f ms" : ms >= 1 ? "%.1f ms" : "%.3f ms", ms);
+  return buf;
+}
+
+std::string fps_text(double fps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fps >= 100 ? "%.0f fps" : "%.3g fps", fps);
+  return buf;
+}
+
+// Reasons that concern the volume rather than the GPU: a size beyond the collected ones.
+std::vector<std::string> workload_extrapolation(const RowContext& c, double min_bytes, double max_bytes) {
+  const double b = c.request.shape.file_bytes;
+  if (!(min_bytes > 0) || (b >= min_bytes && b <= max_bytes)) return {};
+  return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
+          format_size(max_bytes)};
+}
+
+void set_time(PlanRow& row, const RowContext& c, double ms_reference, const ErrorBand& band, const std::string& basis) {
+  row.predicted_ms = ms_reference * c.pixel_scale;
+  const auto& budget = c.request.budget_ms;
+  if (!band.empty() && row.predicted_ms > 0) {
+    const auto i = band.interval(row.predicted_ms, c.request.coverage);
+    row.low_ms = i.low_ms, row.high_ms = i.high_ms;
+    row.interval_basis = basis;
+    if (budget) row.confidence = band.probability_within(row.predicted_ms, *budget);
+  } else {
+    row.interval_basis = "none";
+  }
+  row.meets_target = budget && row.predicted_ms <= *budget && row.memory.fits;
+  if (row.price_usd && row.predicted_ms > 0) row.fps_per_dollar = 1000.0 / row.predicted_ms / *row.price_usd;
+}
+
+}  // namespace
+
+std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<CatalogGpu>& catalog) {
+  double min_bytes = INFINITY, max_bytes = 0;
+  for (const auto& w : c.collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  ErrorBand band = c.stage.band;
+  if (c.stage.uses_size_fit && !band.empty()) band = ErrorBand::combine(c.size.band, band);
+  const std::string basis = c.stage.validated ? "cv" : "proxy";
+  std::string model = c.stage.model;
+  if (c.stage.uses_size_fit && c.size.used_fit) model += " + " + std::string(size_model);
+
+  std::vector<PlanRow> rows;
+  for (const auto& gpu : catalog) {
+    PlanRow row;
+    row.name = gpu.name, row.vendor = gpu.vendor, row.architecture = gpu.architecture, row.source = "catalog";
+    row.vram_gb = gpu.vram_gb;
+    row.price_usd = gpu.price_usd;
+    row.memory = check_memory(c.need, gpu.vram_gb * 1e9, std::nullopt);
+    const GpuPrediction p = c.stage.predict(gpu);
+    row.model = model;
+    row.detail = p.detail;
+    row.extrapolation = p.extrapolation;
+    for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
+    set_time(row, c, p.ms, band, basis);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::vector<PlanRow> measured_rows(const RowContext& c) {
+  std::vector<PlanRow> rows;
+  for (std::size_t d = 0; d < c.collected.devices.size(); ++d) {
+    const auto& dev = c.collected.devices[d];
+    const DeviceTime& t = c.size.times[d];
+    if (!(t.ms > 0)) continue;
+    PlanRow row;
+    row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
+    row.device_type = dev.device_type, row.source = "measured";
+    const auto limits = c.limits.find(dev.key);
+    if (limits != c.limits.end()) {
+      row.vram_gb = limits->second.global_mem_bytes / 1e9;
+      row.price_usd = limits->second.price_usd;
+      row.memory = check_memory(c.need, limits->second.global_mem_bytes, limits->second.max_alloc_bytes);
+    }
+    row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : size_model;
+    row.detail = t.how;
+    if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
+    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? "size-fit-cv" : "measured");
+    if (t.measured) row.interval_basis = "measured";
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+void finish(PlanResult& r, std::vector<PlanRow> rows) {
+  const PlanRequest& q = r.request;
+  r.considered = rows.size();
+  std::vector<PlanRow> kept;
+  for (auto& row : rows) {
+    if (q.vendor && util::to_lower(row.vendor) != util::to_lower(*q.vendor)) {
+      ++r.filtered_out;
+      continue;
+    }
+    if (q.max_price && (!row.price_usd || *row.price_usd > *q.max_price)) {
+      ++r.filtered_out;
+      r.without_price += !row.price_usd;
+      continue;
+    }
+    if (!(row.predicted_ms > 0)) {
+      ++r.without_prediction;
+      continue;
+    }
+    kept.push_back(std::move(row));
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const PlanRow& a, const PlanRow& b) {
+    return a.predicted_ms < b.predicted_ms;
+  });
+  if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
+  r.rows = std::move(kept);
+  if (r.without_prediction)
+    r.warnings.push_back(std::to_string(r.without_prediction) + " device(s) left out: the model has no prediction for them");
+
+  std::size_t meeting = 0;
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const auto& row = r.rows[i];
+    if (!row.meets_target) continue;
+    ++meeting;
+    if (row.price_usd && (!r.cheapest_meeting || *row.price_usd < *r.rows[*r.cheapest_meeting].price_usd))
+      r.cheapest_meeting = i;
+  }
+  r.meets_any = meeting > 0;
+  char target[64] = "";
+  if (q.budget_ms && q.fps) std::snprintf(target, sizeof target, "%g fps (%.1f ms)", *q.fps, *q.budget_ms);
+  else if (q.budget_ms) std::snprintf(target, sizeof target, "%g ms per frame", *q.budget_ms);
+  const std::string image = std::to_string(q.width) + "x" + std::to_string(q.height);
+  if (r.rows.empty()) {
+    r.message = "No catalog GPU or measured device matches the filters (" + std::to_string(r.filtered_out) + " of " +
+                std::to_string(r.considered) + " filtered out" +
+                (r.without_price ? ", " + std::to_string(r.without_price) + " of them without a launch price" : "") + ")";
+    return;
+  }
+  const PlanRow& fastest = r.rows.front();
+  const std::string fastest_text = fastest.name + " at " + ms_text(fastest.predicted_ms) + " (" +
+                                   fps_text(1000.0 / fastest.predicted_ms) + ")";
+  if (!q.budget_ms) {
+    r.message = "Ranked " + std::to_string(r.rows.size()) + " devices for " + q.label + " at " + image +
+                " (no target given); fastest: " + fastest_text;
+    return;
+  }
+  if (!r.meets_any) {
+    std::size_t short_of_memory = 0;
+    for (const auto& row : r.rows) short_of_memory += !row.memory.fits;
+    r.message = "No GPU meets " + std::string(target) + " for " + q.label + " at " + image + ": the fastest is " +
+                fastest_text;
+    if (short_of_memory)
+      r.message += "; " + std::to_string(short_of_memory) + " of " + std::to_string(r.rows.size()) +
+                   " lack the memory (" + format_size(r.need.total()) + " needed)";
+    return;
+  }
+  r.message = std::to_string(meeting) + " of " + std::to_string(r.rows.size()) + " meet " + target + " for " +
+              q.label + " at " + image;
+  if (r.cheapest_meeting) {
+    const PlanRow& c = r.rows[*r.cheapest_meeting];
+    char price[32];
+    std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
+    r.message += "; cheapest: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms) + ")";
+  }
+}
+
+}  // namespace volperf::plan

@@ -1,0 +1,30 @@
+#pragma once
+// The plan's table: one row per catalog GPU and per measured device, then filters, ranking and the
+// one-line answer.
+#include <map>
+#include <vector>
+
+#include "plan/gpu_stage.hpp"
+#include "plan/measured.hpp"
+#include "plan/planner.hpp"
+#include "plan/size_stage.hpp"
+
+namespace volperf::plan {
+
+struct RowContext {
+  const PlanRequest& request;
+  const MemoryNeed& need;
+  double pixel_scale;  // requested pixels / reference_pixels
+  const model::Dataset& collected;
+  const SizeStage& size;
+  const GpuStage& stage;
+  std::map<std::string, DeviceLimits> limits;
+};
+
+std::vector<PlanRow> catalog_rows(const RowContext& context, const std::vector<CatalogGpu>& catalog);
+std::vector<PlanRow> measured_rows(const RowContext& context);
+
+// Filters (--vendor, --max-price), ranks by predicted time, applies --top, and writes the answer.
+void finish(PlanResult& result, std::vector<PlanRow> rows);
+
+}  // namespace volperf::plan

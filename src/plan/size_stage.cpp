@@ -1,0 +1,108 @@
+#include "plan/size_stage.hpp"
+
+#include "plan/memory.hpp"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <set>
+
+#include "model/model.hpp"
+
+namespace volperf::plan {
+namespace {
+
+struct Known {
+  double bytes, voxels, ms;
+};
+
+// The cube-root rule from the volumes of one size (several volumes of that size are averaged).
+double cube_root_rule(const std::vector<Known>& points, const model::Workload& request) {
+  double ms = 0, voxels = 0, bytes = 0;
+  for (const auto& p : points) ms += p.ms, voxels += p.voxels, bytes += p.bytes;
+  const double n = double(points.size());
+  ms /= n, voxels /= n, bytes /= n;
+  const bool by_voxels = request.voxels > 0 && voxels > 0;
+  const double ratio = by_voxels ? request.voxels / voxels : request.bytes / bytes;
+  return ms * std::cbrt(ratio);
+}
+
+}  // namespace
+
+SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known) {
+  SizeStage out;
+  out.times.resize(data.devices.size());
+  std::vector<std::vector<Known>> per_device(data.devices.size());
+  for (const auto& o : data.rows) {
+    const auto& w = data.workloads[std::size_t(o.workload)];
+    if (o.workload == known) {
+      auto& t = out.times[std::size_t(o.device)];
+      t.ms = o.time_ms, t.measured = true, t.how = "measured (" + w.name + ")";
+      t.min_bytes = t.max_bytes = w.bytes;
+      continue;
+    }
+    if (w.bytes > 0) per_device[std::size_t(o.device)].push_back({w.bytes, w.voxels, o.time_ms});
+  }
+
+  std::unique_ptr<model::Model> fit;
+  std::size_t rule_devices = 0;
+  for (std::size_t d = 0; d < data.devices.size(); ++d) {
+    auto& t = out.times[d];
+    const auto& points = per_device[d];
+    if (t.measured || points.empty()) continue;
+    std::set<double> sizes;
+    for (const auto& p : points) sizes.insert(p.bytes);
+    t.min_bytes = *sizes.begin(), t.max_bytes = *sizes.rbegin();
+    t.fitted = true;
+    if (sizes.size() == 1) {
+      t.ms = cube_root_rule(points, request);
+      t.how = "cube-root rule from " + std::to_string(points.size()) + " collected volume(s) of " +
+              format_size(points.front().bytes);
+      ++rule_devices;
+      continue;
+    }
+    if (!fit) {
+      fit = model::make_model(size_model);
+      std::vector<std::size_t> all(data.rows.size());
+      std::iota(all.begin(), all.end(), 0);
+      fit->fit(data, all, {model::Scheme::Lovo});
+    }
+    t.ms = fit->predict_ms(data.devices[d], request);
+    t.how = std::string(size_model) + " (" + fit->kept_features().front() + ") over " +
+            std::to_string(points.size()) + " collected volumes, " + std::to_string(sizes.size()) + " sizes";
+    out.used_fit = true;
+  }
+
+  if (out.used_fit) {
+    const auto cv = cache.get(size_model, data, model::Scheme::Lovo, "raycast-size");
+    out.source.kind = "size-fit-cv";
+    out.source.model = size_model;
+    out.source.data = "collected ray-caster timings, leave one volume out";
+    out.source.devices = data.devices.size();
+    out.source.timings = cv.rows;
+    out.source.errors = cv.log_errors.size();
+    out.source.median_rel_error = cv.median_rel_error;
+    out.source.from_cache = cv.from_cache;
+    out.source.cv_ms = cv.cv_ms;
+    out.source.description = "size fit (" + std::string(size_model) + ", form " + fit->kept_features().front() +
+                             ") held out one collected volume at a time: " + std::to_string(cv.log_errors.size()) +
+                             " errors";
+    if (cv.log_errors.size() >= 3)
+      out.band = ErrorBand(cv.log_errors);
+    else
+      out.warnings.push_back("the size fit's error is not validated: only " + std::to_string(cv.log_errors.size()) +
+                             " held-out volume prediction(s); collect more volumes");
+    out.summary = std::string(size_model) + " size fit, form " + fit->kept_features().front();
+  }
+  if (rule_devices) {
+    out.summary += std::string(out.summary.empty() ? "" : "; ") + "cube-root rule on " +
+                   std::to_string(rule_devices) + " device(s) with one collected size";
+    out.warnings.push_back("the cube-root size rule (time ~ voxels^(1/3), the samples along a ray) is not validated "
+                           "on this data: collect volumes of two or more sizes");
+  }
+  if (out.summary.empty()) out.summary = "measured: the requested volume was collected";
+  return out;
+}
+
+}  // namespace volperf::plan

@@ -1,0 +1,99 @@
+#pragma once
+// Helpers for the [plan] tests: databases holding plausible collected ray-caster results, written with the
+// same tables and columns 'volperf collect' fills (run with its image parameters, device_measurement,
+// volume, configuration, config_result), so the planner reads them through its real queries.
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "store/database.hpp"
+
+namespace volperf::test {
+
+struct FakeDevice {
+  std::string name, vendor = "NVIDIA Corporation", type = "gpu";
+  double measured_bandwidth_gbs = 0;  // 0: no bandwidth benchmark stored
+  int stream_processors = 0, clock_mhz = 0;
+  double global_mem_bytes = 8e9;
+};
+
+struct FakeVolume {
+  std::string name, content_hash;
+  int x = 64, y = 64, z = 64, bits = 8;
+  double fill = 0.1;
+  double file_bytes() const { return double(x) * y * z * bits / 8; }
+};
+
+// One complete collect run per device at width x height; each (device, volume) gets two configurations
+// whose medians are 0.9 and 1.1 times ms(device, volume), so the view's mean is exactly ms(...).
+inline void insert_collection(const store::Database& db, const std::vector<FakeDevice>& devices,
+                              const std::vector<FakeVolume>& volumes,
+                              const std::function<double(std::size_t device, std::size_t volume)>& ms, int width = 512,
+                              int height = 512) {
+  db.exec("INSERT OR IGNORE INTO configuration (configuration_id, config_hash, params) VALUES (1, 'c1', '{}'), (2, 'c2', '{}')");
+  for (std::size_t v = 0; v < volumes.size(); ++v) {
+    const auto& vol = volumes[v];
+    db.prepare("INSERT INTO volume (content_hash, name, format, dim_x, dim_y, dim_z, bits, value_type, file_bytes, "
+               "fill_fraction, added_at) VALUES (?, ?, 'nrrd', ?, ?, ?, ?, ?, ?, ?, 'now')")
+        .bind_all(vol.content_hash.empty() ? "hash-" + vol.name : vol.content_hash, vol.name, vol.x, vol.y, vol.z, vol.bits,
+                  vol.bits == 8 ? "uint8" : vol.bits == 16 ? "uint16" : "float", std::int64_t(vol.file_bytes()), vol.fill)
+        .run();
+  }
+  for (std::size_t d = 0; d < devices.size(); ++d) {
+    const auto& dev = devices[d];
+    db.prepare("INSERT INTO device (fingerprint, fingerprint_rule, origin, vendor, name, device_type, stream_processors, "
+               "max_clock_mhz, global_mem_bytes, max_alloc_bytes, first_seen) "
+               "VALUES (?, 'attributes', 'opencl', ?, ?, ?, ?, ?, ?, ?, '2026-12-01T00:00:00Z')")
+        .bind_all("fp-" + dev.name, dev.vendor, dev.name, dev.type, dev.stream_processors ? std::optional<int>(dev.stream_processors) : std::nullopt,
+                  dev.clock_mhz ? std::optional<int>(dev.clock_mhz) : std::nullopt, std::int64_t(dev.global_mem_bytes),
+                  std::int64_t(dev.global_mem_bytes / 4))
+        .run();
+    const std::int64_t device_id = db.last_insert_id();
+    const std::string params = "{\"image\":[" + std::to_string(width) + "," + std::to_string(height) + "]}";
+    db.prepare("INSERT INTO run (uuid, kind, device_id, host, tool_version, git_revision, parameters, started_at, "
+               "finished_at, status) VALUES (?, 'collect', ?, 'testhost', '0.1.0', 'test', ?, ?, ?, 'complete')")
+        .bind_all("run-" + dev.name, device_id, params, "2026-12-0" + std::to_string(1 + d % 9) + "T10:00:00Z",
+                  "2026-12-0" + std::to_string(1 + d % 9) + "T11:00:00Z")
+        .run();
+    const std::int64_t run_id = db.last_insert_id();
+    if (dev.measured_bandwidth_gbs > 0)
+      db.prepare("INSERT INTO device_measurement (run_id, device_id, metric, width, unit, status, value) "
+                 "VALUES (?, ?, 'bandwidth_triad', 16, 'GB/s', 'ok', ?)")
+          .bind_all(run_id, device_id, dev.measured_bandwidth_gbs)
+          .run();
+    for (std::size_t v = 0; v < volumes.size(); ++v) {
+      const double t = ms(d, v);
+      if (!(t > 0)) continue;
+      const std::int64_t volume_id = db.scalar_int(
+          "SELECT volume_id FROM volume WHERE name = '" + volumes[v].name + "'");
+      for (int seq : {0, 1})
+        db.prepare("INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, n, median_ms, finished_at) "
+                   "VALUES (?, ?, ?, ?, 'ok', 5, ?, 'now')")
+            .bind_all(run_id, volume_id, seq + 1, seq, t * (seq == 0 ? 0.9 : 1.1))
+            .run();
+    }
+  }
+}
+
+// A catalog CSV with the embedded catalog's columns; each entry: vendor, name, bandwidth, VRAM, price (0: none).
+struct CatalogEntry {
+  std::string vendor, name;
+  double bandwidth_gbs, vram_gb, price_usd;
+  int stream_processors = 4096, clock_mhz = 2000;
+};
+
+inline std::string catalog_csv(const std::vector<CatalogEntry>& entries) {
+  std::string s = "vendor,name,architecture,segment,stream_processors,boost_clock_mhz,bandwidth_gbs,fp32_gflops,vram_gb,"
+                  "price_usd,release_date,spec_source,price_source,flags,notes\n";
+  for (const auto& e : entries) {
+    const double flops = 2.0 * e.stream_processors * e.clock_mhz / 1000;
+    s += e.vendor + "," + e.name + ",Test Arch,desktop," + std::to_string(e.stream_processors) + "," +
+         std::to_string(e.clock_mhz) + "," + std::to_string(e.bandwidth_gbs) + "," + std::to_string(flops) + "," +
+         std::to_string(e.vram_gb) + "," + (e.price_usd > 0 ? std::to_string(e.price_usd) : "") +
+         ",2024-01-01,test," + (e.price_usd > 0 ? "test" : "") + ",,\n";
+  }
+  return s;
+}
+
+}  // namespace volperf::test
