@@ -1,4 +1,8 @@
 // volperf devices: every OpenCL platform and device with the attributes the planner uses.
+#include <filesystem>
+#include <optional>
+
+#include "bench/bench.hpp"
 #include "cli/command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -36,14 +40,30 @@ std::string probe(const device::DeviceInfo& info) {
   }
 }
 
+// The latest `volperf bench` figures beside the derived ones; null where nothing was measured.
+void add_measured(nlohmann::json& j, const std::optional<bench::MeasuredFigures>& f) {
+  auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  j["measured_bandwidth_gbs"] = f ? optional(f->bandwidth_gbs) : nullptr;
+  j["measured_fp32_gflops"] = f ? optional(f->fp32_gflops) : nullptr;
+  j["measured_launch_latency_us"] = f ? optional(f->launch_latency_us) : nullptr;
+  j["measured_at"] = f ? nlohmann::json(f->measured_at) : nullptr;
+  j["measured_run"] = f ? nlohmann::json(f->run_uuid) : nullptr;
+}
+
 void run_devices(const Globals& g, const DevicesOptions& o) {
   const auto devices = device::discover();
+  // Listing devices never creates a database; one that exists is only read.
+  std::optional<store::Database> db;
+  if (std::filesystem::exists(g.db_path)) db.emplace(store::Database::open(g.db_path, {.create = false, .read_only = true}));
   nlohmann::json list = nlohmann::json::array();
   Table table({"sel", "type", "name", "platform", "CUs", "stream proc.", "rule", "MHz", "global mem",
-               "max alloc", "fingerprint"});
+               "max alloc", "GB/s", "GFLOPS", "fingerprint"});
   std::size_t usable = 0;
   for (const auto& d : devices) {
     nlohmann::json j = device::to_json(d);
+    const auto measured = db ? bench::latest_figures(*db, d.fingerprint) : std::nullopt;
+    add_measured(j, measured);
+    auto figure = [](const std::optional<double>& v) { return v ? format_fixed(*v, 1) : std::string("-"); };
     std::string status;
     if (o.check) {
       status = probe(d);
@@ -54,7 +74,9 @@ void run_devices(const Globals& g, const DevicesOptions& o) {
     list.push_back(j);
     table.add({d.selector(), device::to_string(d.type), d.name, d.platform_name, std::to_string(d.compute_units),
                std::to_string(d.cores.stream_processors), d.cores.rule, std::to_string(d.max_clock_mhz),
-               format_bytes(double(d.global_mem_bytes)), format_bytes(double(d.max_alloc_bytes)), d.fingerprint});
+               format_bytes(double(d.global_mem_bytes)), format_bytes(double(d.max_alloc_bytes)),
+               figure(measured ? measured->bandwidth_gbs : std::nullopt),
+               figure(measured ? measured->fp32_gflops : std::nullopt), d.fingerprint});
     if (o.check && !status.empty()) log::warn("device " + d.selector() + " '" + d.name + "' is unusable: " + status);
   }
   if (g.json)
