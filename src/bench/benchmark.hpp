@@ -66,11 +66,4 @@ BenchResult measure(Benchmark& benchmark, device::Session& session, const Settin
 // "float", "float4": the OpenCL C type of a width; throws Unsupported for widths OpenCL C lacks.
 std::string vector_type(int width);
 
-// Random floats with random sign, exponents 2^-16..2^15 and all 23 mantissa bits random: 29 of 32
-// bits carry entropy (incompressible for memory-compression hardware) with no zeros, denormals,
-// infinities or NaNs to slow or confuse arithmetic.
-std::vector<float> random_floats(std::size_t n, std::uint64_t seed);
-// Integer-valued floats in [0, 2^20), exact under repeated +1.
-std::vector<float> random_counters(std::size_t n, std::uint64_t seed);
-
 }  // namespace volperf::bench

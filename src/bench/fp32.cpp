@@ -1,14 +1,16 @@
 // FP32 throughput: independent chains of dependent multiply-adds (see kernels/bench_fp32.cl).
 #include "bench/benchmark.hpp"
+#include "bench/inputs.hpp"
 #include "bench/verify.hpp"
 
 namespace volperf::bench {
 namespace {
 
-// 12 chains: an FMA has ~4 cycles latency and two pipes issue one each per cycle, so at least 8
-// chains per thread are in flight; 12 leaves room for the loop and still fits the 32 vector registers.
-constexpr int chains = 12;
-constexpr int iterations = 512;
+// An FMA has ~4 cycles latency and a core has two FMA pipes, so a thread needs at least 8 chains in
+// flight; 16 (measured a little faster than 8 or 12 on PoCL/AVX-512) still fit the 32 vector registers.
+// A GPU hides latency with other threads instead; its best row is then a narrow width.
+constexpr int chains = 16;
+constexpr int iterations = 1024;
 constexpr float multiplier = 1.0f, addend = 1.0f;
 
 class Fp32Benchmark final : public Benchmark {

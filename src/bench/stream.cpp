@@ -1,9 +1,12 @@
 // Bandwidth: copy, scale, add, triad and read over arrays far larger than a last-level cache.
 // GB/s counts the bytes each launch reads plus the bytes it writes, at 1e9 bytes per GB.
 #include <cmath>
+#include <algorithm>
 #include <exception>
+#include <thread>
 
 #include "bench/benchmark.hpp"
+#include "bench/inputs.hpp"
 #include "bench/verify.hpp"
 #include "device/session.hpp"
 
@@ -16,12 +19,28 @@ constexpr float scale_factor = 0.375f;
 
 std::string mib(std::uint64_t bytes) { return std::to_string(double(bytes) / 1048576.0).substr(0, 8) + " MiB"; }
 
-// The arrays every stream benchmark shares: filled once, with host copies kept for verification.
+// The arrays every stream benchmark shares, filled once; the host recomputes inputs from a and b.
 struct StreamData {
   std::size_t floats = 0;  // per array
-  std::vector<float> a, b;
+  RandomFloats a, b;
   cl::Buffer da, db, dc, dsums;
+  StreamData(std::size_t n, std::uint64_t seed) : floats(n), a(seed), b(seed ^ 0xb5b5b5b5b5b5b5b5ULL) {}
 };
+
+// Written through a mapping (zero-copy on host-memory devices) by all host threads: generating and
+// first-touching hundreds of MiB is otherwise the slowest part of a quick run.
+void fill(cl::CommandQueue& queue, const cl::Buffer& buffer, std::size_t count, const RandomFloats& values) {
+  auto* p = static_cast<float*>(
+      queue.enqueueMapBuffer(buffer, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, count * sizeof(float)));
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+  std::vector<std::thread> workers;
+  for (std::size_t t = 0; t < threads; ++t)
+    workers.emplace_back([=, &values] {
+      for (std::size_t i = count * t / threads; i < count * (t + 1) / threads; ++i) p[i] = values[i];
+    });
+  for (auto& w : workers) w.join();
+  queue.enqueueUnmapMemObject(buffer, p);
+}
 
 class StreamInputs {
  public:
@@ -49,31 +68,27 @@ class StreamInputs {
       throw Unsupported("three arrays of " + mib(bytes) + " exceed the device's global memory");
     // Whole read blocks at the widest vector, so every width and kernel covers the same floats.
     const std::size_t granule = 16 * read_fetch * read_local_max;
-    auto d = std::make_unique<StreamData>();
-    d->floats = std::size_t(bytes / sizeof(float)) / granule * granule;
-    if (d->floats == 0)
+    const std::size_t floats = std::size_t(bytes / sizeof(float)) / granule * granule;
+    if (floats == 0)
       throw Unsupported("array of " + std::to_string(bytes) + " bytes is below one read block (" +
                         std::to_string(granule * sizeof(float)) + " bytes)");
-    d->a = random_floats(d->floats, s.seed);
-    d->b = random_floats(d->floats, s.seed ^ 0xb5b5b5b5b5b5b5b5ULL);
-    const std::size_t n = d->floats * sizeof(float);
+    auto d = std::make_unique<StreamData>(floats, s.seed);
+    const std::size_t n = floats * sizeof(float);
     auto& ctx = session.context();
-    d->da = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n, d->a.data());
-    d->db = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, n, d->b.data());
-    d->dc = cl::Buffer(ctx, CL_MEM_READ_WRITE, n);
+    d->da = cl::Buffer(ctx, CL_MEM_READ_ONLY, n);
+    d->db = cl::Buffer(ctx, CL_MEM_READ_ONLY, n);
+    d->dc = cl::Buffer(ctx, CL_MEM_READ_WRITE, n);  // first touched by the warm-up launches
     d->dsums = cl::Buffer(ctx, CL_MEM_READ_WRITE, n / read_fetch);
     auto& q = session.queue();
+    fill(q, d->da, floats, d->a);
+    fill(q, d->db, floats, d->b);
     if (s.fault == Fault::CorruptInput) {
-      // The host copies stay clean: every kernel that reads element k must now disagree with them.
-      const std::size_t k = d->floats / 2 + 5;
+      // The host's values stay clean: every kernel that reads element k must now disagree with them.
+      const std::size_t k = floats / 2 + 5;
       const float wrong_a = d->a[k] + 1048576.0f, wrong_b = d->b[k] + 1048576.0f;
       q.enqueueWriteBuffer(d->da, CL_TRUE, k * sizeof(float), sizeof(float), &wrong_a);
       q.enqueueWriteBuffer(d->db, CL_TRUE, k * sizeof(float), sizeof(float), &wrong_b);
     }
-    // Touch the output once so page faults of first use are not timed.
-    const float zero = 0;
-    q.enqueueFillBuffer(d->dc, zero, 0, n);
-    q.enqueueFillBuffer(d->dsums, zero, 0, n / read_fetch);
     q.finish();
     return d;
   }
@@ -143,8 +158,8 @@ class StreamBenchmark final : public Benchmark {
       return check_read_sums(d.a, sums.data(), items, std::size_t(width_), local_size_, read_fetch);
     }
     MappedFloats c(queue, d.dc, d.floats);
-    const float* a = d.a.data();
-    const float* b = d.b.data();
+    const RandomFloats& a = d.a;
+    const RandomFloats& b = d.b;
     switch (op_.op) {
       case Op::Copy: return check_elements(c.data(), d.floats, [&](std::size_t i) { return a[i]; });
       case Op::Scale: return check_elements(c.data(), d.floats, [&](std::size_t i) { return scale_factor * a[i]; });

@@ -25,7 +25,7 @@ std::string mismatch_message(std::size_t index, std::size_t count, float got, fl
   return text;
 }
 
-std::string check_read_sums(const std::vector<float>& a, const float* sums, std::size_t items, std::size_t width,
+std::string check_read_sums(const RandomFloats& a, const float* sums, std::size_t items, std::size_t width,
                             std::size_t local, int fetch) {
   std::vector<float> lanes(width);
   std::size_t wrong = 0, first = 0;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/inputs.hpp"
 #include "device/opencl.hpp"
 
 namespace volperf::bench {
@@ -53,7 +54,7 @@ std::string check_elements(const float* got, std::size_t count, ExpectedAt expec
 
 // stream_read's per-work-item sums, repeated in the kernel's order (block layout, pairwise lanes);
 // a relative tolerance leaves room for a device that adds in another order.
-std::string check_read_sums(const std::vector<float>& a, const float* sums, std::size_t items, std::size_t width,
+std::string check_read_sums(const RandomFloats& a, const float* sums, std::size_t items, std::size_t width,
                             std::size_t local, int fetch);
 
 }  // namespace volperf::bench
