@@ -165,14 +165,14 @@ class StreamBenchmark final : public Benchmark {
       case Op::Scale: return check_elements(c.data(), d.floats, [&](std::size_t i) { return scale_factor * a[i]; });
       case Op::Add: return check_elements(c.data(), d.floats, [&](std::size_t i) { return a[i] + b[i]; });
       default:
-        // A device may or may not fuse a + q * b into one FMA; both roundings are right.
+        // A device may or may not fuse a + q * b into one FMA; both roundings are right. Fused first:
+        // compilers contract by default (FP_CONTRACT is on in OpenCL C).
         return check_elements(
-            c.data(), d.floats,
+            c.data(), d.floats, [&](std::size_t i) { return std::fma(scale_factor, b[i], a[i]); },
             [&](std::size_t i) {
               const float product = scale_factor * b[i];
-              return a[i] + product;
-            },
-            [&](std::size_t i) { return std::optional<float>(std::fma(scale_factor, b[i], a[i])); });
+              return std::optional<float>(a[i] + product);
+            });
     }
   }
 

@@ -1,11 +1,9 @@
 #pragma once
-// Checks of kernel outputs against values the host computes from its own copy of the inputs.
-#include <cmath>
+// Checks of kernel outputs against values the host recomputes from the inputs' generator.
 #include <cstring>
+#include <functional>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include "bench/inputs.hpp"
 #include "device/opencl.hpp"
@@ -36,20 +34,30 @@ struct NoAlternative {
 
 std::string mismatch_message(std::size_t index, std::size_t count, float got, float expected, std::size_t wrong);
 
+// Wrong elements of one range [begin, end): how many, and the first.
+struct Mismatches {
+  std::size_t wrong = 0, first = 0;
+};
+// Runs check over `count` elements split across the host's threads (verifying hundreds of MiB is
+// otherwise a large part of a run) and merges the ranges' findings.
+Mismatches parallel_check(std::size_t count, const std::function<Mismatches(std::size_t, std::size_t)>& check);
+
 // Exact comparison of every element with expected_at(i); alternative_at(i), asked only on a mismatch,
 // may name a second right answer (a multiply-add fused or not). The message names the first wrong
 // element and how many there are.
 template <class ExpectedAt, class AlternativeAt = NoAlternative>
 std::string check_elements(const float* got, std::size_t count, ExpectedAt expected_at,
                            AlternativeAt alternative_at = {}) {
-  std::size_t wrong = 0, first = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (same_bits(got[i], expected_at(i))) continue;
-    if (const std::optional<float> alternative = alternative_at(i); alternative && same_bits(got[i], *alternative))
-      continue;
-    if (wrong++ == 0) first = i;
-  }
-  return wrong ? mismatch_message(first, count, got[first], expected_at(first), wrong) : "";
+  const Mismatches m = parallel_check(count, [&](std::size_t begin, std::size_t end) {
+    Mismatches part;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (same_bits(got[i], expected_at(i))) continue;
+      if (const std::optional<float> alt = alternative_at(i); alt && same_bits(got[i], *alt)) continue;
+      if (part.wrong++ == 0) part.first = i;
+    }
+    return part;
+  });
+  return m.wrong ? mismatch_message(m.first, count, got[m.first], expected_at(m.first), m.wrong) : "";
 }
 
 // stream_read's per-work-item sums, repeated in the kernel's order (block layout, pairwise lanes);

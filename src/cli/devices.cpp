@@ -57,7 +57,7 @@ void run_devices(const Globals& g, const DevicesOptions& o) {
   if (std::filesystem::exists(g.db_path)) db.emplace(store::Database::open(g.db_path, {.create = false, .read_only = true}));
   nlohmann::json list = nlohmann::json::array();
   Table table({"sel", "type", "name", "platform", "CUs", "stream proc.", "rule", "MHz", "global mem",
-               "max alloc", "GB/s", "GFLOPS", "fingerprint"});
+               "max alloc", "meas. GB/s", "meas. GFLOPS", "fingerprint"});
   std::size_t usable = 0;
   for (const auto& d : devices) {
     nlohmann::json j = device::to_json(d);

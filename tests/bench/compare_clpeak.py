@@ -2,10 +2,11 @@
 """volperf bench against the Debian clpeak (1.1.2), alternated back to back (not part of ctest).
 
 Each round holds /tmp/volperf-bench.lock and runs, in turn: clpeak --global-bandwidth, volperf's
-bandwidth benchmarks, clpeak --compute-sp, volperf's fp32_mad, and a native AVX-512 FMA program
-(native_fma.c, 12 chains per thread) where the host can build and run it. The medians over rounds
-are compared: best bandwidth within +-15 % of clpeak's float16 row; best FP32 against 85 % of the
-78 GFLOPS reference and against the native ceiling measured in the same rounds.
+bandwidth benchmarks, a native OpenMP read/copy/triad program (native_stream.c), clpeak --compute-sp,
+volperf's fp32_mad, and a native AVX-512 FMA program (native_fma.c, 12 chains per thread); the native
+programs only where the host can build and run them. The medians over rounds are compared: best
+bandwidth within +-15 % of clpeak's float16 row and against the native best; best FP32 against 85 %
+of the 78 GFLOPS reference and against the native ceiling measured in the same rounds.
 
 usage: tests/bench/compare_clpeak.py [--rounds N] [--volperf build/volperf] [--quick]
 """
@@ -41,17 +42,27 @@ def volperf(binary, db, args):
     return json.loads(proc.stdout)
 
 
-def native_fma(tmp):
-    exe = os.path.join(tmp, "native_fma")
+def native(tmp, name, flags):
+    """Builds and runs tests/bench/<name>.c; its stdout, or None where the host cannot."""
+    exe = os.path.join(tmp, name)
     if not os.path.exists(exe):
-        build = subprocess.run(["gcc", "-O2", "-mavx512f", "-mfma", "-fopenmp", os.path.join(HERE, "native_fma.c"),
-                                "-o", exe], capture_output=True, text=True)
+        build = subprocess.run(["gcc", "-O2", "-fopenmp"] + flags + [os.path.join(HERE, name + ".c"), "-o", exe],
+                               capture_output=True, text=True)
         if build.returncode != 0:
             return None
     run = subprocess.run([exe], capture_output=True, text=True)
-    if run.returncode != 0:  # no AVX-512 on this host
-        return None
-    return float(run.stdout.split()[0])
+    return run.stdout if run.returncode == 0 else None  # e.g. no AVX-512 on this host
+
+
+def native_fma(tmp):
+    out = native(tmp, "native_fma", ["-mavx512f", "-mfma"])
+    return float(out.split()[0]) if out else None
+
+
+def native_bandwidth(tmp):
+    """Best of the medians of read, copy and triad, GB/s."""
+    out = native(tmp, "native_stream", ["-march=native"])
+    return max(float(m) for m in re.findall(r"median\s+([0-9.]+)", out)) if out else None
 
 
 def summary(name, values, unit):
@@ -68,7 +79,7 @@ def main():
     p.add_argument("--quick", action="store_true", help="volperf bench --quick instead of its default sizes")
     a = p.parse_args()
     size = ["--quick"] if a.quick else []
-    rows = {k: [] for k in ("clpeak_bw", "volperf_bw", "clpeak_sp", "volperf_sp", "native")}
+    rows = {k: [] for k in ("clpeak_bw", "volperf_bw", "native_bw", "clpeak_sp", "volperf_sp", "native")}
     best_rows = []
     with tempfile.TemporaryDirectory() as tmp:
         db = os.path.join(tmp, "compare.sqlite")
@@ -82,6 +93,9 @@ def main():
                 rows["volperf_bw"].append(bw["bandwidth_gbs"])
                 best = max((r for r in bw["results"] if r["status"] == "ok"), key=lambda r: r["value"])
                 best_rows.append(f"{best['metric']} width {best['width']}")
+                native_bw = native_bandwidth(tmp)
+                if native_bw is not None:
+                    rows["native_bw"].append(native_bw)
                 rows["clpeak_sp"].append(clpeak_float16("--compute-sp", "Single-precision compute"))
                 sp = volperf(a.volperf, db, size + ["--only", "fp32_mad"])
                 rows["volperf_sp"].append(sp["fp32_gflops"])
@@ -89,16 +103,19 @@ def main():
                 if native is not None:
                     rows["native"].append(native)
                 print(f"round {i + 1}: clpeak bw {rows['clpeak_bw'][-1]:.2f}, volperf bw {bw['bandwidth_gbs']:.2f} "
-                      f"({best_rows[-1]}), clpeak sp {rows['clpeak_sp'][-1]:.2f}, volperf sp "
+                      f"({best_rows[-1]}), native bw {native_bw}, clpeak sp {rows['clpeak_sp'][-1]:.2f}, volperf sp "
                       f"{sp['fp32_gflops']:.2f}, native {native}\n  before: {before}\n  after:  {uptime()}",
                       flush=True)
     print()
     print(summary("clpeak 1.1.2 global bw float16", rows["clpeak_bw"], "GB/s"))
     print(summary("volperf best bandwidth", rows["volperf_bw"], "GB/s"))
+    print(summary("native OpenMP read/copy/triad", rows["native_bw"], "GB/s"))
     print(summary("clpeak 1.1.2 compute-sp float16", rows["clpeak_sp"], "GFLOPS"))
     print(summary("volperf best fp32_mad", rows["volperf_sp"], "GFLOPS"))
     print(summary("native AVX-512 FMA, 12 chains", rows["native"], "GFLOPS"))
     bw_ratio = statistics.median(rows["volperf_bw"]) / statistics.median(rows["clpeak_bw"])
+    if rows["native_bw"]:
+        print(f"bandwidth: volperf / native = {statistics.median(rows['volperf_bw']) / statistics.median(rows['native_bw']):.3f}")
     sp = statistics.median(rows["volperf_sp"])
     print(f"\nbandwidth: volperf / clpeak = {bw_ratio:.3f} (target 0.85..1.15: {'met' if 0.85 <= bw_ratio <= 1.15 else 'NOT met'})")
     print(f"fp32: volperf / 78 GFLOPS = {sp / 78:.3f} (target >= 0.85: {'met' if sp >= 0.85 * 78 else 'NOT met'})")

@@ -237,3 +237,13 @@ TEST_CASE("volperf bench refuses bad options before touching the database", "[be
   CHECK(r.exit_code == 2);
   CHECK_FALSE(std::filesystem::exists(db));
 }
+
+TEST_CASE("volperf devices refuses an unusable database and leaves it as it was", "[bench][cli]") {
+  test::TempDir dir;
+  const std::string db = dir.file("v.sqlite");
+  test::write_file(db, "this is not an SQLite database, it only has the name of one\n");
+  const auto r = test::run_volperf("devices --json --db " + db);
+  CHECK(r.exit_code == 5);
+  CHECK_THAT(r.err, Catch::StartsWith("volperf: error: " + db));
+  CHECK(test::read_file(db) == "this is not an SQLite database, it only has the name of one\n");
+}
