@@ -69,10 +69,15 @@ std::vector<std::string> metric_names();
 // One device_measurement row; its own statement, so it is durable when this returns.
 void store_result(const store::Database& db, std::int64_t run_id, std::int64_t device_id, const BenchResult& result);
 
-// The device's most recent measured figures (best bandwidth, best FP32, launch latency) and the run
-// they came from; nullopt when the database has no ok measurement for that fingerprint.
+// The device's most recent ok figure of each kind (best bandwidth row, best fp32_mad row,
+// launch_latency), each from the newest run that measured it, so a run of only some benchmarks does
+// not hide the others; run_uuid and measured_at name the newest of those runs.
+struct MeasuredFigure {
+  double value = 0;
+  std::string run_uuid, measured_at;
+};
 struct MeasuredFigures {
-  std::optional<double> bandwidth_gbs, fp32_gflops, launch_latency_us;
+  std::optional<MeasuredFigure> bandwidth_gbs, fp32_gflops, launch_latency_us;
   std::string measured_at, run_uuid;
 };
 std::optional<MeasuredFigures> latest_figures(const store::Database& db, const std::string& fingerprint);

@@ -21,31 +21,34 @@ void store_result(const store::Database& db, std::int64_t run_id, std::int64_t d
       .run();
 }
 
-std::optional<MeasuredFigures> latest_figures(const store::Database& db, const std::string& fingerprint) {
-  // All figures come from one run, the newest with any ok measurement of this device, so they are
-  // comparable with each other.
-  auto run = db.prepare(R"(
-    SELECT r.run_id, r.uuid, coalesce(r.finished_at, r.started_at)
+namespace {
+
+// The best ok value of the metrics matching `pattern` in the newest run that has one.
+std::optional<MeasuredFigure> latest_figure(const store::Database& db, const std::string& fingerprint,
+                                            const std::string& pattern) {
+  auto s = db.prepare(R"(
+    SELECT max(m.value), r.uuid, coalesce(r.finished_at, r.started_at)
     FROM device_measurement m JOIN device d ON d.device_id = m.device_id JOIN run r ON r.run_id = m.run_id
-    WHERE d.fingerprint = ? AND m.status = 'ok'
-    ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)");
-  run.bind_all(fingerprint);
-  if (!run.step()) return std::nullopt;
+    WHERE d.fingerprint = ? AND m.status = 'ok' AND m.metric LIKE ? ESCAPE '\'
+    GROUP BY r.run_id ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)");
+  s.bind_all(fingerprint, pattern);
+  if (!s.step()) return std::nullopt;
+  return MeasuredFigure{s.real(0), s.text(1), s.text(2)};
+}
+
+}  // namespace
+
+std::optional<MeasuredFigures> latest_figures(const store::Database& db, const std::string& fingerprint) {
   MeasuredFigures f;
-  const std::int64_t run_id = run.int64(0);
-  f.run_uuid = run.text(1);
-  f.measured_at = run.text(2);
-  auto figures = db.prepare(R"(
-    SELECT max(CASE WHEN metric LIKE 'bandwidth\_%' ESCAPE '\' THEN value END),
-           max(CASE WHEN metric = 'fp32_mad' THEN value END),
-           max(CASE WHEN metric = 'launch_latency' THEN value END)
-    FROM device_measurement m JOIN device d ON d.device_id = m.device_id
-    WHERE m.run_id = ? AND d.fingerprint = ? AND m.status = 'ok')");
-  figures.bind_all(run_id, fingerprint);
-  figures.step();
-  f.bandwidth_gbs = figures.real_or_null(0);
-  f.fp32_gflops = figures.real_or_null(1);
-  f.launch_latency_us = figures.real_or_null(2);
+  f.bandwidth_gbs = latest_figure(db, fingerprint, "bandwidth\\_%");
+  f.fp32_gflops = latest_figure(db, fingerprint, "fp32\\_mad");
+  f.launch_latency_us = latest_figure(db, fingerprint, "launch\\_latency");
+  for (const auto* figure : {&f.bandwidth_gbs, &f.fp32_gflops, &f.launch_latency_us})
+    if (*figure && (*figure)->measured_at > f.measured_at) {
+      f.measured_at = (*figure)->measured_at;
+      f.run_uuid = (*figure)->run_uuid;
+    }
+  if (f.run_uuid.empty()) return std::nullopt;
   return f;
 }
 

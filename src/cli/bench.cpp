@@ -19,6 +19,9 @@ struct BenchCliOptions {
 
 std::string width_name(int width) { return width == 1 ? "float" : "float" + std::to_string(width); }
 
+// Launch latency has no vector width; its rows are stored with width 1.
+std::string width_cell(const bench::BenchResult& r) { return r.metric.starts_with("launch_") ? "-" : width_name(r.width); }
+
 std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
 
 void print_report(const device::DeviceInfo& d, const bench::BenchReport& report, const store::RunRow& run,
@@ -32,7 +35,7 @@ void print_report(const device::DeviceInfo& d, const bench::BenchReport& report,
     std::string status = r.status;
     if (r.high_variance()) status += " (high variance)";
     if (!r.ok()) status += ": " + first_line(r.reason);
-    table.add({r.metric, width_name(r.width), cell(r.value, 2), r.unit, cell(r.min, 2), cell(r.max, 2), cell(r.mad, 2),
+    table.add({r.metric, width_cell(r), cell(r.value, 2), r.unit, cell(r.min, 2), cell(r.max, 2), cell(r.mad, 2),
                r.cv ? format_fixed(*r.cv * 100, 1) : "-", std::to_string(r.n), r.timer, status});
   }
   table.print();

@@ -42,12 +42,17 @@ std::string probe(const device::DeviceInfo& info) {
 
 // The latest `volperf bench` figures beside the derived ones; null where nothing was measured.
 void add_measured(nlohmann::json& j, const std::optional<bench::MeasuredFigures>& f) {
-  auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  j["measured_bandwidth_gbs"] = f ? optional(f->bandwidth_gbs) : nullptr;
-  j["measured_fp32_gflops"] = f ? optional(f->fp32_gflops) : nullptr;
-  j["measured_launch_latency_us"] = f ? optional(f->launch_latency_us) : nullptr;
+  auto value = [](const std::optional<bench::MeasuredFigure>& m) { return m ? nlohmann::json(m->value) : nullptr; };
+  auto run = [](const std::optional<bench::MeasuredFigure>& m) { return m ? nlohmann::json(m->run_uuid) : nullptr; };
+  j["measured_bandwidth_gbs"] = f ? value(f->bandwidth_gbs) : nullptr;
+  j["measured_fp32_gflops"] = f ? value(f->fp32_gflops) : nullptr;
+  j["measured_launch_latency_us"] = f ? value(f->launch_latency_us) : nullptr;
   j["measured_at"] = f ? nlohmann::json(f->measured_at) : nullptr;
   j["measured_run"] = f ? nlohmann::json(f->run_uuid) : nullptr;
+  j["measured_runs"] = f ? nlohmann::json{{"bandwidth", run(f->bandwidth_gbs)},
+                                          {"fp32", run(f->fp32_gflops)},
+                                          {"launch_latency", run(f->launch_latency_us)}}
+                         : nullptr;
 }
 
 void run_devices(const Globals& g, const DevicesOptions& o) {
@@ -63,7 +68,7 @@ void run_devices(const Globals& g, const DevicesOptions& o) {
     nlohmann::json j = device::to_json(d);
     const auto measured = db ? bench::latest_figures(*db, d.fingerprint) : std::nullopt;
     add_measured(j, measured);
-    auto figure = [](const std::optional<double>& v) { return v ? format_fixed(*v, 1) : std::string("-"); };
+    auto figure = [](const std::optional<bench::MeasuredFigure>& m) { return m ? format_fixed(m->value, 1) : "-"; };
     std::string status;
     if (o.check) {
       status = probe(d);

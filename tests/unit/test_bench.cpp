@@ -184,10 +184,27 @@ TEST_CASE("stored measurements match the report", "[bench][store]") {
   const auto figures = bench::latest_figures(db, session().info().fingerprint);
   REQUIRE(figures);
   CHECK(figures->run_uuid == run.uuid);
-  CHECK(figures->bandwidth_gbs == report.best_bandwidth_gbs);
-  CHECK(figures->fp32_gflops == report.best_fp32_gflops);
-  CHECK(figures->launch_latency_us == report.launch_latency_us);
+  REQUIRE(figures->bandwidth_gbs);
+  REQUIRE(figures->fp32_gflops);
+  REQUIRE(figures->launch_latency_us);
+  CHECK(figures->bandwidth_gbs->value == *report.best_bandwidth_gbs);
+  CHECK(figures->fp32_gflops->value == *report.best_fp32_gflops);
+  CHECK(figures->launch_latency_us->value == *report.launch_latency_us);
   CHECK_FALSE(bench::latest_figures(db, "no-such-fingerprint"));
+
+  // A later run of one benchmark replaces that figure only.
+  const auto later = store::begin_run(db, {.kind = "bench", .device_id = device_id});
+  options.only = {"launch_latency"};
+  const auto latency = bench::run_benchmarks(session(), options, [&](const bench::BenchResult& r) {
+    bench::store_result(db, later.run_id, device_id, r);
+  });
+  const auto updated = bench::latest_figures(db, session().info().fingerprint);
+  REQUIRE(updated);
+  CHECK(updated->run_uuid == later.uuid);
+  CHECK(updated->launch_latency_us->run_uuid == later.uuid);
+  CHECK(updated->launch_latency_us->value == *latency.launch_latency_us);
+  CHECK(updated->bandwidth_gbs->run_uuid == run.uuid);
+  CHECK(updated->fp32_gflops->value == *report.best_fp32_gflops);
 }
 
 TEST_CASE("volperf bench --quick --json stores a run that devices --json shows", "[bench][cli]") {
