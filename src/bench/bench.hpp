@@ -63,6 +63,10 @@ BenchReport run_benchmarks(device::Session& session, const BenchOptions& options
 // opens the database.
 void check_options(const BenchOptions& options);
 
+// The options with every default filled in (widths, array_bytes, budget_s, warmup, sample bounds,
+// seed), as recorded in a run's parameters.
+nlohmann::json resolved_settings(const BenchOptions& options);
+
 // The names run_benchmarks knows, for --only style selections and their error messages.
 std::vector<std::string> metric_names();
 

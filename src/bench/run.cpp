@@ -29,6 +29,13 @@ std::vector<std::string> metric_names() {
   return names;
 }
 
+nlohmann::json resolved_settings(const BenchOptions& options) {
+  const Settings s = resolve(options);
+  return {{"quick", s.quick},           {"widths", s.widths},           {"array_bytes", s.array_bytes},
+          {"budget_s", s.budget_s},     {"warmup", s.warmup},           {"min_samples", s.min_samples},
+          {"max_samples", s.max_samples}, {"seed", s.seed},             {"only", options.only}};
+}
+
 std::size_t BenchReport::failed() const {
   return std::size_t(std::count_if(results.begin(), results.end(), [](auto& r) { return r.status == "failed"; }));
 }

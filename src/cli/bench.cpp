@@ -74,8 +74,7 @@ void run_bench(Globals& g, const BenchCliOptions& o) {
     start.platform = d.platform_name;
     start.driver_version = d.driver_version;
     start.seed = std::int64_t(options.seed);
-    start.parameters = {{"quick", o.quick}, {"only", o.only}, {"widths", o.widths},
-                        {"array_bytes", options.array_bytes}, {"budget_s", options.budget_s}};
+    start.parameters = bench::resolved_settings(options);
     const store::RunRow run = store::begin_run(db, start);
     bench::BenchReport report;
     std::string status, reason;
