@@ -1,6 +1,7 @@
 // Bandwidth: copy, scale, add, triad and read over arrays far larger than a last-level cache.
 // GB/s counts the bytes each launch reads plus the bytes it writes, at 1e9 bytes per GB.
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <exception>
 #include <thread>
@@ -17,7 +18,11 @@ constexpr int read_fetch = 16;       // vectors each work-item of stream_read su
 constexpr std::size_t read_local_max = 256;
 constexpr float scale_factor = 0.375f;
 
-std::string mib(std::uint64_t bytes) { return std::to_string(double(bytes) / 1048576.0).substr(0, 8) + " MiB"; }
+std::string mib(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MiB", double(bytes) / 1048576.0);
+  return text;
+}
 
 // The arrays every stream benchmark shares, filled once; the host recomputes inputs from a and b.
 struct StreamData {
