@@ -61,7 +61,7 @@ def native_fma(tmp):
 
 def native_bandwidth(tmp):
     """Best of the medians of read, copy and triad, GB/s."""
-    out = native(tmp, "native_stream", ["-march=native"])
+    out = native(tmp, "native_stream", ["-O3", "-march=native", "-mprefer-vector-width=512"])
     return max(float(m) for m in re.findall(r"median\s+([0-9.]+)", out)) if out else None
 
 
@@ -79,7 +79,8 @@ def main():
     p.add_argument("--quick", action="store_true", help="volperf bench --quick instead of its default sizes")
     a = p.parse_args()
     size = ["--quick"] if a.quick else []
-    rows = {k: [] for k in ("clpeak_bw", "volperf_bw", "native_bw", "clpeak_sp", "volperf_sp", "native")}
+    rows = {k: [] for k in ("clpeak_bw", "volperf_bw", "volperf_read16", "native_bw", "clpeak_sp", "volperf_sp",
+                            "native")}
     best_rows = []
     with tempfile.TemporaryDirectory() as tmp:
         db = os.path.join(tmp, "compare.sqlite")
@@ -93,6 +94,10 @@ def main():
                 rows["volperf_bw"].append(bw["bandwidth_gbs"])
                 best = max((r for r in bw["results"] if r["status"] == "ok"), key=lambda r: r["value"])
                 best_rows.append(f"{best['metric']} width {best['width']}")
+                # clpeak's kernel is read-only; volperf's read row at float16 is the like-for-like one.
+                read16 = [r["value"] for r in bw["results"] if r["metric"] == "bandwidth_read" and r["width"] == 16
+                          and r["status"] == "ok"]
+                rows["volperf_read16"] += read16
                 native_bw = native_bandwidth(tmp)
                 if native_bw is not None:
                     rows["native_bw"].append(native_bw)
@@ -109,11 +114,15 @@ def main():
     print()
     print(summary("clpeak 1.1.2 global bw float16", rows["clpeak_bw"], "GB/s"))
     print(summary("volperf best bandwidth", rows["volperf_bw"], "GB/s"))
+    print(summary("volperf bandwidth_read float16", rows["volperf_read16"], "GB/s"))
     print(summary("native OpenMP read/copy/triad", rows["native_bw"], "GB/s"))
     print(summary("clpeak 1.1.2 compute-sp float16", rows["clpeak_sp"], "GFLOPS"))
     print(summary("volperf best fp32_mad", rows["volperf_sp"], "GFLOPS"))
     print(summary("native AVX-512 FMA, 12 chains", rows["native"], "GFLOPS"))
     bw_ratio = statistics.median(rows["volperf_bw"]) / statistics.median(rows["clpeak_bw"])
+    if rows["volperf_read16"]:
+        print(f"bandwidth: volperf read float16 / clpeak = "
+              f"{statistics.median(rows['volperf_read16']) / statistics.median(rows['clpeak_bw']):.3f}")
     if rows["native_bw"]:
         print(f"bandwidth: volperf / native = {statistics.median(rows['volperf_bw']) / statistics.median(rows['native_bw']):.3f}")
     sp = statistics.median(rows["volperf_sp"])

@@ -1,6 +1,7 @@
 /* Native memory-bandwidth yardstick for a CPU: read (sum), copy and triad over 256 MiB arrays with one
  * OpenMP thread per core, best and median of 20 repetitions each, GB/s = 1e9 bytes read + written per
- * second (the convention volperf uses). Build: gcc -O2 -march=native -fopenmp native_stream.c */
+ * second (the convention volperf uses). Full-line 512-bit stores matter on Zen (triad +40 % here):
+ * gcc -O3 -march=native -mprefer-vector-width=512 -fopenmp native_stream.c */
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
