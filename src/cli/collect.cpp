@@ -1,0 +1,111 @@
+// volperf collect: the nightly job. Micro-benchmarks, then the configuration sequence on every volume.
+#include <cstdio>
+
+#include "cli/command.hpp"
+#include "collect/collector.hpp"
+#include "collect/interrupt.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "store/database.hpp"
+
+namespace volperf::cli {
+namespace {
+
+struct CollectCli {
+  collect::CollectOptions options;
+  std::string image = "512x512";
+  bool quick = false, no_bench = false;
+};
+
+void parse_image(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(text);
+    std::size_t used = 0;
+    w = std::stoi(text.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument(text);
+    h = std::stoi(text.substr(x + 1), &used);
+    if (used != text.size() - x - 1) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    fail_usage("--image must be WIDTHxHEIGHT (e.g. 512x512), not '" + text + "'");
+  }
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) fail_usage("--image " + text + " is outside 1x1 .. 16384x16384");
+}
+
+void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
+  collect::CollectOptions& o = c.options;
+  // --quick: a smaller version of everything, unless an option was given explicitly.
+  if (c.quick) {
+    if (!cmd->count("--configs")) o.configs = 8;
+    if (!cmd->count("--image")) c.image = "256x256";
+    if (!cmd->count("--budget-ms")) o.budget_ms = 100;
+    if (!cmd->count("--min-reps")) o.min_reps = 3;
+    if (!cmd->count("--warmup")) o.warmup = 1;
+    o.bench_quick = true;
+  }
+  parse_image(c.image, o.width, o.height);
+  o.bench = !c.no_bench;
+  if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
+  if (g.json) log::set_level(log::Level::Quiet);
+
+  auto db = store::Database::open(g.db_path);
+  const auto outcomes = collect::collect(db, o);
+
+  nlohmann::json runs = nlohmann::json::array(), averages = nlohmann::json::array();
+  std::string status = "complete";
+  for (const auto& r : outcomes) {
+    runs.push_back(collect::to_json(r));
+    for (const auto& a : collect::to_json(r)["averages"]) averages.push_back(a);
+    if (r.status != "complete") status = r.status;
+  }
+  if (g.json) {
+    print_json({{"run_id", outcomes.empty() ? nlohmann::json() : nlohmann::json(outcomes.front().run_uuid)},
+                {"status", status},
+                {"runs", runs},
+                {"averages", averages}});
+  } else {
+    Table table({"device", "volume", "mean ms", "+/- ms (95 %)", "configs", "failed"});
+    for (const auto& r : outcomes)
+      for (const auto& a : r.averages)
+        table.add({a.device, a.volume, format_fixed(a.mean_ms, 3), format_fixed(a.spread_ms, 3),
+                   std::to_string(a.configs), std::to_string(a.failed_configs)});
+    table.print();
+    for (const auto& r : outcomes)
+      std::printf("run %s on %s: %s (%d of %d configurations)\n", r.run_uuid.c_str(), r.device.c_str(),
+                  r.status.c_str(), r.configs_done, r.configs_total);
+  }
+  if (collect::interrupted()) {
+    const auto* first = outcomes.empty() ? nullptr : &outcomes.front();
+    log::warn("collection interrupted; continue it with 'volperf collect --resume " +
+              (first ? first->run_uuid : std::string("latest")) + "'");
+    g.exit_code = 128 + collect::interrupt_signal();  // shells report 130 for Ctrl-C
+  }
+}
+
+void setup(CLI::App& parent, Globals& g) {
+  auto c = std::make_shared<CollectCli>();
+  auto& o = c->options;
+  CLI::App* cmd = parent.add_subcommand(
+      "collect", "Micro-benchmarks, then time the ray caster over a volume set with a deterministic sequence "
+                 "of configurations; one transaction per finished configuration");
+  cmd->add_option("--device", o.device_selector, "device: P:D, index, name substring, fingerprint, or all");
+  cmd->add_option("--volumes", o.volume_paths, "volume files or directories (default db/volumes)");
+  cmd->add_option("--configs", o.configs, "configurations per volume")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "seed of the configuration sequence (same seed, same sequence)")->capture_default_str();
+  cmd->add_option("--image", c->image, "image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--budget-ms", o.budget_ms, "wall time each configuration is rendered for after warm-up")
+      ->capture_default_str();
+  cmd->add_option("--min-reps", o.min_reps, "timed frames per configuration at least")->capture_default_str();
+  cmd->add_option("--max-reps", o.max_reps, "timed frames per configuration at most")->capture_default_str();
+  cmd->add_option("--warmup", o.warmup, "untimed frames before timing")->capture_default_str();
+  cmd->add_option("--noise-threshold", o.noise_threshold, "for the stored volume statistics")->capture_default_str();
+  cmd->add_flag("--quick", c->quick, "8 configurations at 256x256 for 100 ms each, quick micro-benchmarks");
+  cmd->add_flag("--no-bench", c->no_bench, "skip the micro-benchmarks");
+  cmd->add_option("--resume", o.resume, "continue an unfinished run: its UUID, or 'latest' on this host");
+  cmd->callback([&g, c, cmd] { run_collect(g, *c, cmd); });
+}
+
+VOLPERF_COMMAND(40, setup);
+
+}  // namespace
+}  // namespace volperf::cli

@@ -1,0 +1,165 @@
+#include "collect/collector.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "bench/bench.hpp"
+#include "collect/device_lock.hpp"
+#include "collect/interrupt.hpp"
+#include "collect/run_plan.hpp"
+#include "collect/timing.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "device/session.hpp"
+#include "render/renderer.hpp"
+#include "store/records.hpp"
+#include "store/volumes.hpp"
+#include "volume/io.hpp"
+#include "volume/stats.hpp"
+
+namespace volperf::collect {
+
+namespace {
+
+std::string eta(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const int s = int(seconds + 0.5);
+  return std::to_string(s / 60) + "m" + (s % 60 < 10 ? "0" : "") + std::to_string(s % 60) + "s";
+}
+
+// One device, one run: bench, then every (volume, configuration) not yet stored for this run.
+RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, RunPlan& plan) {
+  DeviceLock lock(info.fingerprint, info.name);
+  device::Session session(info);
+  if (!session.profiling())
+    log::warn(info.name + ": no profiling queue; kernel times fall back to the host clock");
+
+  const std::int64_t device_id = store::upsert_device(db, info);
+  if (!plan.run_id)
+    start_run(db, plan, device_id);
+  else
+    db.prepare("UPDATE run SET status = 'running', status_reason = NULL, finished_at = NULL WHERE run_id = ?")
+        .bind_all(*plan.run_id)
+        .run();
+  RunOutcome out{plan.run_uuid, info.name, "running", *plan.run_id, 0,
+                 int(plan.volumes.size() * plan.sequence.size()), {}};
+
+  if (plan.bench && !bench_done(db, *plan.run_id)) {
+    log::info(info.name + ": micro-benchmarks");
+    bench::BenchOptions bo;
+    bo.quick = plan.bench_quick;
+    bench::run_benchmarks(session, bo, [&](const bench::BenchResult& r) {
+      bench::store_result(db, *plan.run_id, device_id, r);
+    });
+  }
+
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  int done_here = 0;
+  const int already = stored_configs(db, *plan.run_id);
+  out.configs_done = already;
+  for (std::size_t vi = 0; vi < plan.volumes.size() && !interrupted(); ++vi) {
+    PlannedVolume& pv = plan.volumes[vi];
+    const auto finished = finished_sequence_numbers(db, *plan.run_id, pv.volume_id);
+    if (finished.size() == plan.sequence.size()) continue;
+    const volume::Volume volume = load_planned_volume(pv);
+    volume::check_fits_device(volume, info, false);
+    render::Renderer renderer(session, volume);
+    for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq) {
+      if (interrupted()) break;
+      if (finished.count(int(seq))) continue;
+      const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
+      const int remaining = out.configs_total - out.configs_done;
+      log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
+                    std::to_string(plan.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
+                    std::to_string(plan.sequence.size()) + " | ETA " +
+                    eta(done_here ? elapsed / done_here * remaining : NAN));
+      const ConfigTiming timing = time_configuration(renderer, plan.sequence[seq], plan.timing);
+      store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], timing);
+      if (!timing.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + timing.reason);
+      ++done_here;
+      ++out.configs_done;
+    }
+  }
+  log::progress_done();
+  out.status = out.configs_done == out.configs_total ? "complete" : "partial";
+  std::optional<std::string> reason;
+  if (interrupted()) reason = "interrupted by signal " + std::to_string(interrupt_signal()) + "; resume with --resume " + plan.run_uuid;
+  store::finish_run(db, *plan.run_id, out.status, reason);
+  out.averages = run_averages(db, *plan.run_id);
+  return out;
+}
+
+}  // namespace
+
+std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions& options) {
+  const auto devices = device::discover();
+  std::vector<RunPlan> plans = options.resume ? std::vector<RunPlan>{resume_plan(db, *options.resume, devices)}
+                                              : new_plans(db, options, devices);
+  InterruptGuard guard;
+  std::vector<RunOutcome> outcomes;
+  for (RunPlan& plan : plans) {
+    if (interrupted()) break;
+    try {
+      outcomes.push_back(run_device(db, plan.device, plan));
+    } catch (...) {
+      if (plan.run_id) {
+        try {
+          store::finish_run(db, *plan.run_id, "failed", "stopped by an error; see the collector's log");
+        } catch (...) {
+        }
+      }
+      throw;
+    }
+  }
+  return outcomes;
+}
+
+std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t run_id) {
+  auto s = db.prepare(R"(
+    SELECT d.name, d.fingerprint, v.name, v.content_hash, cr.status, cr.median_ms, cr.mad_ms, cr.n
+    FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
+    JOIN volume v ON v.volume_id = cr.volume_id WHERE cr.run_id = ? ORDER BY v.name, v.content_hash, cr.seq)");
+  s.bind(1, run_id);
+  std::vector<VolumeAverage> out;
+  std::vector<double> variance_sums;
+  while (s.step()) {
+    if (out.empty() || out.back().volume_hash != s.text(3)) {
+      out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), 0, 0, 0, 0});
+      variance_sums.push_back(0);
+    }
+    VolumeAverage& a = out.back();
+    if (s.text(4) != "ok") {
+      ++a.failed_configs;
+      continue;
+    }
+    ++a.configs;
+    a.mean_ms += s.real(5);
+    // Standard error of a median ~ 1.2533 sigma / sqrt(n), sigma ~ 1.4826 MAD for normal-like noise.
+    const double se = 1.2533 * 1.4826 * s.real(6) / std::sqrt(double(std::max<std::int64_t>(1, s.int64(7))));
+    variance_sums.back() += se * se;
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i].configs == 0) continue;
+    out[i].mean_ms /= out[i].configs;
+    out[i].spread_ms = 1.96 * std::sqrt(variance_sums[i]) / out[i].configs;
+  }
+  return out;
+}
+
+nlohmann::json to_json(const RunOutcome& o) {
+  nlohmann::json averages = nlohmann::json::array();
+  for (const auto& a : o.averages)
+    averages.push_back({{"device", a.device},
+                        {"device_fingerprint", a.device_fingerprint},
+                        {"volume", a.volume},
+                        {"volume_hash", a.volume_hash},
+                        {"mean_ms", a.mean_ms},
+                        {"spread_ms", a.spread_ms},
+                        {"configs", a.configs},
+                        {"failed_configs", a.failed_configs}});
+  return {{"run_id", o.run_uuid},    {"device", o.device},         {"status", o.status},
+          {"configs_done", o.configs_done}, {"configs_total", o.configs_total}, {"averages", averages}};
+}
+
+}  // namespace volperf::collect

@@ -1,0 +1,196 @@
+#include "collect/run_plan.hpp"
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/util.hpp"
+#include "render/renderer.hpp"
+#include "store/records.hpp"
+#include "store/volumes.hpp"
+#include "volume/io.hpp"
+#include "volume/stats.hpp"
+
+namespace fs = std::filesystem;
+
+namespace volperf::collect {
+
+nlohmann::json RunPlan::parameters() const {
+  nlohmann::json vols = nlohmann::json::array();
+  for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
+  return {{"sequence_version", sequence_version},
+          {"seed", sequence_options.seed},
+          {"configs", sequence_options.count},
+          {"image", {sequence_options.width, sequence_options.height}},
+          {"budget_ms", timing.budget_ms},
+          {"min_reps", timing.min_reps},
+          {"max_reps", timing.max_reps},
+          {"warmup", timing.warmup},
+          {"bench", bench},
+          {"bench_quick", bench_quick},
+          {"noise_threshold", noise_threshold},
+          {"volumes", vols}};
+}
+
+namespace {
+
+std::vector<std::string> expand_volume_paths(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const auto& p : paths) {
+    if (fs::is_directory(p)) {
+      const auto found = volume::find_volumes(p);
+      if (found.empty()) fail_input(p, "directory holds no volume headers (.nhdr, .nrrd, .dat)");
+      out.insert(out.end(), found.begin(), found.end());
+    } else {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+void check_options(const CollectOptions& o) {
+  if (o.configs < 1) fail_usage("--configs must be at least 1");
+  if (o.width < 1 || o.height < 1) fail_usage("--image must be at least 1x1");
+  if (!(o.budget_ms >= 0)) fail_usage("--budget-ms must not be negative");
+  if (o.min_reps < 1 || o.max_reps < o.min_reps) fail_usage("--min-reps must be at least 1 and at most --max-reps");
+  if (o.warmup < 0) fail_usage("--warmup must not be negative");
+  if (o.volume_paths.empty()) fail_usage("no volumes to collect (give --volumes DIR|FILE...)");
+}
+
+}  // namespace
+
+std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& o,
+                               const std::vector<device::DeviceInfo>& devices) {
+  check_options(o);
+  const auto selected = device::select(devices, o.device_selector);
+  struct Checked {
+    volume::Volume volume;  // voxels released after hashing
+    volume::VolumeStats stats;
+    std::string hash;
+  };
+  std::vector<Checked> checked;
+  for (const auto& path : expand_volume_paths(o.volume_paths)) {
+    volume::Volume v = volume::load(path);
+    for (const auto& d : selected) volume::check_fits_device(v, d, false);
+    Checked c{{}, volume::compute_stats(v, o.noise_threshold), volume::content_hash(v)};
+    v.data8 = {};
+    v.data16 = {};
+    c.volume = std::move(v);
+    checked.push_back(std::move(c));
+  }
+  std::vector<PlannedVolume> planned;
+  {
+    store::Transaction tx(db);
+    for (const auto& c : checked)
+      planned.push_back({fs::absolute(c.volume.source_path).string(), c.volume.name, c.hash,
+                         store::upsert_volume(db, c.volume, c.stats, c.hash)});
+    tx.commit();
+  }
+  std::vector<RunPlan> plans;
+  for (const auto& d : selected) {
+    RunPlan p;
+    p.device = d;
+    p.volumes = planned;
+    p.sequence_options = {o.configs, o.seed, o.width, o.height};
+    p.sequence = configuration_sequence(p.sequence_options);
+    p.timing = {o.budget_ms, o.min_reps, o.max_reps, o.warmup};
+    p.bench = o.bench;
+    p.bench_quick = o.bench_quick;
+    p.noise_threshold = o.noise_threshold;
+    plans.push_back(std::move(p));
+  }
+  return plans;
+}
+
+RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices) {
+  auto q = ref == "latest"
+               ? db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
+                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.host = ?
+                               AND r.status IN ('partial', 'running', 'failed')
+                               ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)")
+               : db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
+                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.uuid = ?)");
+  q.bind(1, ref == "latest" ? util::host_name() : ref);
+  if (!q.step())
+    fail_usage(ref == "latest" ? "no unfinished collection run on this host to resume"
+                               : "no collection run " + ref + " in " + db.path());
+  RunPlan p;
+  p.run_id = q.int64(0);
+  p.run_uuid = q.text(1);
+  if (q.text(2) == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
+  const std::string fingerprint = q.text(4);
+  bool found = false;
+  for (const auto& d : devices)
+    if (d.fingerprint == fingerprint) {
+      p.device = d;
+      found = true;
+    }
+  if (!found)
+    throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q.text(5) + "' (" + fingerprint +
+                                         "), which is not present on this machine");
+  const auto j = nlohmann::json::parse(q.text(3));
+  if (j.value("sequence_version", 0) != sequence_version)
+    fail_usage("run " + p.run_uuid + " used configuration sequence version " +
+               std::to_string(j.value("sequence_version", 0)) + "; this volperf generates version " +
+               std::to_string(sequence_version));
+  p.sequence_options = {j.at("configs").get<int>(), j.at("seed").get<std::uint64_t>(), j.at("image")[0].get<int>(),
+                        j.at("image")[1].get<int>()};
+  p.sequence = configuration_sequence(p.sequence_options);
+  p.timing = {j.at("budget_ms").get<double>(), j.at("min_reps").get<int>(), j.at("max_reps").get<int>(),
+              j.at("warmup").get<int>()};
+  p.bench = j.at("bench").get<bool>();
+  p.bench_quick = j.at("bench_quick").get<bool>();
+  p.noise_threshold = j.at("noise_threshold").get<double>();
+  for (const auto& v : j.at("volumes")) {
+    PlannedVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};
+    const auto id = store::find_volume(db, pv.content_hash);
+    if (!id) fail_input(pv.path, "volume of run " + p.run_uuid + " is missing from the database");
+    pv.volume_id = *id;
+    p.volumes.push_back(pv);
+  }
+  return p;
+}
+
+void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id) {
+  store::RunStart start;
+  start.kind = "collect";
+  start.device_id = device_id;
+  start.platform = plan.device.platform_name + " " + plan.device.platform_version;
+  start.driver_version = plan.device.driver_version;
+  start.seed = std::int64_t(plan.sequence_options.seed);
+  start.parameters = plan.parameters();
+  const auto row = store::begin_run(db, start);
+  plan.run_id = row.run_id;
+  plan.run_uuid = row.uuid;
+}
+
+bool bench_done(const store::Database& db, std::int64_t run_id) {
+  auto s = db.prepare("SELECT count(*) FROM device_measurement WHERE run_id = ?");
+  s.bind(1, run_id);
+  s.step();
+  return s.int64(0) > 0;
+}
+
+int stored_configs(const store::Database& db, std::int64_t run_id) {
+  auto s = db.prepare("SELECT count(*) FROM config_result WHERE run_id = ?");
+  s.bind(1, run_id);
+  s.step();
+  return int(s.int64(0));
+}
+
+std::set<int> finished_sequence_numbers(const store::Database& db, std::int64_t run_id, std::int64_t volume_id) {
+  auto s = db.prepare("SELECT seq FROM config_result WHERE run_id = ? AND volume_id = ?");
+  s.bind_all(run_id, volume_id);
+  std::set<int> out;
+  while (s.step()) out.insert(int(s.int64(0)));
+  return out;
+}
+
+volume::Volume load_planned_volume(const PlannedVolume& pv) {
+  volume::Volume v = volume::load(pv.path);
+  if (volume::content_hash(v) != pv.content_hash)
+    fail_input(pv.path, "no longer holds the data this run started with (content hash " + pv.content_hash +
+                            " expected, " + volume::content_hash(v) + " found)");
+  return v;
+}
+
+}  // namespace volperf::collect

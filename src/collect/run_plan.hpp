@@ -1,0 +1,53 @@
+#pragma once
+// What a collection run will do, as stored in run.parameters so that --resume can rebuild it exactly:
+// the device, the volumes (paths and content hashes), the configuration sequence and the timing rules.
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "collect/collector.hpp"
+#include "collect/sequence.hpp"
+#include "collect/timing.hpp"
+#include "device/discovery.hpp"
+#include "store/database.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::collect {
+
+struct PlannedVolume {
+  std::string path, name, content_hash;
+  std::int64_t volume_id = 0;
+};
+
+struct RunPlan {
+  device::DeviceInfo device;
+  std::optional<std::int64_t> run_id;
+  std::string run_uuid;
+  std::vector<PlannedVolume> volumes;
+  SequenceOptions sequence_options;
+  std::vector<render::RenderConfig> sequence;
+  TimingOptions timing;
+  bool bench = true, bench_quick = false;
+  double noise_threshold = 0.1;
+
+  nlohmann::json parameters() const;
+};
+
+// One plan per selected device. Every volume is read, checked and hashed first, and all of them are
+// stored in one transaction, so a bad file stops the collection before anything is written.
+std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& options,
+                               const std::vector<device::DeviceInfo>& devices);
+// The plan of an unfinished run ("latest": this host's most recent partial, running or failed run).
+RunPlan resume_plan(const store::Database& db, const std::string& run_ref,
+                    const std::vector<device::DeviceInfo>& devices);
+
+void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id);
+bool bench_done(const store::Database& db, std::int64_t run_id);
+int stored_configs(const store::Database& db, std::int64_t run_id);
+std::set<int> finished_sequence_numbers(const store::Database& db, std::int64_t run_id, std::int64_t volume_id);
+// Reads the volume again and checks it is still the data the run started with.
+volume::Volume load_planned_volume(const PlannedVolume& volume);
+
+}  // namespace volperf::collect

@@ -1,0 +1,98 @@
+#include "collect/timing.hpp"
+
+#include <chrono>
+
+#include "core/error.hpp"
+#include "core/util.hpp"
+#include "device/opencl.hpp"
+
+namespace volperf::collect {
+
+namespace {
+
+ConfigTiming failed(std::string reason) {
+  ConfigTiming t;
+  t.ok = false;
+  t.reason = std::move(reason);
+  return t;
+}
+
+}  // namespace
+
+ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
+                                const TimingOptions& o) {
+  ConfigTiming t;
+  try {
+    for (int i = 0; i < o.warmup; ++i) {
+      const auto frame = renderer.render(config);
+      if (!frame.valid) return failed("invalid frame in warm-up: " + frame.invalid_reason);
+    }
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    while (true) {
+      const auto frame = renderer.render(config);
+      if (!frame.valid) return failed("invalid frame: " + frame.invalid_reason);
+      t.samples_ms.push_back(frame.kernel_ms);
+      const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
+      const int n = int(t.samples_ms.size());
+      if ((wall_ms >= o.budget_ms && n >= o.min_reps) || n >= o.max_reps) break;
+    }
+    const auto counted = renderer.render(config, {.counters = true});
+    if (!counted.valid) return failed("invalid frame: " + counted.invalid_reason);
+    t.counters = counted.counters;
+  } catch (const cl::Error& e) {
+    return failed(std::string("OpenCL error in ") + e.what() + ": " + device::cl_error_name(e.err()));
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Runtime) throw;
+    return failed(e.what());
+  }
+  t.summary = stats::summarize(t.samples_ms);
+  t.outliers = stats::outliers(t.samples_ms);
+  return t;
+}
+
+void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
+                         const render::RenderConfig& config, const ConfigTiming& t) {
+  store::Transaction tx(db);
+  db.prepare("INSERT INTO configuration (config_hash, params) VALUES (?, ?) ON CONFLICT (config_hash) DO NOTHING")
+      .bind_all(render::config_hash(config), render::canonical_json(config))
+      .run();
+  auto id_query = db.prepare("SELECT configuration_id FROM configuration WHERE config_hash = ?");
+  id_query.bind(1, render::config_hash(config));
+  id_query.step();
+  const std::int64_t config_id = id_query.int64(0);
+
+  std::int64_t outlier_count = 0;
+  for (bool f : t.outliers) outlier_count += f;
+  auto insert = db.prepare(R"(
+    INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
+                               mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
+                               finished_at)
+    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
+  insert.bind_all(run_id, volume_id, config_id, seq, std::string(t.ok ? "ok" : "failed"));
+  insert.bind(6, t.ok ? std::optional<std::string>() : std::optional<std::string>(t.reason));
+  insert.bind(7, std::int64_t(t.ok ? t.samples_ms.size() : 0));
+  if (t.ok) {
+    insert.bind(8, t.summary.median).bind(9, t.summary.min).bind(10, t.summary.mad).bind(11, t.summary.mean);
+  } else {
+    for (int i = 8; i <= 11; ++i) insert.bind(i, std::nullopt);
+  }
+  insert.bind(12, outlier_count);
+  if (t.counters) {
+    insert.bind(13, std::int64_t(t.counters->samples)).bind(14, std::int64_t(t.counters->rays_terminated_early));
+    insert.bind(15, std::int64_t(t.counters->bricks_skipped));
+  } else {
+    for (int i = 13; i <= 15; ++i) insert.bind(i, std::nullopt);
+  }
+  insert.bind(16, util::utc_now_iso8601());
+  insert.run();
+  const std::int64_t result_id = db.last_insert_id();
+  auto sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");
+  for (std::size_t i = 0; i < t.samples_ms.size(); ++i) {
+    sample.reset();
+    sample.bind_all(result_id, std::int64_t(i), t.samples_ms[i], std::int64_t(t.outliers[i] ? 1 : 0)).run();
+  }
+  tx.commit();
+}
+
+}  // namespace volperf::collect

@@ -1,0 +1,38 @@
+#pragma once
+// Timing one configuration: warm-up frames, then frames until both the wall-time budget and the minimum
+// repetition count are reached; a frame with a kernel error or a NaN image fails the configuration
+// (stored as failed, never as a time).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/stats.hpp"
+#include "render/config.hpp"
+#include "render/renderer.hpp"
+#include "store/database.hpp"
+
+namespace volperf::collect {
+
+struct TimingOptions {
+  double budget_ms = 500;
+  int min_reps = 5, max_reps = 1000, warmup = 2;
+};
+
+struct ConfigTiming {
+  bool ok = true;
+  std::string reason;
+  std::vector<double> samples_ms;  // kernel time of each timed frame (OpenCL profiling events)
+  std::vector<bool> outliers;      // flagged, kept
+  stats::Summary summary;
+  std::optional<render::FrameCounters> counters;  // from one extra, untimed frame
+};
+
+ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
+                                const TimingOptions& options);
+
+// The configuration, its result and its samples in one transaction.
+void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
+                         const render::RenderConfig& config, const ConfigTiming& timing);
+
+}  // namespace volperf::collect
