@@ -54,8 +54,9 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   nlohmann::json runs = nlohmann::json::array(), averages = nlohmann::json::array();
   std::string status = "complete";
   for (const auto& r : outcomes) {
-    runs.push_back(collect::to_json(r));
-    for (const auto& a : collect::to_json(r)["averages"]) averages.push_back(a);
+    const nlohmann::json run = collect::to_json(r);
+    for (const auto& a : run["averages"]) averages.push_back(a);
+    runs.push_back(run);
     if (r.status != "complete") status = r.status;
   }
   if (g.json) {

@@ -10,6 +10,7 @@
 #include "collect/timing.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/stats.hpp"
 #include "device/session.hpp"
 #include "render/renderer.hpp"
 #include "store/records.hpp"
@@ -77,6 +78,10 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
       const ConfigTiming timing = time_configuration(renderer, plan.sequence[seq], plan.timing);
       store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], timing);
       if (!timing.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + timing.reason);
+      if (anchor_after(int(seq), int(plan.sequence.size())) && seq > 0) {
+        const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], plan.timing);
+        if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, int(seq), anchor);
+      }
       ++done_here;
       ++out.configs_done;
     }
@@ -125,7 +130,12 @@ std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t 
   std::vector<double> variance_sums;
   while (s.step()) {
     if (out.empty() || out.back().volume_hash != s.text(3)) {
-      out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), 0, 0, 0, 0});
+      VolumeAverage a;
+      a.device = s.text(0);
+      a.device_fingerprint = s.text(1);
+      a.volume = s.text(2);
+      a.volume_hash = s.text(3);
+      out.push_back(a);
       variance_sums.push_back(0);
     }
     VolumeAverage& a = out.back();
@@ -140,9 +150,28 @@ std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t 
     variance_sums.back() += se * se;
   }
   for (std::size_t i = 0; i < out.size(); ++i) {
-    if (out[i].configs == 0) continue;
-    out[i].mean_ms /= out[i].configs;
-    out[i].spread_ms = 1.96 * std::sqrt(variance_sums[i]) / out[i].configs;
+    VolumeAverage& a = out[i];
+    if (a.configs == 0) continue;
+    a.mean_ms /= a.configs;
+    // Drift: the first configuration measured again during the run. Slow changes of the machine's speed
+    // move every configuration together, so their relative spread applies to the mean undivided.
+    auto anchors = db.prepare(R"(
+      SELECT cr.median_ms FROM config_result cr JOIN volume v USING (volume_id)
+      WHERE cr.run_id = ?1 AND v.content_hash = ?2 AND cr.seq = 0 AND cr.status = 'ok'
+      UNION ALL
+      SELECT a.median_ms FROM anchor_result a JOIN volume v USING (volume_id)
+      WHERE a.run_id = ?1 AND v.content_hash = ?2)");
+    anchors.bind_all(run_id, a.volume_hash);
+    std::vector<double> medians;
+    while (anchors.step()) medians.push_back(anchors.real(0));
+    if (medians.size() >= 2) {
+      const auto s = stats::summarize(medians);
+      a.drift_rel = s.cv;
+      a.anchors = int(medians.size());
+    }
+    const double statistical = std::sqrt(variance_sums[i]) / a.configs;
+    const double drift = a.drift_rel * a.mean_ms;
+    a.spread_ms = 1.96 * std::sqrt(statistical * statistical + drift * drift);
   }
   return out;
 }
@@ -156,6 +185,8 @@ nlohmann::json to_json(const RunOutcome& o) {
                         {"volume_hash", a.volume_hash},
                         {"mean_ms", a.mean_ms},
                         {"spread_ms", a.spread_ms},
+                        {"drift_rel", a.drift_rel},
+                        {"anchors", a.anchors},
                         {"configs", a.configs},
                         {"failed_configs", a.failed_configs}});
   return {{"run_id", o.run_uuid},    {"device", o.device},         {"status", o.status},

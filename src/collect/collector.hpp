@@ -33,7 +33,9 @@ struct CollectOptions {
 struct VolumeAverage {
   std::string device, device_fingerprint, volume, volume_hash;
   double mean_ms = 0;    // mean over configurations of the per-configuration median
-  double spread_ms = 0;  // 95 % half-width of that mean from the per-configuration MADs and counts
+  double spread_ms = 0;  // 95 % half-width of that mean: per-configuration MADs and counts, plus drift
+  double drift_rel = 0;  // relative standard deviation of the drift probes (first configuration re-timed)
+  int anchors = 0;       // measurements of the first configuration, the drift probes included
   int configs = 0, failed_configs = 0;
 };
 

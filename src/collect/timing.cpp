@@ -95,4 +95,13 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   tx.commit();
 }
 
+void store_anchor(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int after_seq,
+                  const ConfigTiming& t) {
+  db.prepare(R"(INSERT INTO anchor_result (run_id, volume_id, after_seq, n, median_ms, mad_ms, finished_at)
+                VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING)")
+      .bind_all(run_id, volume_id, after_seq, std::int64_t(t.samples_ms.size()), t.summary.median, t.summary.mad,
+                util::utc_now_iso8601())
+      .run();
+}
+
 }  // namespace volperf::collect

@@ -35,4 +35,11 @@ ConfigTiming time_configuration(render::Renderer& renderer, const render::Render
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
                          const render::RenderConfig& config, const ConfigTiming& timing);
 
+// A drift probe: the volume's first configuration timed again after sequence position `after_seq`.
+void store_anchor(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int after_seq,
+                  const ConfigTiming& timing);
+// Anchors are taken after every `anchor_every`-th configuration and after the last one.
+inline constexpr int anchor_every = 4;
+inline bool anchor_after(int seq, int count) { return (seq + 1) % anchor_every == 0 || seq + 1 == count; }
+
 }  // namespace volperf::collect

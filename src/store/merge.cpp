@@ -174,6 +174,11 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
   c.added["sample"] = insert(R"(
     INSERT INTO main.sample (result_id, idx, ms, outlier)
     SELECT map.dst_id, s.idx, s.ms, s.outlier FROM src.sample s JOIN temp.result_map map ON map.src_id = s.result_id)");
+  c.added["anchor_result"] = insert(R"(
+    INSERT INTO main.anchor_result (run_id, volume_id, after_seq, n, median_ms, mad_ms, finished_at)
+    SELECT map.dst_id, mv.volume_id, a.after_seq, a.n, a.median_ms, a.mad_ms, a.finished_at
+    FROM src.anchor_result a JOIN temp.run_map map ON map.src_id = a.run_id
+    JOIN src.volume sv ON sv.volume_id = a.volume_id JOIN main.volume mv ON mv.content_hash = sv.content_hash)");
   db.exec("DROP TABLE temp.run_map");
   db.exec("DROP TABLE temp.result_map");
   return c;
