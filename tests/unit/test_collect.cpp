@@ -1,6 +1,8 @@
 // The collector on the real PoCL device with small generated volumes: completeness, crash safety
 // (SIGINT and SIGKILL at random points, then --resume), concurrency and merging of real collections.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +16,7 @@
 
 #include "collect/collector.hpp"
 #include "collect/sequence.hpp"
+#include "core/error.hpp"
 #include "store/database.hpp"
 #include "store/merge.hpp"
 #include "support.hpp"
@@ -58,6 +61,19 @@ int wait_exit(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Waits until the collector has taken its device lock and created its run (it does both before timing).
+void wait_for_run(const std::string& db) {
+  for (int i = 0; i < 600; ++i) {
+    try {
+      if (std::filesystem::exists(db) && count(db, "SELECT count(*) FROM run") > 0) return;
+    } catch (const Error&) {
+      // created but not yet migrated, or locked by the migration: try again
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  FAIL("no run appeared in " << db);
 }
 
 std::string only_run_uuid(const std::string& db) {
@@ -124,9 +140,10 @@ TEST_CASE("SIGINT stops after the configuration; --resume completes the run", "[
   const auto volumes = write_volumes(dir);
   const auto db = dir.file("i.sqlite");
   std::random_device rd;
-  const int delay_ms = 200 + int(rd() % 1200);
+  const int delay_ms = int(rd() % 1200);
   INFO("SIGINT after " << delay_ms << " ms");
   const pid_t pid = spawn_volperf(quick_args(db, volumes, 6, 120), dir.file("out"));
+  wait_for_run(db);
   std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   kill(pid, SIGINT);
   const int code = wait_exit(pid);
@@ -152,7 +169,8 @@ TEST_CASE("SIGKILL at random points leaves a sound database that --resume comple
   std::random_device rd;
   // Three kills at random moments of the same run; each time the database must pass the check.
   const pid_t first = spawn_volperf(quick_args(db, volumes, 6, 120), dir.file("out"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100 + rd() % 900));
+  wait_for_run(db);
+  std::this_thread::sleep_for(std::chrono::milliseconds(rd() % 900));
   kill(first, SIGKILL);
   wait_exit(first);
   REQUIRE(test::run_volperf("db check --db " + db).exit_code == 0);
@@ -181,14 +199,13 @@ TEST_CASE("a second collector on the same device is refused; the database stays 
   const auto volumes = write_volumes(dir);
   const auto db = dir.file("two.sqlite");
   const pid_t first = spawn_volperf(quick_args(db, volumes, 4, 150), dir.file("first"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  wait_for_run(db);
   const auto second = test::run_volperf(quick_args(db, volumes, 4, 150));
   const int first_code = wait_exit(first);
   CHECK(first_code == 0);
-  if (second.exit_code != 0) {
-    CHECK(second.exit_code == 1);
-    CHECK_THAT(second.err, Catch::Contains("another volperf collection is measuring"));
-  }
+  // The first holds the device lock from before its run row exists until it ends (~1.2 s of timing).
+  CHECK(second.exit_code == 1);
+  CHECK_THAT(second.err, Catch::Contains("another volperf collection is measuring"));
   CHECK(test::run_volperf("db check --db " + db).exit_code == 0);
   CHECK(count(db, "SELECT count(*) FROM run WHERE status = 'complete'") >= 1);
 }
@@ -227,4 +244,31 @@ TEST_CASE("merging two real collections twice gives the counts of merging once",
   CHECK(count(all, "SELECT count(*) FROM config_result") == results);
   CHECK(count(all, "SELECT count(*) FROM sample") == samples);
   CHECK(test::run_volperf("db check --db " + all).exit_code == 0);
+}
+
+TEST_CASE("scripts/nightly collects non-interactively, logs, and never overlaps", "[collect][nightly]") {
+  test::TempDir dir;
+  const auto volumes = write_volumes(dir);
+  const std::string script = std::string(VOLPERF_SOURCE_DIR) + "/scripts/nightly";
+  const std::string env = "VOLPERF_BIN=" + std::string(VOLPERF_BINARY) + " VOLPERF_DB=" + dir.file("n.sqlite") +
+                          " VOLPERF_VOLUMES=" + volumes + " VOLPERF_LOG_DIR=" + dir.file("logs") +
+                          " VOLPERF_COLLECT_ARGS='--no-bench --configs 2 --image 32x32 --budget-ms 0 --min-reps 1 --warmup 0'";
+  REQUIRE(std::system((env + " " + script + " >/dev/null 2>&1").c_str()) == 0);
+  CHECK(count(dir.file("n.sqlite"), "SELECT count(*) FROM run WHERE status = 'complete'") == 1);
+  std::size_t logs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.file("logs")))
+    if (entry.path().extension() == ".log") {
+      ++logs;
+      CHECK_THAT(test::read_file(entry.path().string()), Catch::Contains("exit code 0"));
+    }
+  CHECK(logs == 1);
+
+  // While another nightly run holds the lock, a second one does not start (exit 75).
+  const int fd = open(dir.file("logs/nightly.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  REQUIRE(fd >= 0);
+  REQUIRE(flock(fd, LOCK_EX | LOCK_NB) == 0);
+  const int status = std::system((env + " " + script + " 2>/dev/null").c_str());
+  close(fd);
+  CHECK(WEXITSTATUS(status) == 75);
+  CHECK(count(dir.file("n.sqlite"), "SELECT count(*) FROM run") == 1);
 }
