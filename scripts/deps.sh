@@ -4,9 +4,13 @@ VOLPERF_PACKAGES="g++ cmake ninja-build git pkg-config libsqlite3-dev sqlite3 li
 nlohmann-json3-dev catch2 ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo \
 zlib1g-dev libpng-dev libcsv-dev"
 
+# Only the tests use these (the HTML report is opened in headless Chromium); setup does not need them and
+# the test that needs one skips, saying why, when it is missing.
+VOLPERF_TEST_PACKAGES="chromium"
+
 volperf_missing_packages() {
   local missing="" p
-  for p in $VOLPERF_PACKAGES; do
+  for p in ${1:-$VOLPERF_PACKAGES}; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
   done
   echo "$missing"
@@ -27,6 +31,20 @@ volperf_ensure_packages() {
     echo "volperf: error: missing Debian packages; install them with:" >&2
     echo "  sudo apt-get install -y$missing" >&2
     exit 1
+  fi
+}
+
+volperf_ensure_test_packages() {
+  local missing
+  missing=$(volperf_missing_packages "$VOLPERF_TEST_PACKAGES")
+  [ -z "$missing" ] && return 0
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "volperf: installing test packages:$missing" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    { apt-get update -q && apt-get install -y -q --no-install-recommends $missing; } >&2 ||
+      echo "volperf: warning: could not install$missing; the tests that need it will be skipped" >&2
+  else
+    echo "volperf: note: test packages missing ($missing); as root: apt-get install -y$missing" >&2
   fi
 }
 

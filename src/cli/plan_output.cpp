@@ -103,7 +103,8 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
           {"considered", r.considered},
           {"filtered_out", r.filtered_out},
           {"meets_any", q.budget_ms ? nlohmann::json(r.meets_any) : nlohmann::json(nullptr)},
-          {"cheapest_meeting", r.cheapest_meeting ? nlohmann::json(r.rows[*r.cheapest_meeting].name) : nlohmann::json(nullptr)},
+          {"ranked", r.ranked},
+          {"cheapest_meeting", r.cheapest_meeting ? nlohmann::json(r.cheapest_meeting->name) : nlohmann::json(nullptr)},
           {"message", r.message},
           {"warnings", r.warnings}};
 }

@@ -44,7 +44,8 @@ GpuStage scaling_stage(const store::Database& db, CvCache& cache, const model::D
 
 // min_model_gpus or more: a registry model on the measured GPUs' ray-caster timings (the named one,
 // or the candidate with the lowest leave-one-GPU-out median error), refitted with step 1's times of the
-// requested volume added for GPUs that did not collect it.
+// requested volume added for GPUs that did not collect it. Without a usable candidate, `predict` is empty
+// and the warnings say why.
 GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKey& times,
                      const model::Workload& request, int known, const std::optional<std::string>& forced);
 

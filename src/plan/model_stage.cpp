@@ -83,9 +83,11 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   const std::string gpu_count = std::to_string(gpus.devices.size()) + " measured GPUs";
   if (forced && best->log_errors.empty())
     throw Error(ErrorKind::Input, "model '" + *forced + "' predicts none of the held-out timings of the " + gpu_count);
-  if (!best)
-    throw Error(ErrorKind::Input, "no planner model could be cross-validated on the " + gpu_count +
-                                      " (each predicts under 90 % of the held-out timings)");
+  if (!best) {  // e.g. GPUs without vendor figures: the caller falls back to bandwidth scaling
+    s.warnings.push_back("no planner model predicts 90 % of the held-out timings of the " + gpu_count +
+                         "; scaling by bandwidth instead");
+    return s;
+  }
   s.model = best->model;
   s.validated = true;
   s.band = ErrorBand(best->log_errors);

@@ -95,8 +95,14 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     r.warnings.push_back("--model " + *req.model + " needs " + std::to_string(min_model_gpus) +
                          " or more measured GPUs; with " + std::to_string(r.basis.measured_gpus) +
                          " the answer scales by bandwidth instead");
-  GpuStage stage = use_model ? model_stage(cache, gpus, times, request, known, req.model)
-                             : scaling_stage(db, cache, collected, times);
+  GpuStage stage;
+  if (use_model) stage = model_stage(cache, gpus, times, request, known, req.model);
+  if (!stage.predict) {
+    auto fallback = scaling_stage(db, cache, collected, times);
+    fallback.warnings.insert(fallback.warnings.begin(), stage.warnings.begin(), stage.warnings.end());
+    fallback.candidates = stage.candidates;
+    stage = std::move(fallback);
+  }
   r.basis.method = stage.method;
   r.basis.model = stage.model;
   r.basis.validated = stage.validated;

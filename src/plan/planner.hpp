@@ -95,9 +95,10 @@ struct PlanResult {
   MemoryNeed need;
   std::vector<PlanRow> rows;        // ranked by predicted time, after filters and --top
   std::size_t considered = 0;       // rows before filters
+  std::size_t ranked = 0;           // rows after filters, before --top
   std::size_t filtered_out = 0, without_price = 0, without_prediction = 0;
   bool meets_any = false;
-  std::optional<std::size_t> cheapest_meeting;  // index into rows
+  std::optional<PlanRow> cheapest_meeting;  // among all ranked rows, also when --top leaves it out
   std::string message;              // the one-line answer
   std::vector<std::string> warnings;
 };

@@ -121,20 +121,20 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
   std::stable_sort(kept.begin(), kept.end(), [](const PlanRow& a, const PlanRow& b) {
     return a.predicted_ms < b.predicted_ms;
   });
-  if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
-  r.rows = std::move(kept);
   if (r.without_prediction)
     r.warnings.push_back(std::to_string(r.without_prediction) + " device(s) left out: the model has no prediction for them");
 
+  // Who meets the target, and the cheapest that does, among all rows the filters keep (before --top).
   std::size_t meeting = 0;
-  for (std::size_t i = 0; i < r.rows.size(); ++i) {
-    const auto& row = r.rows[i];
+  for (const auto& row : kept) {
     if (!row.meets_target) continue;
     ++meeting;
-    if (row.price_usd && (!r.cheapest_meeting || *row.price_usd < *r.rows[*r.cheapest_meeting].price_usd))
-      r.cheapest_meeting = i;
+    if (row.price_usd && (!r.cheapest_meeting || *row.price_usd < *r.cheapest_meeting->price_usd)) r.cheapest_meeting = row;
   }
   r.meets_any = meeting > 0;
+  r.ranked = kept.size();
+  if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
+  r.rows = std::move(kept);
   char target[64] = "";
   if (q.budget_ms && q.fps) std::snprintf(target, sizeof target, "%g fps (%.1f ms)", *q.fps, *q.budget_ms);
   else if (q.budget_ms) std::snprintf(target, sizeof target, "%g ms per frame", *q.budget_ms);
@@ -149,7 +149,7 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
   const std::string fastest_text = fastest.name + " at " + ms_text(fastest.predicted_ms) + " (" +
                                    fps_text(1000.0 / fastest.predicted_ms) + ")";
   if (!q.budget_ms) {
-    r.message = "Ranked " + std::to_string(r.rows.size()) + " devices for " + q.label + " at " + image +
+    r.message = "Ranked " + std::to_string(r.ranked) + " devices for " + q.label + " at " + image +
                 " (no target given); fastest: " + fastest_text;
     return;
   }
@@ -159,17 +159,19 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
     r.message = "No GPU meets " + std::string(target) + " for " + q.label + " at " + image + ": the fastest is " +
                 fastest_text;
     if (short_of_memory)
-      r.message += "; " + std::to_string(short_of_memory) + " of " + std::to_string(r.rows.size()) +
+      r.message += "; " + std::to_string(short_of_memory) + " of the " + std::to_string(r.rows.size()) + " shown" +
                    " lack the memory (" + format_size(r.need.total()) + " needed)";
     return;
   }
-  r.message = std::to_string(meeting) + " of " + std::to_string(r.rows.size()) + " meet " + target + " for " +
+  r.message = std::to_string(meeting) + " of " + std::to_string(r.ranked) + " meet " + target + " for " +
               q.label + " at " + image;
   if (r.cheapest_meeting) {
-    const PlanRow& c = r.rows[*r.cheapest_meeting];
+    const PlanRow& c = *r.cheapest_meeting;
     char price[32];
     std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
-    r.message += "; cheapest: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms) + ")";
+    r.message += "; cheapest: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms);
+    if (std::isfinite(c.confidence)) r.message += ", confidence " + std::to_string(int(std::round(100 * c.confidence))) + " %";
+    r.message += ")";
   }
 }
 

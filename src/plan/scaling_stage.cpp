@@ -1,5 +1,6 @@
 // Step 2 with fewer than three measured GPUs: scale the nearest measured device by bandwidth.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 

@@ -364,3 +364,16 @@ TEST_CASE("plan's interval is the model's held-out error distribution", "[plan]"
   for (double e : log_errors) within += p * std::exp(e) <= 2.0;
   CHECK(row["confidence"].get<double>() == Approx(double(within) / double(log_errors.size())));
 }
+
+TEST_CASE("plan answers from a database without plan_cache (migrated before schema 0006 existed)", "[plan]") {
+  SingleDevice s;
+  const Json cached = s.plan("--file-size 2097152 --fps 25 --catalog " + s.catalog);
+  {
+    auto d = store::Database::open(s.db);
+    d.exec("DROP TABLE plan_cache");
+  }
+  const Json uncached = s.plan("--file-size 2097152 --fps 25 --catalog " + s.catalog);
+  CHECK(uncached["rows"] == cached["rows"]);
+  auto d = store::Database::open(s.db, {.create = false, .read_only = true});
+  CHECK(d.scalar_int("SELECT count(*) FROM sqlite_schema WHERE name = 'plan_cache'") == 0);  // nothing recreated
+}
