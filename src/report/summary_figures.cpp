@@ -72,8 +72,13 @@ Comparison compare_volume(const Summary& s, int workload) {
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto& [scheme, v] = shown[i];
     svg::Series p{v->summary.model + " (" + scheme_words(scheme) + ")", {}, colors[i % 3]};
-    for (int d : c.devices) p.values.push_back(held_out_ms(*v, s.data, d, workload));
-    c.series.push_back(p);
+    bool any = false;
+    for (int d : c.devices) {
+      p.values.push_back(held_out_ms(*v, s.data, d, workload));
+      any = any || std::isfinite(p.values.back());
+    }
+    if (any) c.series.push_back(p);
+    else c.silent.push_back(p.label);
   }
   return c;
 }

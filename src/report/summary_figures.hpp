@@ -20,6 +20,7 @@ struct Comparison {        // thesis Fig. 4.9: one volume, every device
   std::string volume;
   std::vector<int> devices;
   std::vector<svg::Series> series;  // "measured" first, then held-out predictions of the compared models
+  std::vector<std::string> silent;  // compared models with no prediction for any of these devices
 };
 Comparison compare_volume(const Summary& s, int workload);
 

@@ -18,6 +18,12 @@ td.n{text-align:right}th{background:#f3f3f3}figure{margin:1.5em 0;overflow-x:aut
 figcaption{font-size:13px;color:#555;max-width:900px}.note{color:#555;font-size:13px}
 .warn{background:#fff4e0;border-left:4px solid #E69F00;padding:.5em 1em})";
 
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
 void table(std::ostringstream& s, const TextTable& t) {
   s << "<table><tr>";
   for (const auto& h : t.header) s << "<th>" << escape(h) << "</th>";
@@ -59,7 +65,8 @@ std::string summary_html(const Summary& r) {
     const auto c = compare_volume(r, w);
     figure(s, "class=\"volume-plot\" id=\"fig-volume-" + std::to_string(index++) + "\"", svg::render(comparison_chart(r, c)),
            "Measured (first bar) and held-out predictions of " + c.volume +
-               "; a negative bar is a negative predicted time, a known weakness of the thesis's linear model.");
+               "; a negative bar is a negative predicted time, a known weakness of the thesis's linear model." +
+               (c.silent.empty() ? "" : " No prediction here from: " + join(c.silent) + "."));
   }
 
   s << "<h2>Relative error per GPU</h2>\n";

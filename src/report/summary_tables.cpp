@@ -132,13 +132,15 @@ std::string collection_summary(const Summary& s) {
   if (!s.provenance.first.empty()) out += " between " + s.provenance.first + " and " + s.provenance.last;
   out += ". Times are the collector's per-volume mean of per-configuration medians, shown at the image size most "
          "runs used (runs at other sizes scaled by pixel count).";
-  out += " Vendor figures of measured GPUs (bandwidth, FP32) come from the GPU catalog by name";
-  if (!s.unmatched.empty()) {
-    out += "; no catalog match for";
-    for (const auto& n : s.unmatched) out += " '" + n + "'";
-    out += ", so models that need them skip those GPUs";
+  if (gpus) {
+    out += " Vendor figures of measured GPUs (bandwidth, FP32) come from the GPU catalog by name";
+    if (!s.unmatched.empty()) {
+      out += "; no catalog match for";
+      for (const auto& n : s.unmatched) out += " '" + n + "'";
+      out += ", so models that need them skip those GPUs";
+    }
+    out += ".";
   }
-  out += ".";
   if (gpus < types.size() || gpus == 0)
     out += " Devices that are not GPUs are labelled with their type: their times are CPU results, not GPU results.";
   return out;

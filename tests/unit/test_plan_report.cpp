@@ -1,4 +1,6 @@
 // volperf report summary: the collection report in HTML (opened in headless Chromium), Markdown and JSON.
+#include <sys/wait.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
