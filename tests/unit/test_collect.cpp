@@ -29,8 +29,11 @@ using namespace volperf;
 
 namespace {
 
-// Two small volumes of different shape, written as real files the collector reads.
+// Two small volumes of different shape, written as real files the collector reads. Also points the
+// device locks of every collector this test starts at the test's own directory: ctest runs tests in
+// parallel, and each test's collectors must only meet each other.
 std::string write_volumes(const test::TempDir& dir) {
+  setenv("VOLPERF_LOCK_DIR", dir.path().c_str(), 1);
   const std::string vdir = dir.file("volumes");
   std::filesystem::create_directories(vdir);
   volume::write_volume_set(volume::generate("sphere", {24, 24, 24}, 1), vdir, "sphere");
