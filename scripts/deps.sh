@@ -32,6 +32,8 @@ volperf_ensure_packages() {
 
 volperf_build() {
   local root=$1
-  cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
+  # -O2 without debug information: a third less compile time on CI's two cores (configure your own
+  # build directory with -DCMAKE_BUILD_TYPE=RelWithDebInfo to debug).
+  cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" >&2
   cmake --build "$root/build" -j "$(nproc)" >&2
 }
