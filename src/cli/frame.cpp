@@ -22,6 +22,7 @@ namespace {
 
 struct FrameOptions {
   std::string volume, sequence = "random", image = "512x512", device, csv, terms, form = "auto", statistic = "median";
+  std::string refit;  // a stored frame run to refit instead of measuring
   int train = 70, test = -1, repeats = 5, warmup = 1, probe = frame::default_probe_resolution, window = 3;
   double small_change = 0.1;
   std::uint64_t seed = 1;
@@ -195,10 +196,51 @@ void run_frame(const Globals& g, const FrameOptions& o) {
   print_text(o, r, info.name, run.uuid, start.parameters);
 }
 
+// Refits a stored run's frames with this invocation's model options (terms, form, correction, statistic):
+// no device, no rendering, the database only read. The run's own settings (volume, image, sequence) are
+// reported from what it stored.
+void refit_frame(const Globals& g, FrameOptions o) {
+  frame::StudyOptions s = study_options(o);
+  auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
+  store::Statement q = db.prepare(o.refit == "latest"
+                                      ? "SELECT uuid, parameters FROM run WHERE kind = 'frame' AND status = 'complete' "
+                                        "ORDER BY started_at DESC, run_id DESC LIMIT 1"
+                                      : "SELECT uuid, parameters FROM run WHERE kind = 'frame' AND uuid = ?");
+  if (o.refit != "latest") q.bind_all(o.refit);
+  if (!q.step())
+    throw Error(ErrorKind::Input, g.db_path + ": no " + (o.refit == "latest" ? "complete frame run" : "frame run '" + o.refit + "'"));
+  const std::string uuid = q.text(0);
+  nlohmann::json settings = nlohmann::json::parse(q.text(1));
+  frame::StudyResult r;
+  r.train = frame::load_frames(db, uuid, "train", s.measure.statistic);
+  r.test = frame::load_frames(db, uuid, "test", s.measure.statistic);
+  if (r.train.size() < 10 || r.test.size() < 2)
+    throw Error(ErrorKind::Input, g.db_path + ": frame run " + uuid + " holds " + std::to_string(r.train.size()) +
+                                         " training and " + std::to_string(r.test.size()) + " test frames, too few to refit");
+  frame::analyse(r, s);
+  o.volume = settings.value("volume", std::string("?"));
+  o.sequence = settings.value("sequence", std::string("?"));
+  o.image = settings.value("image", std::string("?"));
+  o.repeats = settings.value("repeats", int(r.train.front().kernel_ms.size()));
+  settings["refit"] = {{"terms", o.terms}, {"form", o.form}, {"statistic", o.statistic}, {"window", o.window},
+                       {"small_change", o.small_change}};
+  if (g.json) {
+    nlohmann::json doc = frame::study_json(r);
+    doc["run_uuid"] = uuid;
+    doc["refit"] = true;
+    doc["settings"] = settings;
+    return print_json(doc);
+  }
+  print_text(o, r, "(refit from " + g.db_path + ")", uuid, settings);
+}
+
 void setup(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<FrameOptions>();
   CLI::App* cmd = parent.add_subcommand("frame", "Predict the next frame's time from cheap per-frame features (thesis 3.2)");
-  cmd->add_option("--volume", o->volume, "volume file (.dat, .nhdr, .nrrd)")->required();
+  auto* volume = cmd->add_option("--volume", o->volume, "volume file (.dat, .nhdr, .nrrd)");
+  cmd->add_option("--refit", o->refit,
+                  "refit a stored frame run (its UUID, or 'latest') with the model options given, without measuring")
+      ->excludes(volume);
   cmd->add_option("--train", o->train, "frames of the random training sequence")->capture_default_str();
   cmd->add_option("--test", o->test, "frames of the test sequence (default 70 random, 144 realistic)");
   cmd->add_option("--sequence", o->sequence, "test sequence: random or realistic")->capture_default_str();
@@ -218,7 +260,11 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--window", o->window, "error correction: residuals averaged (0: off)")->capture_default_str();
   cmd->add_option("--small-change", o->small_change, "error correction: largest feature change, as a fraction of its training range")
       ->capture_default_str();
-  cmd->callback([&g, o] { run_frame(g, *o); });
+  cmd->callback([&g, o] {
+    if (!o->refit.empty()) return refit_frame(g, *o);
+    if (o->volume.empty()) fail_usage("frame: --volume FILE is required (or --refit RUN to refit stored frames)");
+    run_frame(g, *o);
+  });
 }
 
 VOLPERF_COMMAND(45, setup);

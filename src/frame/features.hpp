@@ -53,9 +53,10 @@ struct ProbeResult {
 };
 
 // Rays along the larger image side. 24 x 24 keeps the samples estimate within 1.4-3 % (median) of the
-// kernel's own count on neghip, hydrogen_atom and bonsai at about 25-40 us; 32 x 32 halves the 90th
-// percentile error of small footprints at twice the cost (README: resolution study).
-inline constexpr int default_probe_resolution = 24;
+// kernel's own count on neghip, hydrogen_atom and bonsai at about 35-80 us per frame; 16 x 16 costs
+// 14-30 us, which keeps prediction under 1 % of a 3 ms PoCL frame (hydrogen_atom at 512 x 512), with
+// test R^2 as good within run-to-run noise (README: frame prediction).
+inline constexpr int default_probe_resolution = 16;
 
 // Per-brick value histograms of the rendered volume (once per volume, like the brick grid), so a
 // transfer-function change can estimate each brick's opacity per sample without touching voxels.

@@ -17,7 +17,9 @@
 #   VOLPERF_SHARED the shared folder with data/volumes (default ../shared, else /work/shared)
 #   BENCH_DIR      work directory (default ${TMPDIR:-/tmp}/volperf-frame-bench): JSON, CSV and the database
 #   IMAGE          image size (default 512x512)
-#   EXTRA          more volperf frame options (e.g. "--statistic min")
+#   STATISTIC      a configuration's time: min (default here: on a shared 2-core machine the other load only
+#                  ever adds time, so the minimum of the repeats is the reproducible part) or median
+#   EXTRA          more volperf frame options
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 repeats=${1:-7}
@@ -26,7 +28,7 @@ shared=${VOLPERF_SHARED:-$root/../shared}
 [ -d "$shared/data/volumes" ] || shared=/work/shared
 work=${BENCH_DIR:-${TMPDIR:-/tmp}/volperf-frame-bench}
 image=${IMAGE:-512x512}
-extra=${EXTRA:-}
+extra="--statistic ${STATISTIC:-min} ${EXTRA:-}"
 mkdir -p "$work"
 [ -x "$volperf" ] || { echo "frame_bench: $volperf not built" >&2; exit 1; }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "frame/features.hpp"
 #include "store/database.hpp"
 #include "support.hpp"
 #include "volume/generate.hpp"
@@ -42,7 +43,7 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
     CHECK(f["measured_ms"].get<double>() > 0);
     CHECK(f["predicted_ms"].get<double>() > 0);
     for (const char* k : {"rot_x", "rot_y", "depth", "footprint", "alpha", "est_samples_ert"}) CHECK(f[k].is_number());
-    CHECK(f["probe_rays"] == 24 * 18);  // the default pre-pass resolution, whatever the image size
+    CHECK(f["probe_rays"] == volperf::frame::default_probe_resolution * (volperf::frame::default_probe_resolution * 3 / 4));  // the default pre-pass resolution, whatever the image size
     test_frames += f["role"] == "test";
   }
   CHECK(test_frames == 8);
@@ -62,6 +63,23 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
   CHECK(handle.scalar_int("SELECT count(*) FROM frame WHERE role = 'test' AND sequence = 'realistic'") == 8);
   CHECK(handle.scalar_int("SELECT count(*) FROM frame_model") == 2);
   CHECK(handle.scalar_int("SELECT count(*) FROM run WHERE kind = 'frame' AND status = 'complete'") == 1);
+
+  // Refit from the database alone: other model options, the stored frames, nothing written.
+  const std::string before = volperf::test::read_file(db);
+  const auto refit = run_volperf("--db " + db + " --json frame --refit latest --form nonnegative --terms est_samples_ert --window 0");
+  INFO(refit.err);
+  REQUIRE(refit.exit_code == 0);
+  const auto k = nlohmann::json::parse(refit.out);
+  CHECK(k["run_uuid"] == j["run_uuid"]);
+  CHECK(k["model"]["form"] == "nonnegative");
+  REQUIRE(k["frames"].size() == 20);
+  for (std::size_t i = 0; i < 20; ++i) CHECK(k["frames"][i]["measured_ms"] == j["frames"][i]["measured_ms"]);
+  CHECK(k["test_r2"].is_number());
+  CHECK(volperf::test::read_file(db) == before);
+  const auto unknown = run_volperf("--db " + db + " frame --refit 00000000-0000-0000-0000-000000000000");
+  CHECK(unknown.exit_code == 3);
+  CHECK(unknown.err.find("no frame run '00000000") != std::string::npos);
+  CHECK(run_volperf("--db " + db + " frame --refit latest --volume x.nhdr").exit_code == 2);
 }
 
 TEST_CASE("volperf frame prints the summary, cost line and ablation as text", "[frame][cli]") {

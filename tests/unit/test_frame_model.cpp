@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/QR>
+
 #include "frame/evaluate.hpp"
 #include "frame/nnls.hpp"
 #include "frame/sequence.hpp"

@@ -77,7 +77,7 @@ TEST_CASE("frame store: measured frames and features are stored, loaded back and
     CHECK(f.ms == f.median_ms);
     CHECK(f.min_ms <= f.median_ms);
     CHECK(f.kernel_ms.size() == 2);
-    CHECK(f.work.rays == 24 * 24);
+    CHECK(f.work.rays == std::uint64_t(default_probe_resolution) * default_probe_resolution);
   }
 
   const std::string path = dir.file("frames.sqlite");
