@@ -49,6 +49,20 @@ std::string format_bytes(double bytes) {
   return format_fixed(bytes, u == 0 ? 0 : 2) + " " + units[u];
 }
 
+ImageSize parse_image_size(const std::string& text, int min_side, int max_side) {
+  const std::string expected = "--image must be WIDTHxHEIGHT (e.g. 512x512), not '" + text + "'";
+  const auto x = text.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 == text.size()) fail_usage(expected);
+  ImageSize size;
+  for (auto [part, side] : {std::pair{text.substr(0, x), &size.width}, std::pair{text.substr(x + 1), &size.height}}) {
+    if (part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6) fail_usage(expected);
+    *side = std::stoi(part);
+  }
+  if (size.width < min_side || size.height < min_side || size.width > max_side || size.height > max_side)
+    fail_usage("--image " + text + ": each side must be " + std::to_string(min_side) + ".." + std::to_string(max_side));
+  return size;
+}
+
 std::string format_fixed(double value, int decimals) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(decimals) << value;

@@ -17,21 +17,6 @@ struct CollectCli {
   bool quick = false, no_bench = false;
 };
 
-void parse_image(const std::string& text, int& w, int& h) {
-  const auto x = text.find('x');
-  try {
-    if (x == std::string::npos) throw std::invalid_argument(text);
-    std::size_t used = 0;
-    w = std::stoi(text.substr(0, x), &used);
-    if (used != x) throw std::invalid_argument(text);
-    h = std::stoi(text.substr(x + 1), &used);
-    if (used != text.size() - x - 1) throw std::invalid_argument(text);
-  } catch (const std::exception&) {
-    fail_usage("--image must be WIDTHxHEIGHT (e.g. 512x512), not '" + text + "'");
-  }
-  if (w < 1 || h < 1 || w > 16384 || h > 16384) fail_usage("--image " + text + " is outside 1x1 .. 16384x16384");
-}
-
 void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   collect::CollectOptions& o = c.options;
   // --quick: a smaller version of everything, unless an option was given explicitly.
@@ -43,7 +28,9 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
     if (!cmd->count("--warmup")) o.warmup = 1;
     o.bench_quick = true;
   }
-  parse_image(c.image, o.width, o.height);
+  const ImageSize image = parse_image_size(c.image);
+  o.width = image.width;
+  o.height = image.height;
   o.bench = !c.no_bench;
   if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
   if (g.json) log::set_level(log::Level::Quiet);

@@ -57,6 +57,12 @@ class Table {
 };
 
 std::string format_bytes(double bytes);  // "8.00 GiB"
+
+// --image WIDTHxHEIGHT, both sides within [min_side, max_side]; a usage error (exit 2) otherwise.
+struct ImageSize {
+  int width = 0, height = 0;
+};
+ImageSize parse_image_size(const std::string& text, int min_side = 1, int max_side = 16384);
 std::string format_fixed(double value, int decimals);
 
 }  // namespace volperf::cli

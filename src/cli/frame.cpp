@@ -36,10 +36,7 @@ frame::StudyOptions study_options(const FrameOptions& o) {
   } catch (const std::invalid_argument& e) {
     fail_usage(std::string("--sequence: ") + e.what());
   }
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(o.image.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 8 || h < 8 || w > 8192 || h > 8192)
-    fail_usage("--image: expected WxH with sides 8..8192, got '" + o.image + "'");
+  const auto [w, h] = parse_image_size(o.image, 8, 8192);  // the feature pre-pass needs a few pixels per ray
   if (o.train < 10) fail_usage("--train: at least 10 training frames are needed, got " + std::to_string(o.train));
   const int test = o.test < 0 ? (s.test_kind == frame::SequenceKind::Realistic ? 144 : 70) : o.test;
   if (test < 2) fail_usage("--test: at least 2 test frames are needed, got " + std::to_string(test));

@@ -30,22 +30,6 @@ struct PlanOptions {
   std::optional<int> top;
 };
 
-void parse_image(const std::string& text, int& w, int& h) {
-  const auto x = text.find('x');
-  std::size_t used_w = 0, used_h = 0;
-  try {
-    if (x == std::string::npos) throw std::invalid_argument(text);
-    w = std::stoi(text.substr(0, x), &used_w);
-    h = std::stoi(text.substr(x + 1), &used_h);
-  } catch (const std::exception&) {
-    fail_usage("--image must be WIDTHxHEIGHT (e.g. 1024x1024), not '" + text + "'");
-  }
-  if (used_w != x || used_h != text.size() - x - 1)
-    fail_usage("--image must be WIDTHxHEIGHT (e.g. 1024x1024), not '" + text + "'");
-  if (w < 1 || h < 1) fail_usage("--image " + text + ": width and height must be at least 1");
-  if (w > 16384 || h > 16384) fail_usage("--image " + text + " is larger than 16384x16384");
-}
-
 plan::PlanRequest request_from(const PlanOptions& o) {
   plan::PlanRequest r;
   if (o.volume.empty() == !o.file_size) fail_usage(o.volume.empty() ? "give --volume FILE or --file-size BYTES"
@@ -56,7 +40,9 @@ plan::PlanRequest request_from(const PlanOptions& o) {
     fail_usage("--budget-ms must be a positive number of milliseconds, not " + number_text(*o.budget_ms));
   if (o.top && *o.top < 1) fail_usage("--top must be at least 1");
   if (o.max_price && !(*o.max_price > 0)) fail_usage("--max-price must be a positive number of US dollars");
-  parse_image(o.image, r.width, r.height);
+  const ImageSize image = parse_image_size(o.image);
+  r.width = image.width;
+  r.height = image.height;
   if (o.fps) r.fps = *o.fps, r.budget_ms = 1000.0 / *o.fps;
   if (o.budget_ms) r.budget_ms = *o.budget_ms;
   r.max_price = o.max_price;

@@ -67,11 +67,9 @@ render::RenderConfig build_config(RenderOptions& o) {
   } catch (const std::invalid_argument& e) {
     fail_usage(e.what());
   }
-  const auto size = parse_numbers(o.image, 'x', "--image");
-  if (size.size() != 2 || size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]))
-    fail_usage("--image: expected WxH, got '" + o.image + "'");
-  c.width = int(size[0]);
-  c.height = int(size[1]);
+  const ImageSize size = parse_image_size(o.image);
+  c.width = size.width;
+  c.height = size.height;
   const auto rot = parse_numbers(o.rotate, ',', "--rotate");
   if (rot.size() != 2) fail_usage("--rotate: expected X,Y degrees, got '" + o.rotate + "'");
   c.rotate_x_deg = rot[0];

@@ -236,7 +236,13 @@ std::vector<Term> candidate_terms(Form form) {
       if (!rotation && f != Alpha && f != Depth && f != Distance) out.push_back({f, false});
       continue;
     }
-    out.push_back({f, false});
+    // In log form a plain term is an exponential factor: fine for bounded features (angles, fractions,
+    // alpha, depth), but for an unbounded amount of work it extrapolates explosively beyond the
+    // training range (on neghip, exp(0.09 x est_samples) overpredicted the largest test frames by 37 %),
+    // so amounts enter the log form only as power laws.
+    const bool amount = f == EstSamples || f == EstSamplesErt || f == EstBrickSteps || f == EstComposited ||
+                        f == EstSampleSpread || f == Megapixels;
+    if (!(form == Form::Log && amount)) out.push_back({f, false});
     if (form == Form::Log && !rotation) out.push_back({f, true});
   }
   return out;

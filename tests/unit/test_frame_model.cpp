@@ -2,6 +2,7 @@
 // and an error correction that acts on small changes only.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -96,6 +97,11 @@ TEST_CASE("frame model: cross-validated selection finds the term the times depen
   const FramePredictor t = FramePredictor::fit(thesis_spec(), train);
   const Scores st = score(test, predicted_ms(predict_sequence(t, FeatureRanges::from(train), {.window = 0}, test)));
   CHECK(st.r2 < sc.r2);
+  // Amounts of work enter the log form as power laws only: exp(c x samples) would explode beyond training.
+  const std::vector<Term> log_candidates = candidate_terms(Form::Log);
+  for (const Term& c : log_candidates)
+    if (c.feature >= EstSamples || c.feature == Megapixels) CHECK(c.log);
+  CHECK(std::count(log_candidates.begin(), log_candidates.end(), Term{Footprint, false}) == 1);
 }
 
 TEST_CASE("frame model: R^2 and relative error are computed on the values given", "[frame]") {
