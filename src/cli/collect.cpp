@@ -86,6 +86,10 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--min-reps", o.min_reps, "timed frames per configuration at least")->capture_default_str();
   cmd->add_option("--max-reps", o.max_reps, "timed frames per configuration at most")->capture_default_str();
   cmd->add_option("--warmup", o.warmup, "untimed frames before timing")->capture_default_str();
+  cmd->add_option("--rounds", o.rounds,
+                  "spend each configuration's budget in this many slices, one per round over the volume's "
+                  "configurations (1: each configuration in one piece)")
+      ->capture_default_str();
   cmd->add_option("--noise-threshold", o.noise_threshold, "for the stored volume statistics")->capture_default_str();
   cmd->add_flag("--quick", c->quick, "8 configurations at 256x256 for 100 ms each, quick micro-benchmarks");
   cmd->add_flag("--no-bench", c->no_bench, "skip the micro-benchmarks");

@@ -66,24 +66,57 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     const volume::Volume volume = load_planned_volume(pv);
     volume::check_fits_device(volume, info, false);
     render::Renderer renderer(session, volume);
-    for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq) {
-      if (interrupted()) break;
-      if (finished.count(int(seq))) continue;
-      const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
-      const int remaining = out.configs_total - out.configs_done;
-      log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
-                    std::to_string(plan.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
-                    std::to_string(plan.sequence.size()) + " | ETA " +
-                    eta(done_here ? elapsed / done_here * remaining : NAN));
-      const ConfigTiming timing = time_configuration(renderer, plan.sequence[seq], plan.timing);
-      store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], timing);
-      if (!timing.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + timing.reason);
-      if (anchor_after(int(seq), int(plan.sequence.size())) && seq > 0) {
-        const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], plan.timing);
-        if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, int(seq), anchor);
+    std::vector<std::size_t> pending;
+    for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq)
+      if (!finished.count(int(seq))) pending.push_back(seq);
+    // Every pending configuration gets one slice of its budget per round and is stored (one transaction)
+    // right after its slice of the last round. An interruption stops after the current slice; what was not
+    // stored yet is timed again from the start by --resume.
+    const TimingOptions& o = plan.timing;
+    const int rounds = std::max(1, o.rounds);
+    const double slice_ms = o.budget_ms / rounds;
+    const int slice_min = (o.min_reps + rounds - 1) / rounds, slice_max = std::max(1, o.max_reps / rounds);
+    std::vector<ConfigTiming> timings(plan.sequence.size());
+    for (int round = 0; round < rounds && !interrupted(); ++round) {
+      for (std::size_t k = 0; k < pending.size() && !interrupted(); ++k) {
+        const std::size_t seq = pending[k];
+        // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
+        const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
+        const double in_volume = (round * double(pending.size()) + double(k)) / rounds;
+        const double done_equiv = done_here + in_volume;
+        const double remaining = out.configs_total - out.configs_done - in_volume;
+        log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
+                      std::to_string(plan.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
+                      std::to_string(plan.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
+                      std::to_string(rounds) + " | ETA " +
+                      eta(done_equiv > 0 ? elapsed / done_equiv * remaining : NAN));
+        ConfigTiming& t = timings[seq];
+        // After the first round one untimed frame first: the previous slice rendered another configuration.
+        warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : 1, t);
+        time_slice(renderer, plan.sequence[seq], slice_ms, slice_min, slice_max, t);
+        if (round + 1 < rounds) continue;
+        finish_timing(renderer, plan.sequence[seq], t);
+        store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], t);
+        if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
+        // With one round, drift probes between configurations (with more, after each round below).
+        if (rounds == 1 && anchor_after(int(seq), int(plan.sequence.size())) && seq > 0) {
+          const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], o);
+          if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, int(seq), anchor);
+        }
+        ++done_here;
+        ++out.configs_done;
       }
-      ++done_here;
-      ++out.configs_done;
+      // Drift probe after each round: the first configuration again, for one slice.
+      if (!interrupted() && rounds > 1) {
+        ConfigTiming anchor;
+        warm_up(renderer, plan.sequence[0], 1, anchor);
+        time_slice(renderer, plan.sequence[0], slice_ms, slice_min, slice_max, anchor);
+        if (anchor.ok) {
+          anchor.summary = stats::summarize(anchor.samples_ms);
+          const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
+          store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
+        }
+      }
     }
   }
   log::progress_done();

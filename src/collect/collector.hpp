@@ -24,6 +24,7 @@ struct CollectOptions {
   int min_reps = 5;        // timed frames per configuration at least ...
   int max_reps = 1000;     // ... and at most
   int warmup = 2;          // untimed frames first
+  int rounds = 5;          // the budget in this many slices, interleaved over the volume's configurations
   bool bench = true;       // micro-benchmarks first
   bool bench_quick = false;
   double noise_threshold = 0.1;  // for the volume statistics stored with the volumes

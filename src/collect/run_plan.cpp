@@ -1,5 +1,6 @@
 #include "collect/run_plan.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -25,9 +26,11 @@ nlohmann::json RunPlan::parameters() const {
           {"min_reps", timing.min_reps},
           {"max_reps", timing.max_reps},
           {"warmup", timing.warmup},
+          {"rounds", timing.rounds},
           {"bench", bench},
           {"bench_quick", bench_quick},
           {"noise_threshold", noise_threshold},
+          {"pocl_affinity", std::getenv("POCL_AFFINITY") ? std::getenv("POCL_AFFINITY") : ""},
           {"volumes", vols}};
 }
 
@@ -52,6 +55,7 @@ void check_options(const CollectOptions& o) {
   if (o.width < 1 || o.height < 1) fail_usage("--image must be at least 1x1");
   if (!(o.budget_ms >= 0)) fail_usage("--budget-ms must not be negative");
   if (o.min_reps < 1 || o.max_reps < o.min_reps) fail_usage("--min-reps must be at least 1 and at most --max-reps");
+  if (o.rounds < 1 || o.rounds > o.max_reps) fail_usage("--rounds must be at least 1 and at most --max-reps");
   if (o.warmup < 0) fail_usage("--warmup must not be negative");
   if (o.volume_paths.empty()) fail_usage("no volumes to collect (give --volumes DIR|FILE...)");
 }
@@ -92,7 +96,7 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     p.volumes = planned;
     p.sequence_options = {o.configs, o.seed, o.width, o.height};
     p.sequence = configuration_sequence(p.sequence_options);
-    p.timing = {o.budget_ms, o.min_reps, o.max_reps, o.warmup};
+    p.timing = {o.budget_ms, o.min_reps, o.max_reps, o.warmup, o.rounds};
     p.bench = o.bench;
     p.bench_quick = o.bench_quick;
     p.noise_threshold = o.noise_threshold;
@@ -136,7 +140,7 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
                         j.at("image")[1].get<int>()};
   p.sequence = configuration_sequence(p.sequence_options);
   p.timing = {j.at("budget_ms").get<double>(), j.at("min_reps").get<int>(), j.at("max_reps").get<int>(),
-              j.at("warmup").get<int>()};
+              j.at("warmup").get<int>(), j.value("rounds", 1)};  // runs before rounds existed: one
   p.bench = j.at("bench").get<bool>();
   p.bench_quick = j.at("bench_quick").get<bool>();
   p.noise_threshold = j.at("noise_threshold").get<double>();

@@ -17,37 +17,68 @@ ConfigTiming failed(std::string reason) {
   return t;
 }
 
+// Runs `step`; an OpenCL or runtime error fails the configuration instead of the collection.
+template <class Step>
+void guarded(ConfigTiming& t, Step step) {
+  if (!t.ok) return;
+  try {
+    step();
+  } catch (const cl::Error& e) {
+    t = failed(std::string("OpenCL error in ") + e.what() + ": " + device::cl_error_name(e.err()));
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Runtime) throw;
+    t = failed(e.what());
+  }
+}
+
 }  // namespace
+
+void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int frames, ConfigTiming& t) {
+  guarded(t, [&] {
+    for (int i = 0; i < frames && t.ok; ++i) {
+      const auto frame = renderer.render(config);
+      if (!frame.valid) t = failed("invalid frame in warm-up: " + frame.invalid_reason);
+    }
+  });
+}
+
+void time_slice(render::Renderer& renderer, const render::RenderConfig& config, double budget_ms, int min_reps,
+                int max_reps, ConfigTiming& t) {
+  guarded(t, [&] {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    for (int n = 1;; ++n) {
+      const auto frame = renderer.render(config);
+      if (!frame.valid) {
+        t = failed("invalid frame: " + frame.invalid_reason);
+        return;
+      }
+      t.samples_ms.push_back(frame.kernel_ms);
+      const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
+      if ((wall_ms >= budget_ms && n >= min_reps) || n >= max_reps) break;
+    }
+  });
+}
+
+void finish_timing(render::Renderer& renderer, const render::RenderConfig& config, ConfigTiming& t) {
+  guarded(t, [&] {
+    const auto counted = renderer.render(config, {.counters = true});
+    if (!counted.valid) {
+      t = failed("invalid frame: " + counted.invalid_reason);
+      return;
+    }
+    t.counters = counted.counters;
+    t.summary = stats::summarize(t.samples_ms);
+    t.outliers = stats::outliers(t.samples_ms);
+  });
+}
 
 ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
                                 const TimingOptions& o) {
   ConfigTiming t;
-  try {
-    for (int i = 0; i < o.warmup; ++i) {
-      const auto frame = renderer.render(config);
-      if (!frame.valid) return failed("invalid frame in warm-up: " + frame.invalid_reason);
-    }
-    using clock = std::chrono::steady_clock;
-    const auto start = clock::now();
-    while (true) {
-      const auto frame = renderer.render(config);
-      if (!frame.valid) return failed("invalid frame: " + frame.invalid_reason);
-      t.samples_ms.push_back(frame.kernel_ms);
-      const double wall_ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
-      const int n = int(t.samples_ms.size());
-      if ((wall_ms >= o.budget_ms && n >= o.min_reps) || n >= o.max_reps) break;
-    }
-    const auto counted = renderer.render(config, {.counters = true});
-    if (!counted.valid) return failed("invalid frame: " + counted.invalid_reason);
-    t.counters = counted.counters;
-  } catch (const cl::Error& e) {
-    return failed(std::string("OpenCL error in ") + e.what() + ": " + device::cl_error_name(e.err()));
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::Runtime) throw;
-    return failed(e.what());
-  }
-  t.summary = stats::summarize(t.samples_ms);
-  t.outliers = stats::outliers(t.samples_ms);
+  warm_up(renderer, config, o.warmup, t);
+  time_slice(renderer, config, o.budget_ms, o.min_reps, o.max_reps, t);
+  finish_timing(renderer, config, t);
   return t;
 }
 

@@ -17,6 +17,10 @@ namespace volperf::collect {
 struct TimingOptions {
   double budget_ms = 500;
   int min_reps = 5, max_reps = 1000, warmup = 2;
+  // The budget is spent in this many slices, one per round over the volume's configurations, so that a
+  // spell of slow frames (on a shared host the device's speed switches every few tens of ms) touches
+  // every configuration a little instead of a few configurations entirely.
+  int rounds = 1;
 };
 
 struct ConfigTiming {
@@ -30,6 +34,14 @@ struct ConfigTiming {
 
 ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
                                 const TimingOptions& options);
+
+// The same in steps, for timing in rounds: warm-up frames, then slices of `budget_ms` / `min_reps` each
+// (call once per round), then the counters frame and the summary. A failed step marks `timing` failed
+// and later steps leave it alone.
+void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int frames, ConfigTiming& timing);
+void time_slice(render::Renderer& renderer, const render::RenderConfig& config, double budget_ms, int min_reps,
+                int max_reps, ConfigTiming& timing);
+void finish_timing(render::Renderer& renderer, const render::RenderConfig& config, ConfigTiming& timing);
 
 // The configuration, its result and its samples in one transaction.
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,

@@ -138,6 +138,26 @@ TEST_CASE("a collection stores every configuration of every volume with its samp
   CHECK(test::run_volperf("db check --db " + db).exit_code == 0);
 }
 
+TEST_CASE("timing in rounds: every configuration gets a slice per round, anchors after each round", "[collect]") {
+  test::TempDir dir;
+  const auto volumes = write_volumes(dir);
+  const auto db = dir.file("r.sqlite"), one = dir.file("one.sqlite");
+  const auto r = test::run_volperf("--json " + quick_args(db, volumes, 3, 0) + " --rounds 4");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const auto& a : j["averages"]) CHECK(a["anchors"] == 5);  // the first configuration and 4 probes
+  CHECK(count(db, "SELECT count(*) FROM config_result WHERE status = 'ok'") == 6);
+  CHECK(count(db, "SELECT min(n) FROM config_result") >= 4);  // at least one timed frame per slice
+  CHECK(count(db, "SELECT count(*) FROM anchor_result") == 8);
+  CHECK(count(db, "SELECT max(after_seq) FROM anchor_result") == 4 * 3 - 1);
+  CHECK(count(db, "SELECT count(*) FROM run WHERE json_extract(parameters, '$.rounds') = 4") == 1);
+  // One round is the thesis's way: anchors after every fourth configuration and after the last.
+  REQUIRE(test::run_volperf(quick_args(one, volumes, 5, 0) + " --rounds 1").exit_code == 0);
+  CHECK(count(one, "SELECT count(*) FROM anchor_result") == 4);  // after 3 and 4, for each volume
+  CHECK(test::run_volperf(quick_args(one, volumes, 5, 0) + " --rounds 0").exit_code == 2);
+}
+
 TEST_CASE("SIGINT stops after the configuration; --resume completes the run", "[collect][crash]") {
   test::TempDir dir;
   const auto volumes = write_volumes(dir);
