@@ -21,13 +21,14 @@ find_package(Threads REQUIRED)
 find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
 find_library(CSV_LIBRARY csv REQUIRED)
 
-# The git revision is recorded in every run's provenance; a dirty tree is marked as such.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE VOLPERF_GIT_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VOLPERF_GIT_REVISION)
-  set(VOLPERF_GIT_REVISION "unknown")
-endif()
+# The git revision is recorded in every run's provenance (a dirty tree is marked as such). It is taken at
+# every build, not only when CMake configures, so a rebuilt binary never reports an older commit.
+set(VOLPERF_GIT_REVISION_CPP ${CMAKE_BINARY_DIR}/generated/git_revision.cpp)
+add_custom_target(volperf_git_revision
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VOLPERF_GIT_REVISION_CPP} -DROOT=${CMAKE_SOURCE_DIR}
+          -P ${CMAKE_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${VOLPERF_GIT_REVISION_CPP}
+  COMMENT "Recording the git revision" VERBATIM)
 configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
 # Kernels, migrations and the GPU catalog are compiled into the binary so an installed volperf never reads
@@ -46,7 +47,8 @@ add_custom_command(OUTPUT ${VOLPERF_RESOURCES_CPP}
 
 file(GLOB_RECURSE VOLPERF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM VOLPERF_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
-add_library(volperf_core STATIC ${VOLPERF_CORE_SOURCES} ${VOLPERF_RESOURCES_CPP})
+add_library(volperf_core STATIC ${VOLPERF_CORE_SOURCES} ${VOLPERF_RESOURCES_CPP} ${VOLPERF_GIT_REVISION_CPP})
+add_dependencies(volperf_core volperf_git_revision)
 target_include_directories(volperf_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(volperf_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=110 CL_HPP_ENABLE_EXCEPTIONS

@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "store/database.hpp"
@@ -25,6 +27,20 @@ TEST_CASE("--help lists subcommands and exit codes", "[cli]") {
   const auto r = run_volperf("--help");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("devices") && Catch::Contains("db") && Catch::Contains("Exit codes"));
+}
+
+TEST_CASE("--version names the revision the binary was built from, not an older configure", "[cli]") {
+  const auto r = run_volperf("--version");
+  REQUIRE(r.exit_code == 0);
+  // The revision as git sees the source tree now (CTest runs right after the build that recorded it).
+  std::string revision;
+  if (FILE* git = popen("git -C '" VOLPERF_SOURCE_DIR "' describe --always --dirty --abbrev=12 2>/dev/null", "r")) {
+    char line[128] = {};
+    if (fgets(line, sizeof line, git)) revision = line;
+    pclose(git);
+  }
+  while (!revision.empty() && (revision.back() == '\n' || revision.back() == '\r')) revision.pop_back();
+  CHECK_THAT(r.out, Catch::Contains("(" + (revision.empty() ? std::string("unknown") : revision) + ")"));
 }
 
 TEST_CASE("a --db in a missing directory is refused with exit 5", "[cli]") {
