@@ -29,7 +29,7 @@ TEST_CASE("--help lists subcommands and exit codes", "[cli]") {
   CHECK_THAT(r.out, Catch::Contains("devices") && Catch::Contains("db") && Catch::Contains("Exit codes"));
 }
 
-TEST_CASE("--version names the revision the binary was built from, not an older configure", "[cli]") {
+TEST_CASE("the version line names the revision the binary was built from, not an older configure", "[cli]") {
   const auto r = run_volperf("--version");
   REQUIRE(r.exit_code == 0);
   // The revision as git sees the source tree now (CTest runs right after the build that recorded it).
