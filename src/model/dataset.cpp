@@ -140,6 +140,14 @@ void load_external(const store::Database& db, const DatasetFilter& filter, Devic
 
 }  // namespace
 
+double common_collect_pixels(const store::Database& db) {
+  auto s = db.prepare(R"(
+    SELECT json_extract(parameters, '$.image[0]') * json_extract(parameters, '$.image[1]') AS px, count(*) AS n
+    FROM run WHERE kind = 'collect' AND parameters IS NOT NULL AND json_valid(parameters)
+    GROUP BY px HAVING px IS NOT NULL ORDER BY n DESC, px DESC LIMIT 1)");
+  return s.step() ? s.real(0) : default_collect_pixels;
+}
+
 Dataset load_dataset(const store::Database& db, const DatasetFilter& filter) {
   Dataset data;
   DeviceIndex devices(db, filter, data);

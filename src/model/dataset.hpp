@@ -62,6 +62,10 @@ struct DatasetFilter {
 
 Dataset load_dataset(const store::Database& db, const DatasetFilter& filter = {});
 
+// The image size (pixels) most collect runs used, default_collect_pixels when there are none: reports and
+// plans show times at it, so the usual case shows them as measured.
+double common_collect_pixels(const store::Database& db);
+
 // "NVIDIA Corporation" -> "NVIDIA", "Advanced Micro Devices, Inc." -> "AMD", "Intel(R) Corporation" -> "Intel".
 std::string normalise_vendor(const std::string& vendor);
 

@@ -29,14 +29,6 @@ int find_collected(const store::Database& db, const model::Dataset& data, const 
   return -1;
 }
 
-double collected_pixels(const store::Database& db) {
-  auto s = db.prepare(R"(
-    SELECT json_extract(parameters, '$.image[0]') * json_extract(parameters, '$.image[1]') AS px, count(*) AS n
-    FROM run WHERE kind = 'collect' AND parameters IS NOT NULL AND json_valid(parameters)
-    GROUP BY px HAVING px IS NOT NULL ORDER BY n DESC, px DESC LIMIT 1)");
-  return s.step() ? s.real(0) : model::default_collect_pixels;
-}
-
 std::string image_text(double pixels) {
   const double side = std::sqrt(pixels);
   char buf[48];
@@ -119,7 +111,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
                            "order-of-magnitude estimate until GPUs are collected");
   }
 
-  r.basis.collected_pixels = collected_pixels(db);
+  r.basis.collected_pixels = model::common_collect_pixels(db);
   const double pixels = double(req.width) * req.height;
   if (pixels != r.basis.collected_pixels)
     r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +

@@ -16,15 +16,6 @@
 namespace volperf::report {
 namespace {
 
-// The image size most collect runs used: times are shown at it, so the usual case shows them as measured.
-double common_pixels(const store::Database& db) {
-  auto s = db.prepare(R"(
-    SELECT json_extract(parameters, '$.image[0]') * json_extract(parameters, '$.image[1]') AS px, count(*) AS n
-    FROM run WHERE kind = 'collect' AND parameters IS NOT NULL AND json_valid(parameters)
-    GROUP BY px HAVING px IS NOT NULL ORDER BY n DESC, px DESC LIMIT 1)");
-  return s.step() ? s.real(0) : model::default_collect_pixels;
-}
-
 std::size_t distinct_devices(const model::Dataset& d) {
   std::set<int> s;
   for (const auto& o : d.rows) s.insert(o.device);
@@ -115,7 +106,7 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
   s.database = db.path();
   s.generated_at = util::utc_now_iso8601();
   s.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
-  s.image_pixels = common_pixels(db);
+  s.image_pixels = model::common_collect_pixels(db);
   s.data = model::load_dataset(db, {.source = "collected", .device_type = o.device_type, .image_pixels = s.image_pixels});
   // OpenCL reports no vendor bandwidth or FP32: the catalog supplies them for GPUs it knows, as in plan.
   s.unmatched = plan::enrich_from_catalog(s.data, plan::load_catalog(std::nullopt));
