@@ -47,7 +47,13 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
     test_frames += f["role"] == "test";
   }
   CHECK(test_frames == 8);
-  CHECK(j["model"]["form"] == "log");
+  // Both forms were tried; the model is the one with the better leave-one-out R^2 (which one wins depends
+  // on the measured times, so the test checks the rule, not the winner).
+  REQUIRE(j["form_selection"].size() == 2);
+  const auto& forms = j["form_selection"];
+  auto score = [](const nlohmann::json& f) { return f["loo_r2"].is_number() ? f["loo_r2"].get<double>() : -1e300; };
+  const bool first_wins = score(forms[0]) >= score(forms[1]);
+  CHECK(j["model"]["form"] == forms[first_wins ? 0 : 1]["form"]);
   CHECK(j["model"]["floor_ms"].get<double>() > 0);
   CHECK(j["thesis"]["model"]["terms"].size() == 5);
   CHECK(j["ablation"].size() >= 8);
