@@ -4,11 +4,11 @@
 #include <cstdio>
 
 #include "cli/command.hpp"
+#include "core/json_number.hpp"
 
 namespace volperf::cli {
 namespace {
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 template <class T>
 nlohmann::json optional(const std::optional<T>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -26,19 +26,19 @@ nlohmann::json row_json(const plan::PlanRow& r, std::size_t rank, bool has_targe
           {"architecture", r.architecture},
           {"device_type", r.device_type},
           {"source", r.source},
-          {"predicted_ms", number(r.predicted_ms)},
-          {"low_ms", number(r.low_ms)},
-          {"high_ms", number(r.high_ms)},
+          {"predicted_ms", json_number(r.predicted_ms)},
+          {"low_ms", json_number(r.low_ms)},
+          {"high_ms", json_number(r.high_ms)},
           {"interval_basis", r.interval_basis},
-          {"fps", number(1000.0 / r.predicted_ms)},
+          {"fps", json_number(1000.0 / r.predicted_ms)},
           {"meets_target", has_target ? nlohmann::json(r.meets_target) : nlohmann::json(nullptr)},
-          {"confidence", number(r.confidence)},
-          {"vram_gb", number(r.vram_gb)},
+          {"confidence", json_number(r.confidence)},
+          {"vram_gb", json_number(r.vram_gb)},
           {"vram_needed_gb", r.memory.needed_bytes / 1e9},
           {"vram_ok", r.memory.fits},
           {"single_allocation_ok", r.memory.single_alloc},
           {"price_usd", optional(r.price_usd)},
-          {"fps_per_dollar", number(r.fps_per_dollar)},
+          {"fps_per_dollar", json_number(r.fps_per_dollar)},
           {"model", r.model},
           {"detail", r.detail},
           {"extrapolated", !r.extrapolation.empty()},
@@ -48,7 +48,7 @@ nlohmann::json row_json(const plan::PlanRow& r, std::size_t rank, bool has_targe
 nlohmann::json error_json(const plan::ErrorSource& e) {
   return {{"kind", e.kind},       {"description", e.description}, {"model", e.model},
           {"data", e.data},       {"devices", e.devices},         {"timings", e.timings},
-          {"errors", e.errors},   {"median_rel_error", number(e.median_rel_error)},
+          {"errors", e.errors},   {"median_rel_error", json_number(e.median_rel_error)},
           {"cached", e.from_cache}, {"cv_ms", e.cv_ms}};
 }
 
@@ -71,7 +71,7 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
   nlohmann::json errors = nlohmann::json::array(), candidates = nlohmann::json::array();
   for (const auto& e : r.basis.errors) errors.push_back(error_json(e));
   for (const auto& c : r.basis.candidates)
-    candidates.push_back({{"model", c.model}, {"median_rel_error", number(c.median_rel_error)},
+    candidates.push_back({{"model", c.model}, {"median_rel_error", json_number(c.median_rel_error)},
                           {"predicted", c.predicted}, {"rows", c.rows}, {"cached", c.from_cache}});
   nlohmann::json basis = {{"method", r.basis.method},
                           {"model", r.basis.model},
@@ -84,7 +84,7 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"size_fit", r.basis.size_fit},
                           {"errors", errors},
                           {"candidates", candidates},
-                          {"collected_pixels", number(r.basis.collected_pixels)},
+                          {"collected_pixels", json_number(r.basis.collected_pixels)},
                           {"image_rule", "time proportional to image pixels"},
                           {"vram_rule", "volume (uint8: 1 byte, uint16 and float: 2 bytes per voxel) + one byte per "
                                         "16^3 brick + float4 image + 64 KiB transfer function within 90 % of VRAM"}};

@@ -6,6 +6,7 @@
 
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/json_number.hpp"
 
 namespace volperf::frame {
 
@@ -13,11 +14,9 @@ using nlohmann::json;
 
 namespace {
 
-json number(double v) { return std::isfinite(v) ? json(v) : json(); }
-
 json scores_json(const Scores& s) {
-  return {{"r2", number(s.r2)}, {"median_rel_error", number(s.median_rel_error)},
-          {"max_rel_error", number(s.max_rel_error)}, {"negative_predictions", s.negative}, {"floored", s.floored}};
+  return {{"r2", json_number(s.r2)}, {"median_rel_error", json_number(s.median_rel_error)},
+          {"max_rel_error", json_number(s.max_rel_error)}, {"negative_predictions", s.negative}, {"floored", s.floored}};
 }
 
 json features_json(const FeatureVector& f) {
@@ -34,18 +33,18 @@ json model_json(const FramePredictor& m) {
   for (std::size_t j = 0; j < m.spec().terms.size(); ++j) {
     const Eigen::Index k = Eigen::Index(j) + 1;
     terms.push_back({{"term", m.spec().terms[j].name()}, {"offset", m.spec().terms[j].offset},
-                     {"coefficient", number(fit.coefficients[k])}, {"std_error", number(fit.std_errors[k])}});
+                     {"coefficient", json_number(fit.coefficients[k])}, {"std_error", json_number(fit.std_errors[k])}});
   }
   return {{"name", m.spec().name},
           {"form", to_string(m.spec().form)},
           {"target", m.spec().form == Form::Log ? "log(ms)" : "ms"},
           {"coefficients_nonnegative", m.spec().form == Form::NonNegative},
-          {"intercept", number(fit.coefficients[0])},
+          {"intercept", json_number(fit.coefficients[0])},
           {"terms", terms},
-          {"floor_ms", m.spec().floor ? number(m.floor_ms()) : json()},
-          {"train_r2", number(m.train_r2())},
+          {"floor_ms", m.spec().floor ? json_number(m.floor_ms()) : json()},
+          {"train_r2", json_number(m.train_r2())},
           {"rank", fit.rank},
-          {"condition_number", number(fit.condition_number)},
+          {"condition_number", json_number(fit.condition_number)},
           {"warnings", fit.warnings}};
 }
 
@@ -62,12 +61,12 @@ json study_json(const StudyResult& r) {
                 {"median_ms", f.median_ms},
                 {"min_ms", f.min_ms},
                 {"mad_ms", f.mad_ms},
-                {"predicted_ms", number(p.predicted_ms)},
-                {"model_ms", number(p.model_ms)},
+                {"predicted_ms", json_number(p.predicted_ms)},
+                {"model_ms", json_number(p.model_ms)},
                 {"corrected", p.correction.applied},
                 {"correction_factor", p.correction.factor},
-                {"feature_change", number(p.correction.change)},
-                {"thesis_ms", number(thesis ? (*thesis)[i].predicted_ms : r.thesis.predict_ms(f.features))},
+                {"feature_change", json_number(p.correction.change)},
+                {"thesis_ms", json_number(thesis ? (*thesis)[i].predicted_ms : r.thesis.predict_ms(f.features))},
                 {"features", features_json(f.features)},
                 {"feature_us", f.feature_us},
                 {"tf_us", f.tf_us},
@@ -88,27 +87,27 @@ json study_json(const StudyResult& r) {
 
   auto path = [](const Selection& sel) {
     json steps = json::array();
-    for (const auto& s : sel.path) steps.push_back({{"added", s.term}, {"loo_r2", number(s.loo_r2)}});
+    for (const auto& s : sel.path) steps.push_back({{"added", s.term}, {"loo_r2", json_number(s.loo_r2)}});
     return steps;
   };
   json selection = path(r.selection);
   json forms = json::array();
   for (const auto& sel : r.form_selections)
-    forms.push_back({{"form", to_string(sel.spec.form)}, {"loo_r2", sel.path.empty() ? json() : number(sel.path.back().loo_r2)},
+    forms.push_back({{"form", to_string(sel.spec.form)}, {"loo_r2", sel.path.empty() ? json() : json_number(sel.path.back().loo_r2)},
                      {"path", path(sel)}});
   json ablation = json::array();
   for (const auto& a : r.ablation)
     ablation.push_back({{"group", a.group}, {"model", a.model}, {"terms", a.terms}, {"train_frames", a.train_frames},
-                        {"train_r2", number(a.train_r2)}, {"test_r2", number(a.test_r2)},
-                        {"test_median_rel_error", number(a.test_median_rel_error)}, {"test_negative", a.test_negative}});
+                        {"train_r2", json_number(a.train_r2)}, {"test_r2", json_number(a.test_r2)},
+                        {"test_median_rel_error", json_number(a.test_median_rel_error)}, {"test_negative", a.test_negative}});
   const double cost_us = r.feature_us + r.predict_us;
   return {{"r2_on", "milliseconds"},
-          {"train_r2", number(r.train_scores.r2)},
-          {"test_r2", number(r.test_scores.r2)},
-          {"test_median_rel_error", number(r.test_scores.median_rel_error)},
-          {"train_median_rel_error", number(r.train_scores.median_rel_error)},
-          {"test_r2_uncorrected", number(r.test_uncorrected.r2)},
-          {"test_median_rel_error_uncorrected", number(r.test_uncorrected.median_rel_error)},
+          {"train_r2", json_number(r.train_scores.r2)},
+          {"test_r2", json_number(r.test_scores.r2)},
+          {"test_median_rel_error", json_number(r.test_scores.median_rel_error)},
+          {"train_median_rel_error", json_number(r.train_scores.median_rel_error)},
+          {"test_r2_uncorrected", json_number(r.test_uncorrected.r2)},
+          {"test_median_rel_error_uncorrected", json_number(r.test_uncorrected.median_rel_error)},
           {"predict_us", r.predict_us},
           {"feature_us", r.feature_us},
           {"tf_change_us", r.tf_us},

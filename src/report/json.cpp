@@ -3,13 +3,12 @@
 #include <cmath>
 #include <set>
 
+#include "core/json_number.hpp"
 #include "model/model.hpp"
 #include "report/report.hpp"
 
 namespace volperf::report {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json dataset_json(const model::Dataset& d) {
   std::set<std::string> vendors, sources;
@@ -33,33 +32,33 @@ nlohmann::json to_json(const Report& r) {
                        {"device", d.devices[std::size_t(o.device)].name},
                        {"workload", d.workloads[std::size_t(o.workload)].name},
                        {"measured_ms", p.measured_ms},
-                       {"predicted_ms", number(p.predicted_ms)},
-                       {"rel_error", number(p.rel_error)}});
+                       {"predicted_ms", json_number(p.predicted_ms)},
+                       {"rel_error", json_number(p.rel_error)}});
     }
     summary.push_back({{"model", s.model},
-                       {"median_rel_error", number(s.median_rel_error)},
-                       {"mean_rel_error", number(s.mean_rel_error)},
-                       {"r2", number(s.r2)},
+                       {"median_rel_error", json_number(s.median_rel_error)},
+                       {"mean_rel_error", json_number(s.mean_rel_error)},
+                       {"r2", json_number(s.r2)},
                        {"fit_ms", s.fit_ms}});
     nlohmann::json by_vendor = nlohmann::json::object();
-    for (const auto& [vendor, e] : s.median_by_vendor) by_vendor[vendor] = number(e);
+    for (const auto& [vendor, e] : s.median_by_vendor) by_vendor[vendor] = json_number(e);
     std::string description;
     bool thesis = false, baseline = false;
     for (const auto& info : model::model_catalog())
       if (info.name == s.model) description = info.description, thesis = info.thesis, baseline = info.baseline;
     detail.push_back({{"model", s.model}, {"description", description}, {"thesis", thesis}, {"baseline", baseline},
-                      {"rows", s.rows}, {"predicted", s.predicted}, {"r2_log", number(s.r2_log)},
+                      {"rows", s.rows}, {"predicted", s.predicted}, {"r2_log", json_number(s.r2_log)},
                       {"median_rel_error_by_vendor", by_vendor}});
     for (const auto& f : v.folds)
       features.push_back({{"model", s.model}, {"held_out", f.held_out}, {"kept_features", f.kept},
-                          {"train_r2", number(f.train_r2)}, {"test_r2", number(f.test_r2)},
-                          {"median_rel_error", number(f.median_rel_error)}, {"fit_ms", f.fit_ms}});
+                          {"train_r2", json_number(f.train_r2)}, {"test_r2", json_number(f.test_r2)},
+                          {"median_rel_error", json_number(f.median_rel_error)}, {"fit_ms", f.fit_ms}});
   }
   nlohmann::json ablation = nlohmann::json::array();
   for (const auto& a : r.ablation)
     ablation.push_back({{"features", a.features}, {"time", a.log_time ? "log" : "linear"},
-                        {"train_r2", number(a.train_r2)}, {"test_r2", number(a.test_r2)},
-                        {"median_rel_error", number(a.median_rel_error)}});
+                        {"train_r2", json_number(a.train_r2)}, {"test_r2", json_number(a.test_r2)},
+                        {"median_rel_error", json_number(a.median_rel_error)}});
   const auto* best = r.best();
   return {{"report", model::to_string(r.scheme)},
           {"title", title(r.scheme)},

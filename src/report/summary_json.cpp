@@ -1,13 +1,10 @@
 // The collection report as JSON: measured and held-out predicted times per (device, volume, model).
-#include <cmath>
-
+#include "core/json_number.hpp"
 #include "report/summary.hpp"
 #include "report/summary_figures.hpp"
 
 namespace volperf::report {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json validations(const Summary& s, const std::vector<model::Validation>& list) {
   nlohmann::json out = nlohmann::json::array();
@@ -18,12 +15,12 @@ nlohmann::json validations(const Summary& s, const std::vector<model::Validation
       predictions.push_back({{"device", s.data.devices[std::size_t(o.device)].name},
                              {"volume", s.data.workloads[std::size_t(o.workload)].name},
                              {"measured_ms", p.measured_ms},
-                             {"predicted_ms", number(p.predicted_ms)},
-                             {"rel_error", number(p.rel_error)}});
+                             {"predicted_ms", json_number(p.predicted_ms)},
+                             {"rel_error", json_number(p.rel_error)}});
     }
     out.push_back({{"model", v.summary.model},
-                   {"median_rel_error", number(v.summary.median_rel_error)},
-                   {"mean_rel_error", number(v.summary.mean_rel_error)},
+                   {"median_rel_error", json_number(v.summary.median_rel_error)},
+                   {"mean_rel_error", json_number(v.summary.mean_rel_error)},
                    {"predicted", v.summary.predicted},
                    {"rows", v.summary.rows},
                    {"fit_ms", v.summary.fit_ms},
@@ -48,8 +45,8 @@ nlohmann::json summary_json(const Summary& s) {
                     {"git_revision", r.git_revision}});
   for (const auto& d : s.provenance.devices)
     devices.push_back({{"name", d.name}, {"type", d.type}, {"vendor", d.vendor}, {"fingerprint", d.fingerprint},
-                       {"measured_bandwidth_gbs", number(d.measured_bandwidth_gbs)},
-                       {"measured_fp32_gflops", number(d.measured_fp32_gflops)}});
+                       {"measured_bandwidth_gbs", json_number(d.measured_bandwidth_gbs)},
+                       {"measured_fp32_gflops", json_number(d.measured_fp32_gflops)}});
   const auto* best_logo = s.best(model::Scheme::Logo);
   const auto* best_lovo = s.best(model::Scheme::Lovo);
   return {{"database", s.database},
