@@ -74,8 +74,10 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     // stored yet is timed again from the start by --resume.
     const TimingOptions& o = plan.timing;
     const int rounds = std::max(1, o.rounds);
-    const double slice_ms = o.budget_ms / rounds;
-    const int slice_min = (o.min_reps + rounds - 1) / rounds, slice_max = std::max(1, o.max_reps / rounds);
+    // One round's share of the budget; after the first round one untimed frame, because the previous
+    // slice rendered another configuration.
+    const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
+                              std::max(1, o.max_reps / rounds), 1, 1};
     std::vector<ConfigTiming> timings(plan.sequence.size());
     for (int round = 0; round < rounds && !interrupted(); ++round) {
       for (std::size_t k = 0; k < pending.size() && !interrupted(); ++k) {
@@ -91,9 +93,8 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
                       std::to_string(rounds) + " | ETA " +
                       eta(done_equiv > 0 ? elapsed / done_equiv * remaining : NAN));
         ConfigTiming& t = timings[seq];
-        // After the first round one untimed frame first: the previous slice rendered another configuration.
-        warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : 1, t);
-        time_slice(renderer, plan.sequence[seq], slice_ms, slice_min, slice_max, t);
+        warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
+        time_slice(renderer, plan.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
         if (round + 1 < rounds) continue;
         finish_timing(renderer, plan.sequence[seq], t);
         store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], t);
@@ -108,14 +109,9 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
       }
       // Drift probe after each round: the first configuration again, for one slice.
       if (!interrupted() && rounds > 1) {
-        ConfigTiming anchor;
-        warm_up(renderer, plan.sequence[0], 1, anchor);
-        time_slice(renderer, plan.sequence[0], slice_ms, slice_min, slice_max, anchor);
-        if (anchor.ok) {
-          anchor.summary = stats::summarize(anchor.samples_ms);
-          const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
-          store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
-        }
+        const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], slice);
+        const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
+        if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
       }
     }
   }

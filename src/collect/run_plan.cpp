@@ -18,6 +18,7 @@ namespace volperf::collect {
 nlohmann::json RunPlan::parameters() const {
   nlohmann::json vols = nlohmann::json::array();
   for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
+  const char* affinity = std::getenv("POCL_AFFINITY");  // set by main unless the user chose
   return {{"sequence_version", sequence_version},
           {"seed", sequence_options.seed},
           {"configs", sequence_options.count},
@@ -30,7 +31,7 @@ nlohmann::json RunPlan::parameters() const {
           {"bench", bench},
           {"bench_quick", bench_quick},
           {"noise_threshold", noise_threshold},
-          {"pocl_affinity", std::getenv("POCL_AFFINITY") ? std::getenv("POCL_AFFINITY") : ""},
+          {"pocl_affinity", affinity ? affinity : ""},
           {"volumes", vols}};
 }
 
