@@ -18,7 +18,7 @@ namespace volperf::collect {
 nlohmann::json RunPlan::parameters() const {
   nlohmann::json vols = nlohmann::json::array();
   for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
-  const char* affinity = std::getenv("POCL_AFFINITY");  // set by main unless the user chose
+  const char* affinity = std::getenv("POCL_AFFINITY");  // set by device::discover unless the user chose
   return {{"sequence_version", sequence_version},
           {"seed", sequence_options.seed},
           {"configs", sequence_options.count},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -167,6 +168,11 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& d, int pi, i
 }  // namespace
 
 std::vector<DeviceInfo> discover() {
+  // PoCL's CPU worker threads, left unpinned, at times end up sharing one core: on the 2-vCPU development
+  // machine 15-51 % of hydrogen_atom frames then took twice as long, in spells, and collections did not
+  // reproduce; pinned, 5-8 %. PoCL reads the option when its platform starts, i.e. at the first platform
+  // query below. A value the user set wins; other OpenCL platforms ignore the variable.
+  setenv("POCL_AFFINITY", "1", 0);
   std::vector<cl::Platform> platforms;
   cl_int rc = CL_SUCCESS;
   try {
