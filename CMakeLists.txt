@@ -73,5 +73,7 @@ add_dependencies(volperf_tests volperf)
 enable_testing()
 include(Catch)
 catch_discover_tests(volperf_tests PROPERTIES TIMEOUT 600)
+include(cmake/ScriptTests.cmake)
 
-install(TARGETS volperf RUNTIME DESTINATION bin)
+# Installation and the collector kit (`cmake --build build --target package`).
+include(cmake/Packaging.cmake)

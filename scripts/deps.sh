@@ -1,12 +1,14 @@
 # Sourced by scripts/setup and scripts/test: makes sure the Debian 12 packages volperf needs are present.
 # As root it installs what is missing; otherwise it prints the exact apt-get line and stops.
+# dpkg-dev (dpkg-shlibdeps) and file: the .deb's Depends, from shlibdeps (`cmake --build build --target package`).
 VOLPERF_PACKAGES="g++ cmake ninja-build git pkg-config libsqlite3-dev sqlite3 libeigen3-dev libcli11-dev \
 nlohmann-json3-dev catch2 ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo \
-zlib1g-dev libpng-dev libcsv-dev"
+zlib1g-dev libpng-dev libcsv-dev dpkg-dev file"
 
-# Only the tests use these (the HTML report is opened in headless Chromium); setup does not need them and
-# the test that needs one skips, saying why, when it is missing.
-VOLPERF_TEST_PACKAGES="chromium"
+# Only the tests use these (the HTML report is opened in headless Chromium; the fleet test starts a real
+# single-node Slurm with munge); setup does not need them and the test that needs one skips, saying why,
+# when it is missing.
+VOLPERF_TEST_PACKAGES="chromium slurm-wlm munge"
 
 volperf_missing_packages() {
   local missing="" p
