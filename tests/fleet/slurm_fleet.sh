@@ -43,7 +43,7 @@ dd if=/dev/urandom of="$tmp/munge.key" bs=1024 count=1 status=none
 chmod 600 "$tmp/munge.key"
 # munged runs as root here (--force: it would rather not) with its own key, socket and files.
 munged --force -F --key-file="$tmp/munge.key" --socket="$tmp/munge.sock" --pid-file="$tmp/munged.pid" \
-  --log-file="$tmp/munged.log" --seed-file="$tmp/munged.seed" &
+  --log-file="$tmp/munged.log" --seed-file="$tmp/munged.seed" >"$tmp/munged.out" 2>&1 &
 pids+=($!)
 
 cat >"$tmp/slurm.conf" <<EOF

@@ -38,7 +38,8 @@ tarball)
   cp -a "$(kit)" "$here/moved kit" || fail "copy the kit"
   k="$here/moved kit"
   version=$("${clean_env[@]}" "$k/bin/volperf" --version) || fail "--version from $k: $version"
-  grep -q '^volperf [0-9]' <<<"$version" || fail "--version printed: $version"
+  want=$(sed -n 's/^set(CPACK_PACKAGE_VERSION "\(.*\)")$/\1/p' "$build/CPackConfig.cmake")
+  grep -q "^$want (" <<<"$version" || fail "--version printed '$version', the package is $want"
   readelf -d "$k/bin/volperf" | grep -q 'R.*PATH.*\[\$ORIGIN/../lib\]' || fail "bin/volperf's RPATH is not \$ORIGIN/../lib"
   (cd / && "${clean_env[@]}" "$k/bin/volperf" --json devices >"$here/devices.json") || fail "devices --json"
   grep -q '"fingerprint"' "$here/devices.json" || fail "devices --json lists no device"
@@ -56,7 +57,9 @@ ldd)
   echo "$out"
   ! grep -q "not found" <<<"$out" || fail "ldd: a library is not found"
   for lib in libsqlite3.so libpng16.so libz.so libcsv.so libOpenCL.so; do
-    grep -q "^[[:space:]]*$lib[^ ]* => $k/lib/" <<<"$out" || fail "$lib does not resolve from the kit's lib/"
+    path=$(awk -v l="$lib" 'index($1, l) == 1 && $2 == "=>" {print $3}' <<<"$out")
+    [ -n "$path" ] && [ "$(realpath "$(dirname "$path")")" = "$(realpath "$k/lib")" ] ||
+      fail "$lib resolves to '${path:-nothing}', not from the kit's lib/"
   done
   for lib in libc.so libstdc++.so libgcc_s.so libm.so ld-linux; do
     ! ls "$k/lib" | grep -q "^$lib" || fail "the kit bundles $lib, which must come from the node"
