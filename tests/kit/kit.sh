@@ -77,6 +77,13 @@ deb)
   grep -q '\./usr/bin/volperf$' <<<"$files" || fail "the .deb has no /usr/bin/volperf"
   grep -q '\./usr/share/volperf/scripts/slurm/submit$' <<<"$files" || fail "the .deb has no Slurm scripts"
   ! grep -q '\./usr/lib/lib' <<<"$files" || fail "the .deb carries bundled libraries: $(grep '/usr/lib/lib' <<<"$files")"
+  # Unpacked (not installed: this machine's /usr stays as it is), its binary runs on Debian's libraries.
+  here=$(mktemp -d /tmp/volperf-deb.XXXXXX)
+  trap 'rm -rf "$here"' EXIT
+  dpkg-deb -x "$deb" "$here" || fail "dpkg-deb -x"
+  "${clean_env[@]}" "$here/usr/bin/volperf" --version >/dev/null || fail "the .deb's volperf does not start"
+  out=$("${clean_env[@]}" ldd "$here/usr/bin/volperf")
+  ! grep -q "not found" <<<"$out" || fail "the .deb's volperf: a library is not found: $out"
   ;;
 icd)
   here=$(mktemp -d /tmp/volperf-icd.XXXXXX)
