@@ -49,6 +49,10 @@ tarball)
   "${clean_env[@]}" "$k/bin/volperf" --db "$here/fresh.sqlite" db check || fail "db check"
   runs=$(sqlite3 "$here/fresh.sqlite" "SELECT count(*) FROM run WHERE kind = 'collect' AND status = 'complete'")
   [ "$runs" = 1 ] || fail "the fresh database holds $runs complete collect runs, expected 1"
+  # The kit's nightly script finds the kit's binary and volumes by itself.
+  "${clean_env[@]}" VOLPERF_LOCK_DIR="$here" VOLPERF_DB="$here/nightly.sqlite" VOLPERF_LOG_DIR="$here/logs" \
+    VOLPERF_COLLECT_ARGS="--quick --no-bench --configs 1" "$k/share/volperf/scripts/nightly" || fail "the kit's nightly"
+  grep -q "^# binary: $k/bin/volperf " "$here"/logs/nightly-*.log || fail "nightly did not use the kit's binary"
   echo "kit ran from '$k' in a clean environment: $version"
   ;;
 ldd)
