@@ -1,11 +1,11 @@
 // volperf report logo|lovo: cross-validated accuracy of the planner's models, as Markdown, JSON or HTML;
 // volperf report summary: the collection report (thesis figures 4.8, 4.9, 4.11, model errors, provenance).
 #include <filesystem>
-#include <fstream>
 
 #include "cli/command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/output.hpp"
 #include "model/model.hpp"
 #include "report/report.hpp"
 #include "report/summary.hpp"
@@ -57,12 +57,9 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
   std::filesystem::create_directories(o.out, ec);
   const std::string ext = o.format == "json" ? "json" : o.format == "html" ? "html" : "md";
   const std::string path = (std::filesystem::path(o.out) / (model::to_string(scheme) + "." + ext)).string();
-  std::ofstream file(path, std::ios::binary);
-  if (o.format == "json")
-    file << report::to_json(r).dump(2) << "\n";
-  else
-    file << (o.format == "html" ? report::to_html(r) : report::to_markdown(r));
-  if (!file) throw Error(ErrorKind::Runtime, path + ": cannot write the report");
+  output::write_file(path, o.format == "json"   ? report::to_json(r).dump(2) + "\n"
+                           : o.format == "html" ? report::to_html(r)
+                                                : report::to_markdown(r));
 
   const auto* best = r.best();
   if (g.json) {
@@ -91,9 +88,7 @@ std::string write_report(const std::string& dir, const std::string& stem, const 
   std::filesystem::create_directories(dir, ec);
   const std::string ext = format == "json" ? "json" : format == "html" ? "html" : "md";
   const std::string path = (std::filesystem::path(dir) / (stem + "." + ext)).string();
-  std::ofstream file(path, std::ios::binary);
-  file << text;
-  if (!file) throw Error(ErrorKind::Runtime, path + ": cannot write the report");
+  output::write_file(path, text);
   return path;
 }
 
@@ -132,7 +127,7 @@ void add_summary(CLI::App* parent, Globals& g) {
                  "errors per GPU and model, speed vs. error, provenance");
   cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
   cmd->add_option("--format", o->format, "html, md or json")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
-  cmd->add_option("--out", o->out, "directory the report is written to")->capture_default_str();
+  cmd->add_option("--out-dir,--out", o->out, "directory the report is written to (--out: the old name)")->capture_default_str();
   cmd->add_option("--device-type", o->device_type, "only devices of this type (gpu, cpu, accelerator, other)");
   cmd->callback([&g, o] { run_summary(g, *o); });
 }
@@ -142,7 +137,7 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
   CLI::App* cmd = parent->add_subcommand(name, help);
   cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
   cmd->add_option("--format", o->format, "md, json or html")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
-  cmd->add_option("--out", o->out, "directory the report is written to")->capture_default_str();
+  cmd->add_option("--out-dir,--out", o->out, "directory the report is written to (--out: the old name)")->capture_default_str();
   cmd->add_option("--source", o->source, "only this data source: 'collected' or an imported source name");
   cmd->add_option("--device-type", o->device_type, "only devices of this type (gpu, cpu, accelerator, other)");
   cmd->add_flag("--no-ablation", o->no_ablation, "skip the feature ablation table");

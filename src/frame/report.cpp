@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <sstream>
 
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
+#include "core/output.hpp"
 
 namespace volperf::frame {
 
@@ -133,8 +134,7 @@ json study_json(const StudyResult& r) {
 }
 
 void write_csv(const StudyResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw Error(ErrorKind::Runtime, path + ": cannot write the CSV file");
+  std::ostringstream out;
   std::vector<std::string> header = {"role", "seq", "measured_ms", "mad_ms", "min_ms", "predicted_ms", "model_ms", "thesis_ms",
                                      "corrected", "correction_factor", "feature_change", "rotate_x", "rotate_y", "distance", "tf"};
   for (const auto& n : feature_names()) header.push_back(n);
@@ -168,7 +168,7 @@ void write_csv(const StudyResult& r, const std::string& path) {
   };
   rows("train", r.train, r.train_predictions, nullptr);
   rows("test", r.test, r.test_predictions, &r.thesis_test);
-  if (!out) throw Error(ErrorKind::Runtime, path + ": write error");
+  output::write_file(path, out.str());
 }
 
 }  // namespace volperf::frame

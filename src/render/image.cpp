@@ -3,12 +3,15 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/output.hpp"
 
 namespace volperf::render {
 namespace {
@@ -27,8 +30,8 @@ std::vector<unsigned char> to_rgb8(const Image& image) {
 }
 
 void write_png(const std::string& path, int w, int h, const std::vector<unsigned char>& rgb) {
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) throw Error(ErrorKind::Runtime, at(path, "cannot create image file"));
+  // Closed through output::close_file so that a failed last write (a full disk) is an error too.
+  std::unique_ptr<FILE, int (*)(FILE*)> file(output::open_file(path), std::fclose);
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
@@ -37,7 +40,8 @@ void write_png(const std::string& path, int w, int h, const std::vector<unsigned
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw Error(ErrorKind::Runtime, at(path, "writing the PNG failed"));
+    const int error = errno;  // libpng's own writer reports a failed fwrite by png_error
+    throw Error(ErrorKind::Runtime, at(path, std::string("writing the PNG failed") + (error ? ": " + std::string(std::strerror(error)) : "")));
   }
   png_init_io(png, file.get());
   png_set_IHDR(png, info, w, h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -46,6 +50,7 @@ void write_png(const std::string& path, int w, int h, const std::vector<unsigned
   for (int y = 0; y < h; ++y) png_write_row(png, rgb.data() + std::size_t(y) * w * 3);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  output::close_file(file.release(), path);
 }
 
 }  // namespace
@@ -99,11 +104,9 @@ void write_image(const Image& image, const std::string& path) {
   const auto rgb = to_rgb8(image);
   if (ext == ".png" || ext == ".PNG") return write_png(path, image.width, image.height, rgb);
   if (ext != ".ppm" && ext != ".PPM") fail_usage(path + ": image file must end in .png or .ppm");
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) throw Error(ErrorKind::Runtime, at(path, "cannot create image file"));
-  std::fprintf(file.get(), "P6\n%d %d\n255\n", image.width, image.height);
-  if (std::fwrite(rgb.data(), 1, rgb.size(), file.get()) != rgb.size() || std::fflush(file.get()) != 0)
-    throw Error(ErrorKind::Runtime, at(path, "writing the PPM failed"));
+  const std::string header = "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
+  std::string bytes = header + std::string(rgb.begin(), rgb.end());
+  output::write_file(path, bytes);
 }
 
 }  // namespace volperf::render

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
-#include <fstream>
 
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "volume/io.hpp"
 
 namespace volperf::volume {
@@ -38,18 +38,14 @@ std::vector<std::uint8_t> storage_bytes(const Volume& v, bool big_endian) {
 }
 
 void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw Error(ErrorKind::Runtime, at(path, "cannot write"));
+  output::write_file(path, text);
 }
 
 }  // namespace
 
 void write_raw(const Volume& v, const std::string& path, bool big_endian) {
   const auto bytes = storage_bytes(v, big_endian);
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-  if (!out) throw Error(ErrorKind::Runtime, at(path, "cannot write"));
+  output::write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 void write_raw_gzip(const Volume& v, const std::string& path) {
