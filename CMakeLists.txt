@@ -73,5 +73,10 @@ add_dependencies(volperf_tests volperf)
 enable_testing()
 include(Catch)
 catch_discover_tests(volperf_tests PROPERTIES TIMEOUT 600)
+# The read-only database tests need a user that file modes bind (root ignores them; CI runs as root): they
+# run the binary as 'nobody' through setpriv, and exit 77 where no such user is available, which CTest
+# reports as skipped, never as passed. Their tag is hidden, so discovery above does not register them.
+add_test(NAME "read-only databases (unprivileged user)" COMMAND volperf_tests "[readonly]")
+set_tests_properties("read-only databases (unprivileged user)" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 install(TARGETS volperf RUNTIME DESTINATION bin)

@@ -15,8 +15,11 @@ void run_init(const Globals& g) {
     std::printf("%s: schema version %d\n", g.db_path.c_str(), db.schema_version());
 }
 
+// info and check only read: a database in a read-only folder or on a read-only medium works, nothing is created.
+constexpr store::OpenOptions read_only{.create = false, .read_only = true};
+
 void run_info(const Globals& g) {
-  auto db = store::Database::open(g.db_path, {.create = false});
+  auto db = store::Database::open(g.db_path, read_only);
   const auto counts = store::table_counts(db);
   if (g.json) {
     nlohmann::json tables = nlohmann::json::object();
@@ -36,8 +39,16 @@ void run_info(const Globals& g) {
 }
 
 void run_check(Globals& g) {
-  auto db = store::Database::open(g.db_path, {.create = false});
-  const auto result = store::check(db);
+  store::CheckResult result;
+  try {
+    auto db = store::Database::open(g.db_path, read_only);
+    result = store::check(db);
+  } catch (const Error& e) {
+    // A file too damaged to open is a check result too: --json readers get it on stdout as well.
+    if (!g.json || e.kind() != ErrorKind::Database) throw;
+    print_json({{"path", g.db_path}, {"ok", false}, {"problems", nlohmann::json::array({std::string(e.what())})}});
+    throw;
+  }
   if (g.json)
     print_json({{"path", g.db_path}, {"ok", result.problems.empty()}, {"problems", result.problems}});
   else if (result.problems.empty())

@@ -1,6 +1,9 @@
 // volperf plan: which GPUs render this volume at this frame rate, how sure is that, what does it cost.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/command.hpp"
 #include "cli/plan_output.hpp"
@@ -18,9 +21,13 @@ namespace {
 
 std::string number_text(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
+  std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
 }
+
+constexpr double min_fps = 0.001, max_fps = 100000;  // --target-ms: 0.01 ms to 1000 s
+constexpr double max_file_size = 1e18;
+constexpr std::uint32_t max_dim = 1u << 20;
 
 struct PlanOptions {
   std::string volume, image = "512x512", vendor, model, catalog;
@@ -34,10 +41,14 @@ plan::PlanRequest request_from(const PlanOptions& o) {
   plan::PlanRequest r;
   if (o.volume.empty() == !o.file_size) fail_usage(o.volume.empty() ? "give --volume FILE or --file-size BYTES"
                                                                     : "--volume and --file-size exclude each other");
-  if (o.fps && o.budget_ms) fail_usage("--fps and --budget-ms exclude each other: give one target");
-  if (o.fps && !(*o.fps > 0 && std::isfinite(*o.fps))) fail_usage("--fps must be a positive number, not " + number_text(*o.fps));
-  if (o.budget_ms && !(*o.budget_ms > 0 && std::isfinite(*o.budget_ms)))
-    fail_usage("--budget-ms must be a positive number of milliseconds, not " + number_text(*o.budget_ms));
+  if (o.fps && o.budget_ms) fail_usage("--fps and --target-ms exclude each other: give one target");
+  // Ranges beyond any real frame rate or size are usage errors, so nothing prints a 300-digit frame time.
+  if (o.fps && !(*o.fps >= min_fps && *o.fps <= max_fps))
+    fail_usage("--fps must be " + number_text(min_fps) + " to " + number_text(max_fps) + " frames per second, not " +
+               number_text(*o.fps));
+  if (o.budget_ms && !(*o.budget_ms >= 1000 / max_fps && *o.budget_ms <= 1000 / min_fps))
+    fail_usage("--target-ms must be " + number_text(1000 / max_fps) + " to " + number_text(1000 / min_fps) +
+               " milliseconds per frame, not " + number_text(*o.budget_ms));
   if (o.top && *o.top < 1) fail_usage("--top must be at least 1");
   if (o.max_price && !(*o.max_price > 0)) fail_usage("--max-price must be a positive number of US dollars");
   const ImageSize image = parse_image_size(o.image);
@@ -71,14 +82,16 @@ plan::PlanRequest request_from(const PlanOptions& o) {
     r.fill = volume::compute_stats(v).fill_fraction;
     return r;
   }
-  if (!(*o.file_size >= 1) || *o.file_size != std::floor(*o.file_size))
-    fail_usage("--file-size must be a whole number of bytes, at least 1");
+  if (!(*o.file_size >= 1 && *o.file_size <= max_file_size) || *o.file_size != std::floor(*o.file_size))
+    fail_usage("--file-size must be a whole number of bytes from 1 to 1e18 (1 EB), not " +
+               number_text(*o.file_size));
   r.shape.file_bytes = *o.file_size;
   r.label = plan::format_size(*o.file_size) + " volume";
   if (o.dims.empty() != !o.bits) fail_usage("--dims X Y Z and --bits B go together");
   if (!o.dims.empty()) {
-    if (o.dims.size() != 3 || o.dims[0] == 0 || o.dims[1] == 0 || o.dims[2] == 0)
-      fail_usage("--dims needs three positive sizes X Y Z");
+    if (o.dims.size() != 3 || o.dims[0] == 0 || o.dims[1] == 0 || o.dims[2] == 0 || o.dims[0] > max_dim ||
+        o.dims[1] > max_dim || o.dims[2] > max_dim)
+      fail_usage("--dims needs three sizes X Y Z, each 1 to " + std::to_string(max_dim));
     if (*o.bits != 8 && *o.bits != 16 && *o.bits != 32) fail_usage("--bits must be 8, 16 or 32");
     const double implied = double(o.dims[0]) * o.dims[1] * o.dims[2] * *o.bits / 8;
     if (implied != *o.file_size)
@@ -93,24 +106,26 @@ plan::PlanRequest request_from(const PlanOptions& o) {
   return r;
 }
 
-// Read-write so cross-validations can be cached; a database we may not write is read as it is.
+// Read-write so cross-validations can be cached; a database this user may not write, or in a folder where
+// its journal cannot be created, is read as it is (read-only, nothing created) and the cache is skipped.
 store::Database open_database(const std::string& path, bool& writable) {
-  try {
-    writable = true;
-    return store::Database::open(path, {.create = false, .read_only = false});
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::Database) throw;
-    writable = false;
-    log::verbose(std::string("opening read-only: ") + e.what());
-    return store::Database::open(path, {.create = false, .read_only = true});
-  }
+  const std::filesystem::path file(path);
+  const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
+  writable = ::access(path.c_str(), W_OK) == 0 && ::access(dir.c_str(), W_OK) == 0;
+  if (!writable)
+    log::verbose(path + ": not writable here; reading it read-only, cross-validations are computed but not cached");
+  return store::Database::open(path, {.create = false, .read_only = !writable});
 }
 
-void run_plan(const Globals& g, const PlanOptions& o) {
-  const plan::PlanRequest request = request_from(o);  // usage errors before any file is touched
+void run_plan(const Globals& g, const PlanOptions& o, bool image_given) {
+  plan::PlanRequest request = request_from(o);  // usage errors before any file is touched
   const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
   bool writable = false;
   auto db = open_database(g.db_path, writable);
+  if (!image_given) {  // the collected image: the usual plan then shows measured rows as measured
+    const double pixels = model::common_collect_pixels(db), side = std::round(std::sqrt(pixels));
+    if (side * side == pixels) request.width = request.height = int(side);
+  }
   const plan::PlanResult result = plan::plan(db, writable, catalog, request);
   if (g.json) {
     print_json(plan_json(result));
@@ -126,18 +141,22 @@ void setup(CLI::App& parent, Globals& g) {
       "plan", "Which GPUs render a volume at a frame rate: every catalog GPU and measured device ranked by predicted "
               "frame time, with intervals, target check, memory check and price");
   cmd->add_option("--volume", o->volume, "a volume file (.dat, .nhdr, .nrrd); matched against the collected volumes");
-  cmd->add_option("--file-size", o->file_size, "or: the volume's size in bytes (dims x bytes per voxel)");
-  cmd->add_option("--dims", o->dims, "with --file-size: the volume's X Y Z")->expected(3);
+  cmd->add_option("--file-size", o->file_size, "or: the volume's size in bytes (dims x bytes per voxel), 1 to 1e18; "
+                                               "at most x1000 beyond the collected sizes");
+  cmd->add_option("--dims", o->dims, "with --file-size: the volume's X Y Z (each 1 to 1048576)")->expected(3);
   cmd->add_option("--bits", o->bits, "with --file-size: bits per voxel (8, 16 or 32)");
-  cmd->add_option("--fps", o->fps, "target frames per second");
-  cmd->add_option("--budget-ms", o->budget_ms, "or: target milliseconds per frame");
-  cmd->add_option("--image", o->image, "image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "target frames per second (0.001 to 100000)");
+  // --budget-ms is the old name: in bench and collect it is a measuring time, here the target frame time.
+  cmd->add_option("--target-ms,--budget-ms", o->budget_ms, "or: target milliseconds per frame (0.01 to 1000000)");
+  cmd->add_option("--image", o->image,
+                  "image size WIDTHxHEIGHT (default: the collected runs' image, so measured rows are as measured; "
+                  "512x512 when that is not square)");
   cmd->add_option("--vendor", o->vendor, "only this vendor: NVIDIA, AMD or Intel");
   cmd->add_option("--max-price", o->max_price, "only GPUs with a launch price of at most this many US dollars");
   cmd->add_option("--top", o->top, "only the K fastest rows");
   cmd->add_option("--model", o->model, "with 3 or more measured GPUs: this registry model instead of the best by CV");
   cmd->add_option("--catalog", o->catalog, "a catalog CSV file instead of the embedded one");
-  cmd->callback([&g, o] { run_plan(g, *o); });
+  cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0); });
 }
 
 VOLPERF_COMMAND(55, setup);

@@ -1,12 +1,16 @@
 #include "store/database.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/error.hpp"
 #include "resources/resources.hpp"
+#include "store/read_only.hpp"
 
 namespace fs = std::filesystem;
 
@@ -52,6 +56,9 @@ ErrorKind kind_of(int rc) {
   const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
   std::string where = file && *file ? std::string(file) : std::string("database");
   std::string what = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  // The operating system's reason (permission denied, read-only file system, no space) where there is one.
+  if (const int system = db ? sqlite3_system_errno(db) : 0; system && (rc & 0xff) != SQLITE_BUSY)
+    what += " (" + std::string(std::strerror(system)) + ")";
   if ((rc & 0xff) == SQLITE_BUSY)
     what = "database is locked by another process (gave up after the busy timeout); try again when it finishes";
   std::string message = where + ": " + what;
@@ -59,7 +66,46 @@ ErrorKind kind_of(int rc) {
   throw Error(kind_of(rc), message);
 }
 
+// Bytes 18 and 19 of an SQLite header are 2 in WAL mode; false for anything that is not an SQLite file.
+bool header_says_wal(const std::string& path) {
+  unsigned char header[100] = {};
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return false;
+  const std::size_t n = std::fread(header, 1, sizeof header, file);
+  std::fclose(file);
+  return n == sizeof header && std::string_view(reinterpret_cast<const char*>(header), 16) ==
+                                   std::string_view("SQLite format 3\0", 16) &&
+         (header[18] == 2 || header[19] == 2);
+}
+
 }  // namespace
+
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (unsigned char c : fs::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    } else {
+      uri += char(c);
+    }
+  }
+  return uri;
+}
+
+std::string read_only_uri(const std::string& path) {
+  std::error_code ec;
+  const std::string wal = path + "-wal", shm = path + "-shm";
+  const bool log_has_frames = fs::exists(wal, ec) && fs::file_size(wal, ec) > 0 && !ec;
+  if (!header_says_wal(path)) return file_uri(path) + "?mode=ro";
+  if (!log_has_frames) return file_uri(path) + "?immutable=1";
+  if (!fs::exists(shm, ec))
+    throw Error(ErrorKind::Database, path + ": has a write-ahead log (" + wal + ") but no -shm index, which a read-only "
+                                            "open would have to create; open it once with write access (e.g. "
+                                            "'volperf db init --db " + path + "') to fold the log in; left untouched");
+  return file_uri(path) + "?mode=ro";
+}
 
 int latest_schema_version() {
   const auto migrations = embedded_migrations();
@@ -168,10 +214,23 @@ Database Database::open(const std::string& path, OpenOptions options) {
   if (!existed && (options.read_only || !options.create))
     throw Error(ErrorKind::Database, path + ": no such database (a collection or 'volperf db init' creates it)");
 
-  int flags = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  // A write needs the file and its folder (the -wal and -shm live beside it): say so, with the cause, before
+  // SQLite fails on the first read with "attempt to write a readonly database".
+  if (!options.read_only) {
+    const bool file_ok = !existed || ::access(path.c_str(), W_OK) == 0;
+    const int file_errno = errno;
+    if (!file_ok || ::access(dir.c_str(), W_OK) != 0)
+      throw Error(ErrorKind::Database, path + ": cannot be opened for writing (" +
+                                           (file_ok ? "folder '" + dir.string() + "': " : std::string()) +
+                                           std::strerror(file_ok ? errno : file_errno) +
+                                           "); commands that only read it (db info, export, plan, report) still work");
+  }
+  // URIs on every connection, so that merge's ATTACH of a read-only source URI is honoured too.
+  int flags = (options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_URI;
   if (!existed) flags |= SQLITE_OPEN_CREATE;
+  const std::string uri = options.read_only ? read_only_uri(path) : file_uri(path);
   sqlite3* raw = nullptr;
-  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  int rc = sqlite3_open_v2(uri.c_str(), &raw, flags, nullptr);
   Database db(raw, path);
   if (rc != SQLITE_OK) fail(raw, rc, "open");
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
@@ -204,7 +263,7 @@ Database Database::open(const std::string& path, OpenOptions options) {
     if (version < latest)
       throw Error(ErrorKind::Database, path + ": schema version " + std::to_string(version) +
                                            " needs migrating to " + std::to_string(latest) +
-                                           "; open it once read-write (e.g. 'volperf db info --db " + path + "')");
+                                           "; migrate it first with 'volperf db init --db " + path + "'");
     db.configure(options, false);
     return db;
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "store/read_only.hpp"
 
 namespace volperf::store {
 
@@ -34,21 +35,6 @@ std::string for_alias(std::string sql, const std::string& alias) {
   for (std::size_t at = sql.find("src."); at != std::string::npos; at = sql.find("src.", at + alias.size()))
     sql.replace(at, 3, alias);
   return sql;
-}
-
-// file: URI with mode=ro, so the source is never written, not even by a WAL checkpoint.
-std::string read_only_uri(const std::string& path) {
-  std::string uri = "file:";
-  for (unsigned char c : std::filesystem::absolute(path).string()) {
-    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
-      char buf[4];
-      std::snprintf(buf, sizeof buf, "%%%02X", c);
-      uri += buf;
-    } else {
-      uri += char(c);
-    }
-  }
-  return uri + "?mode=ro";
 }
 
 void refuse_conflicts(const Database& db, const std::string& alias, const std::string& source_path) {

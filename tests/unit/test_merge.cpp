@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -155,4 +157,24 @@ TEST_CASE("volperf merge and export through the command line", "[merge][cli]") {
 
   const auto missing = test::run_volperf("merge --db " + target + " " + dir.file("nope.sqlite"));
   CHECK(missing.exit_code == 2);
+}
+
+TEST_CASE("a merge source keeps its bytes and gets no -wal or -shm beside it", "[merge]") {
+  test::TempDir dir, sources;
+  const auto a = sources.file("a.sqlite"), target = dir.file("all.sqlite");
+  populate(a, "host-a");
+  const std::string bytes = test::read_file(a);
+  auto names = [&] {
+    std::set<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(sources.path())) out.insert(e.path().filename().string());
+    return out;
+  };
+  const auto before = names();
+  REQUIRE(before == std::set<std::string>{"a.sqlite"});
+  const auto r = test::run_volperf("--db " + target + " merge " + a);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(names() == before);
+  CHECK(test::read_file(a) == bytes);
+  CHECK(counts(target).at("run") == 1);
 }

@@ -1,0 +1,162 @@
+// Read-only commands on a database they may not write: in a read-only folder, a 0444 file owned by another
+// user, a WAL left by a killed writer. Root ignores file modes, so as root these tests run the binary as
+// 'nobody' (setpriv); where no unprivileged path exists they exit 77, which CTest reports as skipped (the
+// [readonly] tag is hidden from discovery and registered by CMakeLists.txt with SKIP_RETURN_CODE 77).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "plan_support.hpp"
+#include "shell_support.hpp"
+#include "store/database.hpp"
+#include "support.hpp"
+
+using namespace volperf;
+using test::run_volperf_shell;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string as_nobody = "setpriv --reuid=nobody --regid=nogroup --clear-groups";
+
+// The prefix that runs a command as a user bound by file modes, or exits 77 (skipped) when there is none.
+std::string unprivileged_prefix(const std::string& read_only_dir) {
+  const std::string probe = read_only_dir + "/probe";
+  const std::string prefix = geteuid() == 0 ? as_nobody : "";
+  const int can_run = std::system((prefix + " " + VOLPERF_BINARY + " --version >/dev/null 2>&1").c_str());
+  const int can_write = std::system((prefix + " sh -c 'echo x >" + probe + "' 2>/dev/null").c_str());
+  std::error_code ec;
+  fs::remove(probe, ec);
+  if (can_run != 0 || can_write == 0) {
+    std::cerr << "SKIPPED: no user bound by file modes (" << (can_run != 0 ? "setpriv --reuid=nobody failed" : "the folder is writable")
+              << ")\n";
+    std::exit(77);
+  }
+  return prefix;
+}
+
+std::set<std::string> listing(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+void populate(const std::string& db) {
+  auto d = store::Database::open(db);
+  test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}},
+                          {{"small", "", 32, 32, 32}, {"big", "", 64, 64, 64}},
+                          [](std::size_t, std::size_t v) { return v == 0 ? 40.0 : 100.0; }, 256, 256);
+}
+
+}  // namespace
+
+TEST_CASE("read-only commands work on a database in a read-only folder and leave it as it was", "[.][readonly]") {
+  test::TempDir dir, out;
+  const std::string folder = dir.file("ro"), db = folder + "/v.sqlite";
+  fs::create_directories(folder);
+  populate(db);
+  const std::string catalog = out.file("catalog.csv");
+  test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(out.path(), fs::perms::all);  // the report goes here, writable by the unprivileged user
+  const std::string prefix = unprivileged_prefix(folder);
+  const std::string bytes = test::read_file(db);
+  const auto files = listing(folder);
+
+  for (const std::string& args : std::vector<std::string>{"db info", "--json db check", "volumes list", "export --what averages",
+                                  "export --what devices --format json", "-v plan --file-size 100000 --fps 30 --catalog " + catalog,
+                                  "report summary --format md --out " + out.file("reports")}) {
+    INFO(args);
+    const auto r = run_volperf_shell("--db " + db + " " + args, "", prefix);
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.err, !Catch::Contains("readonly database"));
+    if (args.rfind("-v plan", 0) == 0) CHECK_THAT(r.err, Catch::Contains("not cached"));
+  }
+  CHECK(listing(folder) == files);  // no -wal, no -shm
+  CHECK(test::read_file(db) == bytes);
+
+  // A write needs write access: refused with the path, the file as it was.
+  const auto init = run_volperf_shell("--db " + db + " db init", "", prefix);
+  CHECK(init.exit_code == 5);
+  CHECK_THAT(init.err, Catch::Contains(db));
+  CHECK(test::read_file(db) == bytes);
+}
+
+TEST_CASE("a 0444 database owned by another user in a writable folder is read without creating files", "[.][readonly]") {
+  test::TempDir dir;
+  const std::string folder = dir.file("rw"), db = folder + "/v.sqlite";
+  fs::create_directories(folder);
+  populate(db);
+  fs::permissions(db, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(folder, fs::perms::all);
+  // A folder the unprivileged user may write cannot bind it: probe with a read-only sibling instead.
+  const std::string ro = dir.file("probe-ro");
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+  const std::string prefix = unprivileged_prefix(ro);
+  const std::string bytes = test::read_file(db);
+  const auto files = listing(folder);
+  for (const char* args : {"db info", "db check", "export --what runs"}) {
+    const auto r = run_volperf_shell("--db " + db + " " + args, "", prefix);
+    INFO(args << ": " << r.err);
+    CHECK(r.exit_code == 0);
+  }
+  CHECK(listing(folder) == files);
+  CHECK(test::read_file(db) == bytes);
+}
+
+TEST_CASE("a WAL left by a killed writer is read from a read-only folder, with its last transaction", "[.][readonly]") {
+  test::TempDir dir;
+  const std::string live = dir.file("live.sqlite"), folder = dir.file("ro"), db = folder + "/v.sqlite";
+  fs::create_directories(folder);
+  populate(live);
+  {
+    // The writer's last transaction is only in the log: copy the three files while it is still open.
+    auto writer = store::Database::open(live);
+    writer.exec("PRAGMA wal_autocheckpoint = 0");
+    writer.exec("UPDATE device SET name = 'renamed-in-the-log'");
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::copy_file(live + suffix, db + suffix);
+  }
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+  const std::string prefix = unprivileged_prefix(folder);
+  const auto files = listing(folder);
+  const auto r = run_volperf_shell("--db " + db + " export --what devices", "", prefix);
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("renamed-in-the-log"));
+  CHECK(listing(folder) == files);
+
+  // Without its -shm the log cannot be read without creating one: refused, naming the file, exit 5.
+  fs::permissions(folder, fs::perms::all);
+  fs::remove(db + "-shm");
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+  const auto refused = run_volperf_shell("--db " + db + " db info", "", prefix);
+  CHECK(refused.exit_code == 5);
+  CHECK_THAT(refused.err, Catch::Contains(db + ": has a write-ahead log"));
+}
+
+TEST_CASE("merge reads a source in a read-only folder and creates nothing beside it", "[.][readonly]") {
+  test::TempDir dir;
+  const std::string folder = dir.file("ro"), source = folder + "/source.sqlite", target_dir = dir.file("rw");
+  fs::create_directories(folder);
+  fs::create_directories(target_dir);
+  populate(source);
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(target_dir, fs::perms::all);
+  const std::string prefix = unprivileged_prefix(folder);
+  const std::string bytes = test::read_file(source);
+  const auto files = listing(folder);
+  const auto r = run_volperf_shell("--db " + target_dir + "/all.sqlite --json merge " + source, "", prefix);
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"run\": 1"));
+  CHECK(listing(folder) == files);
+  CHECK(test::read_file(source) == bytes);
+}
