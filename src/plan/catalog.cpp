@@ -1,10 +1,14 @@
 #include "plan/catalog.hpp"
 
 #include <algorithm>
-#include <cstdio>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -78,6 +82,14 @@ class Row {
         return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
       });
       if (!valid) fail(column, "'" + token + "' is not a flag (lower-case letters, digits, '_'; ';' between)");
+      // Only the flags db/catalog/README.md defines: a misspelt one would otherwise mean nothing, silently.
+      static const std::set<std::string> known = {"fp32_mismatch", "dual_issue", "packed_fp32",      "multi_gpu",
+                                                  "corrected",     "bandwidth_disputed", "date_approximate", "thesis"};
+      if (!known.count(token)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(column, "'" + token + "' is not a known flag (" + list + ")");
+      }
       out.push_back(token);
     }
     return out;
@@ -131,8 +143,10 @@ std::vector<CatalogGpu> parse_catalog(std::string_view text, const std::string& 
 
 std::vector<CatalogGpu> load_catalog(const std::optional<std::string>& path) {
   if (!path) return parse_catalog(resources::get(embedded_catalog), embedded_catalog);
+  std::error_code ec;
+  if (std::filesystem::is_directory(*path, ec)) fail_input(*path, "is a directory, not a catalog CSV file");
   std::ifstream in(*path, std::ios::binary);
-  if (!in) fail_input(*path, "cannot open the catalog file");
+  if (!in) fail_input(*path, std::string("cannot open the catalog file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   return parse_catalog(text.str(), *path);

@@ -34,9 +34,9 @@ MemoryCheck check_memory(const MemoryNeed& need, double vram_bytes, std::optiona
 }
 
 std::string format_size(double bytes) {
-  const char* units[] = {"B", "kB", "MB", "GB", "TB"};
+  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
   int u = 0;
-  while (bytes >= 1000 && u < 4) bytes /= 1000, ++u;
+  while (bytes >= 1000 && u < 6) bytes /= 1000, ++u;
   char buf[32];
   std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.1f %s", bytes, units[u]);
   return buf;

@@ -29,12 +29,15 @@ int find_collected(const store::Database& db, const model::Dataset& data, const 
   return -1;
 }
 
-std::string image_text(double pixels) {
-  const double side = std::sqrt(pixels);
-  char buf[48];
-  if (side == std::floor(side)) std::snprintf(buf, sizeof buf, "%.0fx%.0f", side, side);
-  else std::snprintf(buf, sizeof buf, "%.0f pixels", pixels);
-  return buf;
+// A size no collected trend reaches is refused before any model is fitted (or cached): the accepted range
+// is the collected sizes widened by max_size_extrapolation either way.
+void refuse_far_size(double bytes, double lo, double hi) {
+  if (size_extrapolation(bytes, lo, hi) <= max_size_extrapolation) return;
+  fail_usage("volume size " + format_size(bytes) + " is x" + format_factor(size_extrapolation(bytes, lo, hi)) +
+             " outside the collected " + format_size(lo) + " to " + format_size(hi) + "; plan extrapolates at most x" +
+             format_factor(max_size_extrapolation) + ", so this database answers " +
+             format_size(lo / max_size_extrapolation) + " to " + format_size(hi * max_size_extrapolation) +
+             " (collect a volume nearer this size)");
 }
 
 model::Workload requested_workload(const PlanRequest& req, const model::Dataset& data, int known) {
@@ -65,6 +68,10 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     r.warnings.push_back("measured GPU '" + name + "' has no vendor bandwidth and no catalog match");
 
   const int known = find_collected(db, collected, req.content_hash);
+  double min_bytes = INFINITY, max_bytes = 0;
+  for (const auto& w : collected.workloads)
+    if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  if (known < 0) refuse_far_size(req.shape.file_bytes, min_bytes, max_bytes);
   const model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
   SizeStage size = size_stage(cache, collected, request, known);
@@ -116,19 +123,18 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   if (pixels != r.basis.collected_pixels)
     r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +
                          ": times scaled from the collected " + image_text(r.basis.collected_pixels) +
-                         " by pixel count (x" + std::to_string(pixels / r.basis.collected_pixels).substr(0, 5) +
+                         " by pixel count (x" + format_factor(pixels / r.basis.collected_pixels) +
                          "), a rule, not validated");
 
-  double min_bytes = INFINITY, max_bytes = 0;
-  for (const auto& w : collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
-  if (known < 0 && (request.bytes < min_bytes || request.bytes > max_bytes)) {
-    const double factor = request.bytes > max_bytes ? request.bytes / max_bytes : min_bytes / request.bytes;
+  const double factor = known < 0 ? size_extrapolation(request.bytes, min_bytes, max_bytes) : 1;
+  if (factor > 1)
     r.warnings.push_back("volume size " + format_size(request.bytes) + " lies outside the collected " +
                          format_size(min_bytes) + " to " + format_size(max_bytes) + ": the size step extrapolates by x" +
-                         std::to_string(int(std::round(factor))) + " (collect a volume of about this size)");
-  }
+                         format_factor(factor) + " and the intervals are widened by x" + format_factor(std::cbrt(factor)) +
+                         " each side (collect a volume of about this size)");
 
-  RowContext context{req, r.need, pixels / reference_pixels, collected, size, stage, device_limits(db)};
+  RowContext context{req, r.need, pixels / reference_pixels, collected, size, stage, device_limits(db),
+                     r.basis.collected_pixels};
   std::vector<PlanRow> rows = catalog_rows(context, catalog);
   const auto measured = measured_rows(context);
   rows.insert(rows.end(), measured.begin(), measured.end());

@@ -21,22 +21,27 @@ std::string fps_text(double fps) {
   return buf;
 }
 
-// Reasons that concern the volume rather than the GPU: a size beyond the collected ones.
+// Reasons that concern the volume rather than the GPU: a size beyond the collected ones, and how far.
 std::vector<std::string> workload_extrapolation(const RowContext& c, double min_bytes, double max_bytes) {
   const double b = c.request.shape.file_bytes;
-  if (!(min_bytes > 0) || (b >= min_bytes && b <= max_bytes)) return {};
+  const double factor = size_extrapolation(b, min_bytes, max_bytes);
+  if (!(factor > 1)) return {};
   return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
-          format_size(max_bytes)};
+          format_size(max_bytes) + " (x" + format_factor(factor) + "; interval widened x" + format_factor(std::cbrt(factor)) +
+          " each side)"};
 }
 
-void set_time(PlanRow& row, const RowContext& c, double ms_reference, const ErrorBand& band, const std::string& basis) {
+// `size_factor`: how far the size step extrapolated for this row (1: within the collected sizes).
+void set_time(PlanRow& row, const RowContext& c, double ms_reference, const ErrorBand& band, const std::string& basis,
+              double size_factor = 1) {
   row.predicted_ms = ms_reference * c.pixel_scale;
   const auto& budget = c.request.budget_ms;
   if (!band.empty() && row.predicted_ms > 0) {
-    const auto i = band.interval(row.predicted_ms, c.request.coverage);
+    const auto i = widen_for_size_extrapolation(band.interval(row.predicted_ms, c.request.coverage), size_factor);
     row.low_ms = i.low_ms, row.high_ms = i.high_ms;
     row.interval_basis = basis;
-    if (budget) row.confidence = band.probability_within(row.predicted_ms, *budget);
+    // Conservative where the size is extrapolated: as if the time were at the widened side's ratio.
+    if (budget) row.confidence = band.probability_within(row.predicted_ms * std::cbrt(std::max(size_factor, 1.0)), *budget);
   } else {
     row.interval_basis = "none";
   }
@@ -45,6 +50,14 @@ void set_time(PlanRow& row, const RowContext& c, double ms_reference, const Erro
 }
 
 }  // namespace
+
+std::string image_text(double pixels) {
+  const double side = std::sqrt(pixels);
+  char buf[48];
+  if (side == std::floor(side)) std::snprintf(buf, sizeof buf, "%.0fx%.0f", side, side);
+  else std::snprintf(buf, sizeof buf, "%.0f pixels", pixels);
+  return buf;
+}
 
 std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<CatalogGpu>& catalog) {
   double min_bytes = INFINITY, max_bytes = 0;
@@ -67,7 +80,7 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
     row.detail = p.detail;
     row.extrapolation = p.extrapolation;
     for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
-    set_time(row, c, p.ms, band, basis);
+    set_time(row, c, p.ms, band, basis, size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes));
     rows.push_back(std::move(row));
   }
   return rows;
@@ -91,8 +104,19 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
     row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : size_model;
     row.detail = t.how;
     if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
-    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? "size-fit-cv" : "measured");
-    if (t.measured) row.interval_basis = "measured";
+    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? "size-fit-cv" : "measured",
+             t.fitted ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
+    const double pixels = double(c.request.width) * c.request.height;
+    if (t.measured && pixels == c.collected_pixels) row.interval_basis = "measured";
+    if (t.measured && pixels != c.collected_pixels) {
+      // Measured only at the collected image size: elsewhere it is a pixel-count rule, and says so.
+      const std::string scale = "x" + format_factor(pixels / c.collected_pixels);
+      row.model = "measured, scaled by pixels";
+      row.detail = "measured at " + image_text(c.collected_pixels) + " (" + t.how + "), scaled by pixels " + scale;
+      row.extrapolation.push_back("image " + std::to_string(c.request.width) + "x" + std::to_string(c.request.height) +
+                                  ": the measured " + image_text(c.collected_pixels) + " time scaled by pixel count (" +
+                                  scale + "), a rule, not validated");
+    }
     rows.push_back(std::move(row));
   }
   return rows;

@@ -19,7 +19,11 @@ struct RowContext {
   const SizeStage& size;
   const GpuStage& stage;
   std::map<std::string, DeviceLimits> limits;
+  double collected_pixels;  // image size of the collected runs: a measured row is "measured" only there
 };
+
+// "256x256" for a square image's pixel count, else "N pixels".
+std::string image_text(double pixels);
 
 std::vector<PlanRow> catalog_rows(const RowContext& context, const std::vector<CatalogGpu>& catalog);
 std::vector<PlanRow> measured_rows(const RowContext& context);

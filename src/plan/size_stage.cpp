@@ -2,7 +2,10 @@
 
 #include "plan/memory.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -28,7 +31,56 @@ double cube_root_rule(const std::vector<Known>& points, const model::Workload& r
   return ms * std::cbrt(ratio);
 }
 
+struct Monotone {
+  double ms;
+  std::string note;  // how the fit's own answer was changed, empty when it was kept
+};
+
+// The fit `g` made non-decreasing in size on one device (see size_stage in the header).
+Monotone monotone_in_size(const std::function<double(double)>& g, const std::vector<Known>& points, double bytes) {
+  std::map<double, std::pair<double, int>> by_size;  // bytes -> (sum of measured ms, count)
+  for (const auto& p : points) by_size[p.bytes].first += p.ms, ++by_size[p.bytes].second;
+  double floor_ms = 0, first_ms = 0, last_ms = 0;
+  bool first = true;
+  for (const auto& [size, sum] : by_size) {
+    const double fitted = g(size), mean = sum.first / sum.second;
+    const double c = std::isfinite(fitted) ? std::max(fitted, mean) : mean;
+    if (first) first_ms = c, first = false;
+    last_ms = std::max(last_ms, c);
+    if (size <= bytes) floor_ms = last_ms;
+  }
+  const double smallest = by_size.begin()->first, largest = by_size.rbegin()->first;
+  if (bytes < smallest)
+    return {first_ms * std::cbrt(bytes / smallest), "cube-root rule below the smallest collected size"};
+  const double fitted = std::isfinite(g(bytes)) ? g(bytes) : 0;
+  double ms = std::max(fitted, floor_ms);
+  std::string note = ms > fitted * (1 + 1e-9) ? "raised to the time of a smaller collected volume" : "";
+  if (bytes > largest) {
+    const double rule = last_ms * std::cbrt(bytes / largest);
+    if (rule > ms) ms = rule, note = "cube-root rule beyond the largest collected size";
+  }
+  return {ms, note};
+}
+
 }  // namespace
+
+double size_extrapolation(double bytes, double min_bytes, double max_bytes) {
+  if (!(min_bytes > 0) || !(max_bytes >= min_bytes) || !std::isfinite(max_bytes) || !(bytes > 0)) return 1;
+  return bytes > max_bytes ? bytes / max_bytes : bytes < min_bytes ? min_bytes / bytes : 1;
+}
+
+model::Interval widen_for_size_extrapolation(model::Interval interval, double factor) {
+  if (!(factor > 1)) return interval;
+  const double w = std::cbrt(factor);
+  interval.low_ms /= w, interval.high_ms *= w;
+  return interval;
+}
+
+std::string format_factor(double factor) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, factor < 1000 ? "%.4g" : factor < 1e6 ? "%.0f" : "%.3g", factor);
+  return buf;
+}
 
 SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known) {
   SizeStage out;
@@ -68,9 +120,16 @@ SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Wo
       std::iota(all.begin(), all.end(), 0);
       fit->fit(data, all, {model::Scheme::Lovo});
     }
-    t.ms = fit->predict_ms(data.devices[d], request);
+    auto g = [&](double bytes) {
+      model::Workload at = request;
+      at.bytes = bytes;
+      return fit->predict_ms(data.devices[d], at);
+    };
+    const Monotone m = monotone_in_size(g, points, request.bytes);
+    t.ms = m.ms;
     t.how = std::string(size_model) + " (" + fit->kept_features().front() + ") over " +
-            std::to_string(points.size()) + " collected volumes, " + std::to_string(sizes.size()) + " sizes";
+            std::to_string(points.size()) + " collected volumes, " + std::to_string(sizes.size()) + " sizes" +
+            (m.note.empty() ? "" : "; " + m.note);
     out.used_fit = true;
   }
 

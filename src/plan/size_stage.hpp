@@ -12,6 +12,22 @@ namespace volperf::plan {
 
 inline constexpr const char* size_model = "latency-throughput";
 
+// The size step answers at most this far beyond the collected sizes (either way, as a ratio of file
+// sizes); a request further out is refused, since no measured trend reaches it (README, "plan").
+inline constexpr double max_size_extrapolation = 1000;
+
+// How far `bytes` lies outside [min_bytes, max_bytes] as a ratio to the nearer end; 1 inside (or when
+// nothing was collected).
+double size_extrapolation(double bytes, double min_bytes, double max_bytes);
+
+// Beyond the collected sizes the way time grows with size is not measured: between flat (latency-bound)
+// and linear in the voxels per ray plane, the exponent is uncertain by about 1/3 either side of the
+// cube-root trend the prediction follows there. The interval is widened by factor^(1/3) on each side.
+model::Interval widen_for_size_extrapolation(model::Interval interval, double factor);
+
+// "31.64", "9.143", "1000", "6.1e+07": a ratio as the plan prints it (no integer overflow for any size).
+std::string format_factor(double factor);
+
 struct DeviceTime {
   double ms = model::missing;  // at reference_pixels; NaN when the device has no collected volume
   bool measured = false;       // the requested volume itself was collected on this device
@@ -29,6 +45,9 @@ struct SizeStage {
   std::vector<std::string> warnings;
 };
 
+// Every device's time is non-decreasing in the requested size: a fit is raised to the largest time
+// (fitted or measured) at any collected size not above the request, and beyond the collected sizes it
+// follows at least the cube-root rule from the nearer end (smaller volumes: the rule from the smallest).
 // `known`: the requested volume's index in data.workloads, or -1 when it was never collected.
 // A device with two or more distinct collected sizes gets the registry's latency-throughput model (its
 // form chosen by nested cross-validation); with one size, the cube-root rule: the samples along a ray

@@ -71,7 +71,10 @@ TEST_CASE("plan with one measured device scales by measured / vendor bandwidth a
   CHECK(cpu["predicted_ms"].get<double>() == Approx(160.0));
   CHECK(cpu["source"] == "measured");
   CHECK(cpu["device_type"] == "cpu");  // a CPU result stays a CPU result
-  CHECK(cpu["interval_basis"] == "measured");
+  // Collected at 256x256: at 512x512 the row is the measured time scaled by pixels, and says so.
+  CHECK(cpu["interval_basis"] == "none");
+  CHECK(cpu["model"] == "measured, scaled by pixels");
+  CHECK(cpu["extrapolated"] == true);
   // No imported cross-GPU data: no interval and no confidence, never a made-up one.
   for (const auto& row : j["rows"]) {
     CHECK(row["low_ms"].is_null());
@@ -163,7 +166,13 @@ TEST_CASE("plan ranks every catalog GPU and measured device, monotone in predict
 TEST_CASE("plan marks a volume too large for a GPU's memory", "[plan]") {
   SingleDevice s;
   test::write_file(s.catalog, test::catalog_csv({{"NVIDIA", "Small card", 300, 4, 300}, {"NVIDIA", "Big card", 300, 8, 900}}));
-  const Json j = s.plan("--file-size 4000000000 --dims 2000 2000 1000 --bits 8 --budget-ms 1000000 --catalog " + s.catalog);
+  {  // a collected 1 GiB volume, so that 4 GB lies within plan's x1000 of the collected sizes
+    auto d = store::Database::open(s.db);
+    test::insert_collection(d, {{"pocl-cpu-2", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}}, {{"huge", "", 1024, 1024, 1024}},
+                            [](std::size_t, std::size_t) { return 4000.0; }, 256, 256);
+  }
+  const Json j = s.plan("--file-size 4000000000 --dims 2000 2000 1000 --bits 8 --budget-ms 1000000 --image 512x512 --catalog " +
+                        s.catalog);
   // 4e9 voxels + 125 x 125 x 63 bricks + 16 B x 512 x 512 image + 64 KiB TF, within 90 % of the card.
   const double need = 4e9 + 125.0 * 125 * 63 + 16.0 * 512 * 512 + 65536;
   CHECK(j["memory_need"]["total_bytes"].get<double>() == Approx(need));
@@ -214,10 +223,10 @@ TEST_CASE("plan refuses invalid requests with exit 2 and a message", "[plan]") {
   test::TempDir dir;  // no database: usage errors come before any file is touched
   const std::string db = "--db " + dir.file("none.sqlite") + " plan ";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--file-size 1000 --fps -5", "--fps must be a positive number"},
-      {"--file-size 1000 --fps 0", "--fps must be a positive number"},
-      {"--file-size 1000 --budget-ms 0", "--budget-ms must be a positive number"},
-      {"--file-size 1000 --fps 25 --budget-ms 40", "--fps and --budget-ms exclude each other"},
+      {"--file-size 1000 --fps -5", "--fps must be 0.001 to 100000 frames per second, not -5"},
+      {"--file-size 1000 --fps 0", "--fps must be 0.001 to 100000 frames per second, not 0"},
+      {"--file-size 1000 --budget-ms 0", "--target-ms must be 0.01 to 1000000 milliseconds per frame, not 0"},
+      {"--file-size 1000 --fps 25 --budget-ms 40", "--fps and --target-ms exclude each other"},
       {"--file-size 1000 --image 0x512", "each side must be 1..16384"},
       {"--file-size 1000 --image 512x-5", "--image must be WIDTHxHEIGHT"},
       {"--file-size 1000 --image 512", "--image must be WIDTHxHEIGHT"},
