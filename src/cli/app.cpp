@@ -6,6 +6,7 @@
 #include "cli/command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/output.hpp"
 #include "device/opencl.hpp"
 
 namespace volperf::cli {
@@ -55,8 +56,9 @@ ImageSize parse_image_size(const std::string& text, int min_side, int max_side) 
   if (x == std::string::npos || x == 0 || x + 1 == text.size()) fail_usage(expected);
   ImageSize size;
   for (auto [part, side] : {std::pair{text.substr(0, x), &size.width}, std::pair{text.substr(x + 1), &size.height}}) {
-    if (part.find_first_not_of("0123456789") != std::string::npos || part.size() > 6) fail_usage(expected);
-    *side = std::stoi(part);
+    if (part.find_first_not_of("0123456789") != std::string::npos) fail_usage(expected);
+    // Digits only but too many for an int: out of range, not malformed.
+    *side = part.size() > 6 ? max_side + 1 : std::stoi(part);
   }
   if (size.width < min_side || size.height < min_side || size.width > max_side || size.height > max_side)
     fail_usage("--image " + text + ": each side must be " + std::to_string(min_side) + ".." + std::to_string(max_side));
@@ -80,6 +82,7 @@ static const char* footer = R"(Exit codes:
 Run 'volperf <subcommand> --help' for the options of one subcommand.)";
 
 int run(int argc, char** argv) {
+  output::buffer_stdout();
   CLI::App app{"volperf: measured GPU performance for volume rendering, and the models that plan with it."};
   app.name("volperf");
   app.footer(footer);
@@ -88,12 +91,13 @@ int run(int argc, char** argv) {
   app.fallthrough();
 
   Globals g;
-  app.add_option("--db", g.db_path, "performance database (default db/volperf.sqlite)")
+  app.add_option("--db", g.db_path, "performance database (default db/volperf.sqlite, relative to the working directory)")
       ->envname("VOLPERF_DB")
       ->capture_default_str();
   app.add_flag("--json", g.json, "machine-readable output on stdout (has a schema_version field)");
-  app.add_flag("-q,--quiet", g.quiet, "no progress or informational messages on stderr");
-  app.add_flag("-v,--verbose", g.verbose, "more detail on stderr");
+  auto* quiet = app.add_flag("-q,--quiet", g.quiet, "no progress or informational messages on stderr (warnings and "
+                                                    "errors still appear: they qualify the result)");
+  app.add_flag("-v,--verbose", g.verbose, "more detail on stderr")->excludes(quiet);
   app.parse_complete_callback([&g] {
     log::set_level(g.quiet ? log::Level::Quiet : g.verbose ? log::Level::Verbose : log::Level::Normal);
   });
@@ -101,15 +105,29 @@ int run(int argc, char** argv) {
   auto& commands = registry();
   std::stable_sort(commands.begin(), commands.end(), [](auto& a, auto& b) { return a.order < b.order; });
   for (auto& c : commands) c.setup(app, g);
+  add_subcommand_footers(app);
 
+  // Help and version text go to stdout too: a write error there is an error like any other.
+  auto finish_help = [&app](const CLI::Error& e) {
+    const int code = app.exit(e);
+    try {
+      output::finish_stdout();
+    } catch (const Error& failure) {
+      log::error(failure.what());
+      return exit_code(failure.kind());
+    }
+    return code;
+  };
   try {
     app.parse(argc, argv);
+    // Here, not after run() returns: stdout's last buffer is written now, and a failure must change the exit code.
+    output::finish_stdout();
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return finish_help(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return finish_help(e);
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return finish_help(e);
   } catch (const CLI::ParseError& e) {
     std::string message = e.what();
     if (app.get_subcommands().empty()) {

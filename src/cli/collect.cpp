@@ -33,6 +33,10 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   o.height = image.height;
   o.bench = !c.no_bench;
   if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
+  if (o.resume)
+    for (const char* name : {"--volumes", "--configs", "--seed", "--image", "--budget-ms", "--min-reps", "--max-reps",
+                             "--warmup", "--rounds", "--noise-threshold", "--quick", "--no-bench"})
+      if (cmd->count(name)) o.settings_given.push_back(name);
   if (g.json) log::set_level(log::Level::Quiet);
 
   auto db = store::Database::open(g.db_path);

@@ -58,6 +58,9 @@ class Table {
 
 std::string format_bytes(double bytes);  // "8.00 GiB"
 
+// An example (and extra exit codes) at the end of every subcommand's --help; cli/examples.cpp.
+void add_subcommand_footers(CLI::App& app);
+
 // --image WIDTHxHEIGHT, both sides within [min_side, max_side]; a usage error (exit 2) otherwise.
 struct ImageSize {
   int width = 0, height = 0;

@@ -1,10 +1,11 @@
 // volperf export: the database's contents as CSV or JSON for analysis elsewhere.
 #include <cstdio>
-#include <fstream>
 
 #include "cli/command.hpp"
+#include "collect/collector.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "store/database.hpp"
 
 namespace volperf::cli {
@@ -16,7 +17,8 @@ const std::map<std::string, std::string>& queries() {
       {"averages", R"(
         SELECT r.uuid AS run, r.host, r.status AS run_status, r.started_at, d.fingerprint AS device_fingerprint,
                d.vendor, d.name AS device, v.name AS volume, v.content_hash AS volume_hash, v.dim_x, v.dim_y,
-               v.dim_z, v.bits, v.file_bytes, a.mean_ms, a.configs
+               v.dim_z, v.bits, v.file_bytes, json_extract(r.parameters, '$.image[0]') AS image_width,
+               json_extract(r.parameters, '$.image[1]') AS image_height, a.mean_ms, a.configs
         FROM volume_average a JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
         JOIN volume v ON v.volume_id = a.volume_id ORDER BY r.started_at, d.name, v.name)"},
       {"configs", R"(
@@ -55,23 +57,51 @@ const std::map<std::string, std::string>& queries() {
   return q;
 }
 
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
 struct ExportOptions {
   std::string format = "csv";
   std::string what = "averages";
   std::string out;
 };
 
-void run_export(const Globals& g, const ExportOptions& o) {
+// The 95 % half-width collect prints with each average, by (run UUID, volume hash): the same computation
+// (collect::run_averages), so the export and the collection's own table agree.
+std::map<std::pair<std::string, std::string>, double> average_spreads(const store::Database& db) {
+  std::map<std::pair<std::string, std::string>, double> out;
+  auto runs = db.prepare("SELECT run_id, uuid FROM run WHERE kind = 'collect'");
+  while (runs.step())
+    for (const auto& a : collect::run_averages(db, runs.int64(0))) out[{runs.text(1), a.volume_hash}] = a.spread_ms;
+  return out;
+}
+
+void run_export(const Globals& g, ExportOptions o, bool format_given) {
+  // --json asks for JSON like everywhere else; with an explicit --format csv it is a contradiction.
+  if (g.json && format_given && o.format != "json") fail_usage("--json and --format csv exclude each other");
+  if (g.json) o.format = "json";
   auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
   store::Statement s = db.prepare(queries().at(o.what));
+  // averages get one computed column after the query's: spread_ms (null where the run has no such volume).
+  const bool spread = o.what == "averages";
+  const auto spreads = spread ? average_spreads(db) : std::map<std::pair<std::string, std::string>, double>{};
+  auto spread_of = [&]() -> std::optional<double> {
+    const auto it = spreads.find({s.text(0), s.text(8)});  // run, volume_hash
+    return it == spreads.end() ? std::nullopt : std::optional<double>(it->second);
+  };
   std::string text;
   if (o.format == "csv") {
     std::vector<std::string> header;
     for (int c = 0; c < s.column_count(); ++c) header.push_back(s.column_name(c));
+    if (spread) header.push_back("spread_ms");
     text = csv::line(header);
     while (s.step()) {
       std::vector<std::string> row;
       for (int c = 0; c < s.column_count(); ++c) row.push_back(s.is_null(c) ? "" : s.text(c));
+      if (spread) row.push_back(spread_of() ? format_number(*spread_of()) : "");
       text += csv::line(row);
     }
   } else {
@@ -86,6 +116,7 @@ void run_export(const Globals& g, const ExportOptions& o) {
         else if (type == SQLITE_NULL) cell = nullptr;
         else cell = s.text(c);
       }
+      if (spread) row["spread_ms"] = spread_of() ? nlohmann::json(*spread_of()) : nlohmann::json(nullptr);
       rows.push_back(std::move(row));
     }
     text = nlohmann::json{{"schema_version", json_schema_version}, {"what", o.what}, {"rows", rows}}.dump(2) + "\n";
@@ -94,21 +125,19 @@ void run_export(const Globals& g, const ExportOptions& o) {
     std::fputs(text.c_str(), stdout);
     return;
   }
-  std::ofstream file(o.out, std::ios::binary);
-  file << text;
-  if (!file) throw Error(ErrorKind::Runtime, o.out + ": cannot write the export");
+  output::write_file(o.out, text);
 }
 
 void setup(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = parent.add_subcommand("export", "Write averages, configurations, samples, devices, measurements, "
                                                   "runs or external timings as CSV or JSON");
-  cmd->add_option("--format", o->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+  cmd->add_option("--format", o->format, "csv or json (--json: json)")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
   std::vector<std::string> names;
   for (const auto& [name, sql] : queries()) names.push_back(name);
   cmd->add_option("--what", o->what, "what to export")->check(CLI::IsMember(names))->capture_default_str();
   cmd->add_option("--out", o->out, "file to write (default stdout)");
-  cmd->callback([&g, o] { run_export(g, *o); });
+  cmd->callback([&g, o, cmd] { run_export(g, *o, cmd->count("--format") > 0); });
 }
 
 VOLPERF_COMMAND(70, setup);

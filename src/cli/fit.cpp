@@ -91,7 +91,8 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--features", o->features, "comma-separated regressor columns, in coefficient order")
       ->required()
       ->delimiter(',');
-  cmd->add_flag("--no-intercept", o->no_intercept, "fit through the origin (R^2 then about zero)");
+  cmd->add_flag("--no-intercept", o->no_intercept, "fit through the origin (R^2 is then taken about zero, not the mean: "
+                "1 - RSS / sum(y^2), near 1 for most data and not comparable with a fit with intercept)");
   cmd->callback([&g, o] { run_fit(g, *o); });
 }
 

@@ -4,6 +4,7 @@
 
 #include "cli/command.hpp"
 #include "core/error.hpp"
+#include "core/host_memory.hpp"
 #include "core/log.hpp"
 #include "device/discovery.hpp"
 #include "store/volumes.hpp"
@@ -156,6 +157,13 @@ struct GenerateOptions {
 void run_generate(const Globals& g, const GenerateOptions& o) {
   const auto type = *volume::parse_value_type(o.type);
   const std::array<std::uint32_t, 3> dims{o.dims[0], o.dims[1], o.dims[2]};
+  if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == "..")
+    fail_usage("--name '" + o.name + "' must be a file stem without a path: the files go into --out");
+  // The voxels, plus the copy written out: refused before allocating rather than a bare bad_alloc.
+  const double needed = 2.0 * dims[0] * dims[1] * dims[2] * volume::bytes_of(type), available = host::available_memory_bytes();
+  if (available > 0 && needed > available)
+    fail_usage("volumes generate --dims " + dims_text(dims) + " " + o.type + " needs about " + format_bytes(needed) +
+               " of memory (the voxels and the copy written), more than the " + format_bytes(available) + " available");
   const volume::Volume v = volume::generate(o.kind, dims, o.seed, type);
   const std::string stem = o.name.empty() ? o.kind + "_" + dims_text(dims) + "_" + o.type : o.name;
   const auto files = volume::write_volume_set(v, o.out, stem);
@@ -263,7 +271,7 @@ void setup(CLI::App& parent, Globals& g) {
       ->required()
       ->check(CLI::IsMember(volume::generator_kinds()));
   ge->add_option("--dims", gen->dims, "size X Y Z")->expected(3)->required();
-  ge->add_option("--out", gen->out, "output directory (created if missing)")->required();
+  ge->add_option("--out-dir,--out", gen->out, "output directory, created with any missing parents (--out: the old name)")->required();
   ge->add_option("--seed", gen->seed, "seed of the phantom and cloud kinds")->capture_default_str();
   ge->add_option("--type", gen->type, "uint8 or uint16")->check(CLI::IsMember({"uint8", "uint16"}))->capture_default_str();
   ge->add_option("--name", gen->name, "file stem (default KIND_XxYxZ_TYPE)");

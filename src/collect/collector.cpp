@@ -128,7 +128,7 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
 
 std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions& options) {
   const auto devices = device::discover();
-  std::vector<RunPlan> plans = options.resume ? std::vector<RunPlan>{resume_plan(db, *options.resume, devices)}
+  std::vector<RunPlan> plans = options.resume ? std::vector<RunPlan>{resume_plan(db, *options.resume, devices, options.settings_given)}
                                               : new_plans(db, options, devices);
   InterruptGuard guard;
   std::vector<RunOutcome> outcomes;

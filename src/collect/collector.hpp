@@ -29,6 +29,9 @@ struct CollectOptions {
   bool bench_quick = false;
   double noise_threshold = 0.1;  // for the volume statistics stored with the volumes
   std::optional<std::string> resume;  // run UUID, or "latest"
+  // Settings options given on the command line ("--image", ...): with resume they are refused, since a
+  // resumed run keeps the settings it started with.
+  std::vector<std::string> settings_given;
 };
 
 struct VolumeAverage {

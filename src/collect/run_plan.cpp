@@ -1,5 +1,6 @@
 #include "collect/run_plan.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -106,7 +107,25 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
   return plans;
 }
 
-RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices) {
+namespace {
+
+// The run's own settings in the words of collect's options.
+std::string settings_text(const nlohmann::json& j) {
+  std::string volumes;
+  for (const auto& v : j.value("volumes", nlohmann::json::array()))
+    volumes += (volumes.empty() ? "" : ",") + v.value("path", std::string("?"));
+  const auto image = j.value("image", nlohmann::json::array({0, 0}));
+  char budget[32];
+  std::snprintf(budget, sizeof budget, "%g", j.value("budget_ms", 0.0));
+  return "--image " + std::to_string(image[0].get<int>()) + "x" + std::to_string(image[1].get<int>()) + " --configs " +
+         std::to_string(j.value("configs", 0)) + " --seed " + std::to_string(j.value("seed", std::uint64_t(0))) +
+         " --budget-ms " + budget + " --volumes " + volumes;
+}
+
+}  // namespace
+
+RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
+                    const std::vector<std::string>& settings_given) {
   auto q = ref == "latest"
                ? db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
                                JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.host = ?
@@ -122,6 +141,12 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
   p.run_id = q.int64(0);
   p.run_uuid = q.text(1);
   if (q.text(2) == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
+  if (!settings_given.empty()) {
+    std::string given;
+    for (const auto& s : settings_given) given += (given.empty() ? "" : ", ") + s;
+    fail_usage("--resume continues run " + p.run_uuid + " with its own settings (" +
+               settings_text(nlohmann::json::parse(q.text(3))) + "); leave out " + given);
+  }
   const std::string fingerprint = q.text(4);
   bool found = false;
   for (const auto& d : devices)

@@ -40,8 +40,9 @@ struct RunPlan {
 std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& options,
                                const std::vector<device::DeviceInfo>& devices);
 // The plan of an unfinished run ("latest": this host's most recent partial, running or failed run).
+// `settings_given`: options the user gave along with --resume; any is a usage error naming the run's settings.
 RunPlan resume_plan(const store::Database& db, const std::string& run_ref,
-                    const std::vector<device::DeviceInfo>& devices);
+                    const std::vector<device::DeviceInfo>& devices, const std::vector<std::string>& settings_given = {});
 
 void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id);
 bool bench_done(const store::Database& db, std::int64_t run_id);

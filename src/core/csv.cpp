@@ -3,6 +3,9 @@
 #include <csv.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <cstring>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -57,8 +60,10 @@ std::optional<double> parse_double(std::string_view text) {
 }
 
 Table Table::read(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail_input(path, "is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail_input(path, "cannot open the file");
+  if (!in) fail_input(path, std::string("cannot open the file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) fail_input(path, "cannot read the file");

@@ -21,7 +21,7 @@ namespace detail {
 namespace {
 // A power of two near the column norm: scaling by it is exact, so it changes conditioning, not data.
 double power_of_two_scale(const VectorXd& column) {
-  const double norm = column.norm();
+  const double norm = column.stableNorm();  // norm() squares: a column of 1e200 overflowed to inf, unscaled
   if (norm == 0 || !std::isfinite(norm)) return 1.0;
   int exponent = 0;
   std::frexp(norm, &exponent);
@@ -74,6 +74,9 @@ Problem prepare(const MatrixXd& x, const VectorXd& y, const OlsOptions& o) {
   p.scale.resize(d.cols());
   for (Index j = 0; j < d.cols(); ++j) {
     p.scale[j] = power_of_two_scale(d.col(j));
+    // The intercept at norm 1..2, every other column at 0.5..1: the pivoting QR takes it first, so a
+    // column collinear with it (a constant) is the one dropped, as the warnings say, not the intercept.
+    if (j == 0 && p.intercept) p.scale[j] /= 2;
     d.col(j) /= p.scale[j];
   }
   p.design = std::move(d);

@@ -89,7 +89,7 @@ std::vector<std::string> diagnose(const MatrixXd& x, const Problem& p, const Sol
     for (Index i = s.rank; i < cols; ++i) dropped.insert(s.qr.colsPermutation().indices()[i]);
     warnings.push_back("rank " + std::to_string(s.rank) + " of " + std::to_string(cols) + ": the coefficient" +
                        (dropped.size() > 1 ? "s of " : " of ") + quoted_list(names, dropped) +
-                       " cannot be identified (reported as 0, standard error null)");
+                       " cannot be identified (not estimated: 'aliased' in the table, null in --json)");
   } else if (cond >= ill_conditioned) {
     const auto set = involved(s, svd.matrixV().col(cols - 1));
     const int digits = std::max(0, int(std::floor(16 - std::log10(cond))));

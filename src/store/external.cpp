@@ -45,11 +45,15 @@ std::vector<ExternalDevice> read_devices(const csv::Table& t, std::map<std::stri
                     flops = t.require("fp32_gflops");
   const auto arch = t.find("architecture"), vram = t.find("vram_gb"), price = t.find("price_usd");
   std::vector<ExternalDevice> out;
+  std::map<std::string, std::pair<std::string, long>> by_lower;  // ids that differ only in case are one device to a reader
   for (const auto& row : t.rows()) {
     ExternalDevice d;
     d.key = t.nonempty(row, key);
     if (auto [it, fresh] = line_of.emplace(d.key, row.line); !fresh)
       t.fail(row, key, "duplicate device " + in_quotes(d.key) + " (first defined on line " + std::to_string(it->second) + ")");
+    if (auto [it, fresh] = by_lower.emplace(util::to_lower(d.key), std::pair(d.key, row.line)); !fresh)
+      t.fail(row, key, "device " + in_quotes(d.key) + " differs from " + in_quotes(it->second.first) + " (line " +
+                           std::to_string(it->second.second) + ") only in case; give each device one spelling");
     d.vendor = t.nonempty(row, vendor);
     d.name = t.nonempty(row, name);
     d.device_type = t.nonempty(row, type);
@@ -123,6 +127,9 @@ ExternalData read_external(const std::string& devices_csv, const std::string& ti
                                                in_quotes(x.device) + " (first on line " + std::to_string(it->second) + ")");
     data.timings.push_back(std::move(x));
   }
+  if (data.timings.empty())
+    fail_input(timings_csv, skipped.empty() ? "no timings: the file has a header but no data rows; nothing was imported"
+                                            : "no timings of a device in " + devices_csv + "; nothing was imported");
   for (const auto& [device, n] : skipped)
     data.warnings.push_back(timings_csv + ": skipped " + std::to_string(n) + " timings of device '" + device +
                             "', which has no row in " + devices_csv);

@@ -43,6 +43,10 @@ TEST_CASE("import errors exit 3 naming file, line and value, and leave the datab
        devices + ":2: column 'stream_processors': 'many' is not a number"},
       {good_devices, good_timings + "g1,k/small,3.0,1000\n", timings + ":4: column 'workload': a second timing of workload 'k/small' on device 'g1' (first on line 2)"},
       {good_devices, "device,time_ms\ng1,1\n", timings + ":1: missing column 'workload'"},
+      {good_devices, "device,workload,time_ms,workload_bytes\n",
+       timings + ": no timings: the file has a header but no data rows; nothing was imported"},
+      {good_devices + "G1,NVIDIA,Shouting,gpu,1,1,1,1\n", good_timings,
+       devices + ":4: column 'device': device 'G1' differs from 'g1' (line 2) only in case; give each device one spelling"},
   };
   for (const auto& c : cases) {
     write_file(devices, c.devices);
