@@ -25,7 +25,7 @@ std::string collected_db(const test::TempDir& dir) {
 
 }  // namespace
 
-TEST_CASE("--json db check on a damaged database prints its problems as JSON too", "[cli][db]") {
+TEST_CASE("db check with --json on a damaged database prints its problems as JSON too", "[cli][db]") {
   test::TempDir dir;
   const std::string db = dir.file("bad.sqlite");
   test::write_file(db, std::string(4096, 'x'));
@@ -38,7 +38,7 @@ TEST_CASE("--json db check on a damaged database prints its problems as JSON too
   CHECK(test::read_file(db) == std::string(4096, 'x'));
 }
 
-TEST_CASE("--json export is JSON; with --format csv it is a usage error", "[cli][export]") {
+TEST_CASE("export with --json is JSON, and with --format csv a usage error", "[cli][export]") {
   test::TempDir dir;
   const std::string db = collected_db(dir);
   const auto r = run_volperf("--db " + db + " --json export --what devices");
@@ -64,7 +64,7 @@ TEST_CASE("collect --resume with other settings is refused, naming the run's own
                                     "--seed 3 --budget-ms 100 --volumes vols/a.nhdr); leave out --configs, --image"));
 }
 
-TEST_CASE("fit: a 1e200 column is solved after scaling; a constant column, not the intercept, is dropped", "[cli][model]") {
+TEST_CASE("fit solves a 1e200 column after scaling and drops a constant column, not the intercept", "[cli][model]") {
   test::TempDir dir;
   const std::string csv = dir.file("d.csv");
   test::write_file(csv, "t,a,c\n3.1,1e200,7\n4.9,2e200,7\n7.0,3e200,7\n9.1,4e200,7\n10.9,5e200,7\n");
@@ -131,7 +131,7 @@ TEST_CASE("db init and export --out name the path and the operating system's rea
   CHECK_THAT(init.err, Catch::Contains(dir.file("taken.sqlite") + ": is a directory"));
 }
 
-TEST_CASE("-q with -v is a usage error; -q keeps warnings; every subcommand's help has an example", "[cli]") {
+TEST_CASE("quiet with verbose is a usage error, quiet keeps warnings, every subcommand's help has an example", "[cli]") {
   const auto both = run_volperf("-q -v db info");
   CHECK(both.exit_code == 2);
   CHECK_THAT(both.err, Catch::Contains("--quiet") || Catch::Contains("--verbose"));

@@ -129,7 +129,7 @@ TEST_CASE("plan range errors: exit 2 with the accepted range, no overflowed figu
   CHECK(store::Database::open(f.db, {.create = false, .read_only = true}).scalar_int("SELECT count(*) FROM plan_cache") == 0);
 }
 
-TEST_CASE("a measured row is 'measured' only at the collected image size; scaled, it says by how much", "[plan]") {
+TEST_CASE("a measured row is 'measured' only at the collected image size, and scaled it says by how much", "[plan]") {
   test::TempDir dir;
   REQUIRE(run_volperf("volumes generate --kind sphere --dims 32 32 32 --out " + dir.file("v") + " --name small").exit_code == 0);
   const std::string volume = dir.file("v/small.nhdr"), db = dir.file("v.sqlite"), catalog = dir.file("c.csv");
