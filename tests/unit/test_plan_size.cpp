@@ -74,6 +74,7 @@ TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a wi
   FallingTimes f;
   std::map<std::string, double> last;
   double in_range_width = 0;
+  int widened_checked = 0;
   for (double bytes : {40e3, 100e3, 262144.0, 1e6, 1e7, 2e8}) {
     const auto r = run_volperf("--db " + f.db + " --json plan --file-size " + std::to_string(std::int64_t(bytes)) +
                                " --image 256x256 --fps 30 --catalog " + f.catalog);
@@ -88,7 +89,10 @@ TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a wi
       if (row["low_ms"].is_number() && row["source"] == "measured") {
         const double width = row["high_ms"].get<double>() / row["low_ms"].get<double>();
         if (bytes == 100e3) in_range_width = width;
-        if (bytes == 2e8 && in_range_width > 0) CHECK(width > in_range_width * 2);  // widened by (2e8/262144)^(1/3) each side
+        if (bytes == 2e8 && in_range_width > 0) {
+          CHECK(width > in_range_width * 2);  // widened by (2e8/262144)^(1/3) = 9.1 each side
+          ++widened_checked;
+        }
       }
     }
     if (bytes > 262144) {
@@ -96,6 +100,7 @@ TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a wi
       CHECK_THAT(j["rows"][0]["extrapolation"].dump(), Catch::Contains("(x"));
     }
   }
+  CHECK(widened_checked == 2);  // both measured devices had a size-fit interval to compare
   // Past x1000 of the collected sizes: refused with the range this database answers, and nothing cached.
   auto cached = [&] { return store::Database::open(f.db, {.create = false, .read_only = true}).scalar_int("SELECT count(*) FROM plan_cache"); };
   const auto before = cached();
