@@ -66,7 +66,7 @@ TEST_CASE("stdout redirected to /dev/full is exit 1 naming <stdout>", "[output][
   }
 }
 
-TEST_CASE("report, volumes generate and render files that land on /dev/full are exit 1 naming the file", "[output][cli]") {
+TEST_CASE("report, volumes generate, frame --csv and render files that land on /dev/full are exit 1 naming the file", "[output][cli]") {
   Collected c;
   namespace fs = std::filesystem;
   const std::string reports = c.dir.file("reports");
@@ -78,6 +78,11 @@ TEST_CASE("report, volumes generate and render files that land on /dev/full are 
   fs::create_directories(vols);
   fs::create_symlink("/dev/full", vols + "/tiny.dat");  // the 60-byte QVis header: small outputs fail too
   check_write_error(run_volperf("volumes generate --kind sphere --dims 8 8 8 --out " + vols + " --name tiny"), vols + "/tiny.dat");
+
+  const auto phantom = volume::write_volume_set(volume::generate("phantom", {40, 40, 32}, 3), c.dir.file("p"), "phantom").nhdr;
+  check_write_error(run_volperf("--db " + c.dir.file("f.sqlite") + " frame --volume " + phantom +
+                                " --image 32x24 --repeats 2 --warmup 0 --train 12 --test 8 --csv /dev/full"),
+                    "/dev/full");
 
   const auto sphere = volume::write_volume_set(volume::generate("sphere", {16, 16, 16}, 1), c.dir.file("s"), "sphere").nhdr;
   for (const char* name : {"F.png", "F.ppm"}) {
