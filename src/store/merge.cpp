@@ -4,11 +4,15 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "store/merge_copy.hpp"
 #include "store/read_only.hpp"
 
 namespace volperf::store {
 
 namespace {
+
+using merge_detail::for_alias;
+using merge_detail::merge_one;
 
 // SQLite attaches at most 10 databases by default; one name is reserved for "main"'s temp use.
 constexpr std::size_t max_sources = 9;
@@ -28,13 +32,6 @@ void validate_source(const std::string& path, const Database& target) {
 std::string first_conflict(const Database& db, const std::string& sql) {
   Statement s = db.prepare(sql);
   return s.step() ? s.text(0) : std::string();
-}
-
-// The merge statements are written against schema "src."; each source is attached under its own alias.
-std::string for_alias(std::string sql, const std::string& alias) {
-  for (std::size_t at = sql.find("src."); at != std::string::npos; at = sql.find("src.", at + alias.size()))
-    sql.replace(at, 3, alias);
-  return sql;
 }
 
 void refuse_conflicts(const Database& db, const std::string& alias, const std::string& source_path) {
@@ -63,7 +60,25 @@ void refuse_conflicts(const Database& db, const std::string& alias, const std::s
                        IS NOT (SELECT count(*) FROM main.config_result WHERE run_id = m.run_id)
                     OR (SELECT count(*) FROM src.device_measurement WHERE run_id = s.run_id)
                        IS NOT (SELECT count(*) FROM main.device_measurement WHERE run_id = m.run_id)
+                    OR (SELECT count(*) FROM src.anchor_result WHERE run_id = s.run_id)
+                       IS NOT (SELECT count(*) FROM main.anchor_result WHERE run_id = m.run_id)
+                    OR (SELECT count(*) FROM src.frame WHERE run_id = s.run_id)
+                       IS NOT (SELECT count(*) FROM main.frame WHERE run_id = m.run_id)
+                    OR (SELECT count(*) FROM src.frame_model WHERE run_id = s.run_id)
+                       IS NOT (SELECT count(*) FROM main.frame_model WHERE run_id = m.run_id)
                  LIMIT 1)"},
+      // A run already in the target is skipped whole; its frames and models must be the ones it has.
+      {"frame", R"(SELECT r.uuid || ' ' || s.role || ' frame ' || s.seq FROM src.frame s JOIN src.run r USING (run_id)
+                   JOIN main.run mr ON mr.uuid = r.uuid
+                   JOIN main.frame m ON m.run_id = mr.run_id AND m.role = s.role AND m.seq = s.seq
+                   WHERE s.sequence IS NOT m.sequence OR s.seed IS NOT m.seed OR s.n IS NOT m.n
+                      OR s.median_ms IS NOT m.median_ms OR s.samples IS NOT m.samples
+                      OR s.predicted_ms IS NOT m.predicted_ms LIMIT 1)"},
+      {"frame model", R"(SELECT r.uuid || ' ' || s.name FROM src.frame_model s JOIN src.run r USING (run_id)
+                         JOIN main.run mr ON mr.uuid = r.uuid
+                         JOIN main.frame_model m ON m.run_id = mr.run_id AND m.name = s.name
+                         WHERE s.form IS NOT m.form OR s.intercept IS NOT m.intercept OR s.terms IS NOT m.terms
+                            OR s.floor_ms IS NOT m.floor_ms LIMIT 1)"},
   };
   for (const Rule& rule : rules) {
     const std::string key = first_conflict(db, for_alias(rule.sql, alias));
@@ -73,104 +88,15 @@ void refuse_conflicts(const Database& db, const std::string& alias, const std::s
   }
 }
 
-MergeCounts merge_one(const Database& db, const std::string& alias) {
-  auto insert = [&](const std::string& sql) -> std::int64_t {
-    db.exec(for_alias(sql, alias));
-    return db.changes();
-  };
-  MergeCounts c;
-  c.added["device"] = insert(R"(
-    INSERT INTO main.device (fingerprint, fingerprint_rule, origin, vendor, name, device_type, architecture,
-      compute_units, stream_processors, stream_processor_rule, max_clock_mhz, global_mem_bytes, local_mem_bytes,
-      max_alloc_bytes, image_support, vendor_bandwidth_gbs, vendor_fp32_gflops, vram_gb, price_usd, first_seen)
-    SELECT fingerprint, fingerprint_rule, origin, vendor, name, device_type, architecture, compute_units,
-      stream_processors, stream_processor_rule, max_clock_mhz, global_mem_bytes, local_mem_bytes, max_alloc_bytes,
-      image_support, vendor_bandwidth_gbs, vendor_fp32_gflops, vram_gb, price_usd, first_seen
-    FROM src.device WHERE fingerprint NOT IN (SELECT fingerprint FROM main.device))");
-  c.added["volume"] = insert(R"(
-    INSERT INTO main.volume (content_hash, name, path, format, dim_x, dim_y, dim_z, bits, value_type, file_bytes,
-      spacing_x, spacing_y, spacing_z, value_min, value_max, noise_threshold, fill_fraction, brick_size,
-      brick_occupancy, histogram, generator, added_at)
-    SELECT content_hash, name, path, format, dim_x, dim_y, dim_z, bits, value_type, file_bytes, spacing_x,
-      spacing_y, spacing_z, value_min, value_max, noise_threshold, fill_fraction, brick_size, brick_occupancy,
-      histogram, generator, added_at
-    FROM src.volume WHERE content_hash NOT IN (SELECT content_hash FROM main.volume))");
-  c.added["configuration"] = insert(R"(
-    INSERT INTO main.configuration (config_hash, params)
-    SELECT config_hash, params FROM src.configuration
-    WHERE config_hash NOT IN (SELECT config_hash FROM main.configuration))");
-  c.added["external_source"] = insert(R"(
-    INSERT INTO main.external_source (name, description, files, imported_at)
-    SELECT name, description, files, imported_at FROM src.external_source
-    WHERE name NOT IN (SELECT name FROM main.external_source))");
-  c.added["external_timing"] = insert(R"(
-    INSERT INTO main.external_timing (source_id, device_id, workload, workload_bytes, time_ms)
-    SELECT ms.source_id, md.device_id, t.workload, t.workload_bytes, t.time_ms
-    FROM src.external_timing t
-    JOIN src.external_source ss ON ss.source_id = t.source_id JOIN main.external_source ms ON ms.name = ss.name
-    JOIN src.device sd ON sd.device_id = t.device_id JOIN main.device md ON md.fingerprint = sd.fingerprint
-    WHERE true
-    ON CONFLICT (source_id, device_id, workload) DO NOTHING)");
-
-  // Runs new to the target, with everything that hangs off them; a temp table maps their ids.
-  db.exec("DROP TABLE IF EXISTS temp.run_map");
-  db.exec("CREATE TEMP TABLE run_map (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
-  const std::int64_t new_runs = insert(R"(
-    INSERT INTO temp.run_map (src_id) SELECT run_id FROM src.run WHERE uuid NOT IN (SELECT uuid FROM main.run))");
-  c.runs_skipped = db.scalar_int(for_alias("SELECT count(*) FROM src.run", alias)) - new_runs;
-  c.added["run"] = insert(R"(
-    INSERT INTO main.run (uuid, kind, device_id, host, os, tool_version, git_revision, kernel_hash, build_options,
-      platform, driver_version, seed, parameters, started_at, finished_at, status, status_reason)
-    SELECT r.uuid, r.kind, md.device_id, r.host, r.os, r.tool_version, r.git_revision, r.kernel_hash,
-      r.build_options, r.platform, r.driver_version, r.seed, r.parameters, r.started_at, r.finished_at, r.status,
-      r.status_reason
-    FROM src.run r JOIN temp.run_map map ON map.src_id = r.run_id
-    LEFT JOIN src.device sd ON sd.device_id = r.device_id LEFT JOIN main.device md ON md.fingerprint = sd.fingerprint
-    ORDER BY r.run_id)");
-  db.exec(for_alias(R"(UPDATE temp.run_map SET dst_id = (SELECT m.run_id FROM main.run m JOIN src.run s ON s.uuid = m.uuid
-                                           WHERE s.run_id = temp.run_map.src_id))", alias));
-  c.added["device_measurement"] = insert(R"(
-    INSERT INTO main.device_measurement (run_id, device_id, metric, width, unit, status, reason, value, min_value,
-      max_value, mad, cv, n, timer, bytes_per_launch, flops_per_launch, high_variance, samples)
-    SELECT map.dst_id, md.device_id, x.metric, x.width, x.unit, x.status, x.reason, x.value, x.min_value,
-      x.max_value, x.mad, x.cv, x.n, x.timer, x.bytes_per_launch, x.flops_per_launch, x.high_variance, x.samples
-    FROM src.device_measurement x JOIN temp.run_map map ON map.src_id = x.run_id
-    JOIN src.device sd ON sd.device_id = x.device_id JOIN main.device md ON md.fingerprint = sd.fingerprint)");
-
-  db.exec("DROP TABLE IF EXISTS temp.result_map");
-  db.exec("CREATE TEMP TABLE result_map (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
-  db.exec(for_alias(R"(INSERT INTO temp.result_map (src_id) SELECT cr.result_id FROM src.config_result cr
-             JOIN temp.run_map map ON map.src_id = cr.run_id)", alias));
-  c.added["config_result"] = insert(R"(
-    INSERT INTO main.config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
-      mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped, finished_at)
-    SELECT map.dst_id, mv.volume_id, mc.configuration_id, cr.seq, cr.status, cr.reason, cr.n, cr.median_ms,
-      cr.min_ms, cr.mad_ms, cr.mean_ms, cr.outliers, cr.samples_taken, cr.rays_terminated, cr.bricks_skipped,
-      cr.finished_at
-    FROM src.config_result cr JOIN temp.run_map map ON map.src_id = cr.run_id
-    JOIN src.volume sv ON sv.volume_id = cr.volume_id JOIN main.volume mv ON mv.content_hash = sv.content_hash
-    JOIN src.configuration sc ON sc.configuration_id = cr.configuration_id
-    JOIN main.configuration mc ON mc.config_hash = sc.config_hash
-    ORDER BY cr.result_id)");
-  db.exec(for_alias(R"(UPDATE temp.result_map SET dst_id = (
-               SELECT m.result_id FROM main.config_result m JOIN src.config_result s
-                 ON s.seq = m.seq JOIN temp.run_map map ON map.src_id = s.run_id AND map.dst_id = m.run_id
-               JOIN src.volume sv ON sv.volume_id = s.volume_id JOIN main.volume mv ON mv.volume_id = m.volume_id
-               WHERE s.result_id = temp.result_map.src_id AND sv.content_hash = mv.content_hash))", alias));
-  c.added["sample"] = insert(R"(
-    INSERT INTO main.sample (result_id, idx, ms, outlier)
-    SELECT map.dst_id, s.idx, s.ms, s.outlier FROM src.sample s JOIN temp.result_map map ON map.src_id = s.result_id)");
-  c.added["anchor_result"] = insert(R"(
-    INSERT INTO main.anchor_result (run_id, volume_id, after_seq, n, median_ms, mad_ms, finished_at)
-    SELECT map.dst_id, mv.volume_id, a.after_seq, a.n, a.median_ms, a.mad_ms, a.finished_at
-    FROM src.anchor_result a JOIN temp.run_map map ON map.src_id = a.run_id
-    JOIN src.volume sv ON sv.volume_id = a.volume_id JOIN main.volume mv ON mv.content_hash = sv.content_hash)");
-  db.exec("DROP TABLE temp.run_map");
-  db.exec("DROP TABLE temp.result_map");
-  return c;
-}
-
 }  // namespace
+
+const std::map<std::string, std::string>& tables_not_merged() {
+  static const std::map<std::string, std::string> tables = {
+      {"plan_cache", "derived data: keyed by a fingerprint of this build and every training row, so the merged "
+                     "database misses and recomputes; rows may be deleted at any time (schema 6)"},
+  };
+  return tables;
+}
 
 std::vector<MergeCounts> merge_databases(const Database& target, const std::vector<std::string>& sources) {
   if (sources.empty()) fail_usage("merge needs at least one database to merge from");

@@ -16,6 +16,10 @@ struct MergeCounts {
   std::int64_t runs_skipped = 0;              // already present, identical
 };
 
+// The tables merge leaves out on purpose, each with the reason. Every other table is merged and named in
+// MergeCounts::added; a test fails on a table that is neither (so a new table cannot be forgotten).
+const std::map<std::string, std::string>& tables_not_merged();
+
 // Validates every source first (volperf file, same schema version, integrity and foreign keys), then
 // merges all of them in one transaction: on any error the target is left exactly as it was.
 std::vector<MergeCounts> merge_databases(const Database& target, const std::vector<std::string>& sources);
