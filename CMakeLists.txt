@@ -78,6 +78,12 @@ catch_discover_tests(volperf_tests PROPERTIES TIMEOUT 600)
 # reports as skipped, never as passed. Their tag is hidden, so discovery above does not register them.
 add_test(NAME "read-only databases (unprivileged user)" COMMAND volperf_tests "[readonly]")
 set_tests_properties("read-only databases (unprivileged user)" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The same for tests whose precondition a machine may lack: Chromium for the HTML report, a device with image
+# support for the 3D image limit. Each exits 77 without it.
+add_test(NAME "report HTML in headless Chromium" COMMAND volperf_tests "[chromium]")
+add_test(NAME "3D image limit of the device" COMMAND volperf_tests "[image-limit]")
+set_tests_properties("report HTML in headless Chromium" "3D image limit of the device" PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 600)
 include(cmake/ScriptTests.cmake)
 
 # Installation and the collector kit (`cmake --build build --target package`).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -88,10 +89,12 @@ std::string chromium_command(const test::TempDir& dir, const std::string& file, 
 
 }  // namespace
 
-TEST_CASE("report summary HTML opens in headless Chromium without errors, one plot per volume", "[plan]") {
+// Without Chromium this test exits 77, which CTest reports as skipped: its tag is hidden from discovery and
+// CMakeLists.txt registers it with SKIP_RETURN_CODE 77.
+TEST_CASE("report summary HTML opens in headless Chromium without errors, one plot per volume", "[.][plan][chromium]") {
   if (!std::filesystem::exists(chromium)) {
-    WARN("SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)");
-    return;
+    std::cerr << "SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)\n";
+    std::exit(77);
   }
   test::TempDir dir;
   const std::string db = collection(dir);

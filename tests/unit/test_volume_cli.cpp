@@ -2,7 +2,9 @@
 #include <zlib.h>
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "store/database.hpp"
@@ -251,20 +253,28 @@ TEST_CASE("upsert_volume is idempotent and records statistics and generator", "[
   CHECK(q.int64(4) == 8);
 }
 
-TEST_CASE("a volume over the device's 3D image limit is refused with exit 3", "[volume][cli][device]") {
+TEST_CASE("a small volume fits the first device", "[volume][cli][device]") {
   const auto devices = json::parse(run_volperf("devices --json").out)["devices"];
   REQUIRE(devices.size() >= 1);
-  const auto& d = devices[0];
   TempDir dir;
   write_file(dir.file("small.raw"), std::string(64, '\0'));
   auto ok = run_volperf("volumes inspect " + dir.file("small.raw") + " --dims 4 4 4 --type uint8 --json --device " +
-                        d["selector"].get<std::string>());
+                        devices[0]["selector"].get<std::string>());
   REQUIRE(ok.exit_code == 0);
   CHECK(json::parse(ok.out)["device"]["fits"] == true);
+}
+
+// A device without image support has no 3D image limit to exceed: the test exits 77, which CTest reports as
+// skipped (the tag is hidden from discovery; CMakeLists.txt registers it with SKIP_RETURN_CODE 77).
+TEST_CASE("a volume over the device's 3D image limit is refused with exit 3", "[.][volume][cli][device][image-limit]") {
+  const auto devices = json::parse(run_volperf("devices --json").out)["devices"];
+  REQUIRE(devices.size() >= 1);
+  const auto& d = devices[0];
   if (!d["image_support"].get<bool>()) {
-    WARN("device has no image support; the image-limit case cannot be exercised");
-    return;
+    std::cerr << "SKIPPED: device '" << d["name"].get<std::string>() << "' has no image support; the image-limit case cannot be exercised\n";
+    std::exit(77);
   }
+  TempDir dir;
   const std::uint64_t depth = d["image3d_max"][2].get<std::uint64_t>() + 1;
   write_file(dir.file("tall.raw"), std::string(depth, '\0'));
   const auto r = run_volperf("volumes inspect " + dir.file("tall.raw") + " --dims 1 1 " + std::to_string(depth) +
