@@ -80,11 +80,15 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
         "JOIN src.external_source ss ON ss.source_id = x.source_id JOIN main.external_source ms ON ms.name = ss.name " +
             device_map + "WHERE true ON CONFLICT (source_id, device_id, workload) DO NOTHING"});
 
+  // A temp table `name` (src_id, dst_id) filled by `rows`, the source's local ids and the target's.
+  auto id_map = [&](const std::string& name, const std::string& rows) {
+    exec("DROP TABLE IF EXISTS temp." + name);
+    exec("CREATE TEMP TABLE " + name + " (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
+    exec("INSERT INTO temp." + name + " (src_id, dst_id) " + rows);
+  };
   // Runs new to the target, with everything that hangs off them; temp tables map their local ids. A run
   // already there is skipped whole, so merging twice adds nothing.
-  exec("DROP TABLE IF EXISTS temp.run_map");
-  exec("CREATE TEMP TABLE run_map (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
-  exec("INSERT INTO temp.run_map (src_id) SELECT run_id FROM src.run WHERE uuid NOT IN (SELECT uuid FROM main.run)");
+  id_map("run_map", "SELECT run_id, NULL FROM src.run WHERE uuid NOT IN (SELECT uuid FROM main.run)");
   const std::int64_t new_runs = db.changes();
   c.runs_skipped = db.scalar_int(for_alias("SELECT count(*) FROM src.run", alias)) - new_runs;
   copy({"run", "run_id", {{"device_id", "md.device_id"}},
@@ -99,9 +103,7 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
         {{"run_id", "map.dst_id"}, {"volume_id", "mv.volume_id"}, {"configuration_id", "mc.configuration_id"}},
         run_map + volume_map + configuration_map + "ORDER BY x.result_id"});
   // A result's key within its run is (volume, seq): UNIQUE (run_id, volume_id, seq).
-  exec("DROP TABLE IF EXISTS temp.result_map");
-  exec("CREATE TEMP TABLE result_map (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
-  exec(R"(INSERT INTO temp.result_map (src_id, dst_id) SELECT s.result_id, m.result_id FROM src.config_result s
+  id_map("result_map", R"(SELECT s.result_id, m.result_id FROM src.config_result s
           JOIN temp.run_map map ON map.src_id = s.run_id
           JOIN src.volume sv ON sv.volume_id = s.volume_id JOIN main.volume mv ON mv.content_hash = sv.content_hash
           JOIN main.config_result m ON m.run_id = map.dst_id AND m.volume_id = mv.volume_id AND m.seq = s.seq)");
@@ -112,9 +114,7 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
   copy({"frame", "frame_id",
         {{"run_id", "map.dst_id"}, {"volume_id", "mv.volume_id"}, {"configuration_id", "mc.configuration_id"}},
         run_map + volume_map + configuration_map + "ORDER BY x.frame_id"});
-  exec("DROP TABLE IF EXISTS temp.frame_map");
-  exec("CREATE TEMP TABLE frame_map (src_id INTEGER PRIMARY KEY, dst_id INTEGER)");
-  exec(R"(INSERT INTO temp.frame_map (src_id, dst_id) SELECT s.frame_id, m.frame_id FROM src.frame s
+  id_map("frame_map", R"(SELECT s.frame_id, m.frame_id FROM src.frame s
           JOIN temp.run_map map ON map.src_id = s.run_id
           JOIN main.frame m ON m.run_id = map.dst_id AND m.role = s.role AND m.seq = s.seq)");
   copy({"frame_feature", "", {{"frame_id", "map.dst_id"}}, "JOIN temp.frame_map map ON map.src_id = x.frame_id"});

@@ -8,6 +8,7 @@
 #include "device/discovery.hpp"
 #include "store/merge.hpp"
 #include "store/records.hpp"
+#include "merge_support.hpp"
 #include "support.hpp"
 
 using namespace volperf;
@@ -47,12 +48,7 @@ void populate(const std::string& path, const std::string& host_tag, int configs 
   store::finish_run(db, run.run_id, "complete");
 }
 
-std::map<std::string, std::int64_t> counts(const std::string& path) {
-  auto db = store::Database::open(path, {.create = false, .read_only = true});
-  std::map<std::string, std::int64_t> out;
-  for (const auto& [table, n] : store::table_counts(db)) out[table] = n;
-  return out;
-}
+std::map<std::string, std::int64_t> counts(const std::string& path) { return test::table_counts_of(path); }
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 
 #include "store/database.hpp"
 #include "store/merge.hpp"
+#include "merge_support.hpp"
 #include "support.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
@@ -65,12 +66,7 @@ std::vector<std::string> dump(const std::string& path, const std::string& table)
   return rows;
 }
 
-std::map<std::string, std::int64_t> counts(const std::string& path) {
-  auto db = store::Database::open(path, {.create = false, .read_only = true});
-  std::map<std::string, std::int64_t> out;
-  for (const auto& [table, n] : store::table_counts(db)) out[table] = n;
-  return out;
-}
+std::map<std::string, std::int64_t> counts(const std::string& path) { return test::table_counts_of(path); }
 
 }  // namespace
 
