@@ -9,7 +9,7 @@
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "device/discovery.hpp"
-#include "render/downsample.hpp"
+#include "scene/downsample.hpp"
 #include "render/reference.hpp"
 #include "render/series.hpp"
 #include "volume/io.hpp"
@@ -25,7 +25,7 @@ struct RenderOptions {
   std::vector<std::uint32_t> dims;
   std::string type, endian;
   std::vector<double> spacing;
-  render::RenderConfig config;
+  scene::RenderConfig config;
   bool no_ert = false, no_ess = false, compare_reference = false;
   int frames = 20, warmup = 1, packet = -1;
 };
@@ -59,11 +59,11 @@ std::optional<volume::RawSpec> raw_spec(const RenderOptions& o) {
 }
 
 // The command line on top of the defaults (the comparison settings).
-render::RenderConfig build_config(RenderOptions& o) {
-  render::RenderConfig c = o.config;
+scene::RenderConfig build_config(RenderOptions& o) {
+  scene::RenderConfig c = o.config;
   try {
-    c.mode = render::parse_mode(o.mode);
-    c.sampling = render::parse_sampling(o.sampling);
+    c.mode = scene::parse_mode(o.mode);
+    c.sampling = scene::parse_sampling(o.sampling);
   } catch (const std::invalid_argument& e) {
     fail_usage(e.what());
   }
@@ -76,9 +76,9 @@ render::RenderConfig build_config(RenderOptions& o) {
   c.rotate_y_deg = rot[1];
   c.ert = !o.no_ert;
   c.ess = !o.no_ess;
-  c.tf = render::resolve_transfer_function(o.tf);  // exit 3 for a bad file
+  c.tf = scene::resolve_transfer_function(o.tf);  // exit 3 for a bad file
   try {
-    render::validate(c);
+    scene::validate(c);
   } catch (const std::invalid_argument& e) {
     fail_usage(e.what());
   }
@@ -103,11 +103,11 @@ json counters_json(const render::Series& s) {
   return j;
 }
 
-void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const render::RenderConfig& base);
+void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const scene::RenderConfig& base);
 
 void run_render(const Globals& g, RenderOptions& o) {
   if (o.frames < 1) fail_usage("--frames must be at least 1");
-  render::RenderConfig config = build_config(o);  // bad options and files fail before any device work
+  scene::RenderConfig config = build_config(o);  // bad options and files fail before any device work
   const volume::Volume vol = volume::load(o.volume, raw_spec(o));
   const auto selected = device::select(device::discover(), o.device);
   const device::DeviceInfo& info = selected.front();
@@ -141,8 +141,8 @@ void run_render(const Globals& g, RenderOptions& o) {
                           {"rays_per_work_item", std::max(1, renderer.packet_width(config))},
                           {"work_group", renderer.work_group},
                           {"build_options", renderer.build_options(config)}}},
-              {"config", render::to_json(config)},
-              {"config_hash", render::config_hash(config)},
+              {"config", scene::to_json(config)},
+              {"config_hash", scene::config_hash(config)},
               {"frames", o.frames},
               {"kernel_ms", s.kernel_ms},
               {"median_ms", summary.median},
@@ -187,7 +187,7 @@ void run_render(const Globals& g, RenderOptions& o) {
   if (!o.out.empty()) std::printf("image written to %s\n", o.out.c_str());
 }
 
-void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const render::RenderConfig& base) {
+void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const scene::RenderConfig& base) {
   if (o.sweep != "step") fail_usage("--sweep: only 'step' is supported, got '" + o.sweep + "'");
   std::vector<double> steps = parse_numbers(o.sweep_steps, ',', "--sweep-steps");
   std::sort(steps.begin(), steps.end());
@@ -197,10 +197,10 @@ void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& rende
   std::vector<Row> rows;
   render::Image finest;
   for (double step : steps) {
-    render::RenderConfig c = base;
+    scene::RenderConfig c = base;
     c.step = step;
     try {
-      render::validate(c);
+      scene::validate(c);
     } catch (const std::invalid_argument& e) {
       fail_usage(std::string("--sweep-steps: ") + e.what());
     }
@@ -218,7 +218,7 @@ void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& rende
       list.push_back({{"step", r.step}, {"median_ms", r.median}, {"min_ms", r.min}, {"samples_per_frame", r.samples},
                       {"image_rmse_vs_finest", r.rmse}});
     return print_json({{"volume", o.volume}, {"sweep", "step"}, {"finest_step", steps.front()},
-                       {"config", render::to_json(base)}, {"rows", list}});
+                       {"config", scene::to_json(base)}, {"rows", list}});
   }
   Table t({"step", "median ms", "min ms", "samples/frame", "M samples/s", "RMSE vs step " + format_fixed(steps.front(), 2)});
   for (const auto& r : rows)

@@ -19,7 +19,7 @@ nlohmann::json RunPlan::parameters() const {
   nlohmann::json vols = nlohmann::json::array();
   for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
   const char* affinity = std::getenv("POCL_AFFINITY");  // set by device::discover unless the user chose
-  return {{"sequence_version", sequence_version},
+  return {{"sequence_version", scene::sequence_version},
           {"seed", sequence_options.seed},
           {"configs", sequence_options.count},
           {"image", {sequence_options.width, sequence_options.height}},
@@ -96,7 +96,7 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     p.device = d;
     p.volumes = planned;
     p.sequence_options = {o.configs, o.seed, o.width, o.height};
-    p.sequence = configuration_sequence(p.sequence_options);
+    p.sequence = scene::configuration_sequence(p.sequence_options);
     p.timing = {o.budget_ms, o.min_reps, o.max_reps, o.warmup, o.rounds};
     p.bench = o.bench;
     p.bench_quick = o.bench_quick;
@@ -133,13 +133,13 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
     throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q.text(5) + "' (" + fingerprint +
                                          "), which is not present on this machine");
   const auto j = nlohmann::json::parse(q.text(3));
-  if (j.value("sequence_version", 0) != sequence_version)
+  if (j.value("sequence_version", 0) != scene::sequence_version)
     fail_usage("run " + p.run_uuid + " used configuration sequence version " +
                std::to_string(j.value("sequence_version", 0)) + "; this volperf generates version " +
-               std::to_string(sequence_version));
+               std::to_string(scene::sequence_version));
   p.sequence_options = {j.at("configs").get<int>(), j.at("seed").get<std::uint64_t>(), j.at("image")[0].get<int>(),
                         j.at("image")[1].get<int>()};
-  p.sequence = configuration_sequence(p.sequence_options);
+  p.sequence = scene::configuration_sequence(p.sequence_options);
   p.timing = {j.at("budget_ms").get<double>(), j.at("min_reps").get<int>(), j.at("max_reps").get<int>(),
               j.at("warmup").get<int>(), j.value("rounds", 1)};  // runs before rounds existed: one
   p.bench = j.at("bench").get<bool>();

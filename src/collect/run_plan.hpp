@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "collect/collector.hpp"
-#include "collect/sequence.hpp"
+#include "scene/sequence.hpp"
 #include "collect/timing.hpp"
 #include "device/discovery.hpp"
 #include "store/database.hpp"
@@ -26,8 +26,8 @@ struct RunPlan {
   std::optional<std::int64_t> run_id;
   std::string run_uuid;
   std::vector<PlannedVolume> volumes;
-  SequenceOptions sequence_options;
-  std::vector<render::RenderConfig> sequence;
+  scene::SequenceOptions sequence_options;
+  std::vector<scene::RenderConfig> sequence;
   TimingOptions timing;
   bool bench = true, bench_quick = false;
   double noise_threshold = 0.1;

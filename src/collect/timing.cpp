@@ -33,7 +33,7 @@ void guarded(ConfigTiming& t, Step step) {
 
 }  // namespace
 
-void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int frames, ConfigTiming& t) {
+void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& t) {
   guarded(t, [&] {
     for (int i = 0; i < frames && t.ok; ++i) {
       const auto frame = renderer.render(config);
@@ -42,7 +42,7 @@ void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int
   });
 }
 
-void time_slice(render::Renderer& renderer, const render::RenderConfig& config, double budget_ms, int min_reps,
+void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, double budget_ms, int min_reps,
                 int max_reps, ConfigTiming& t) {
   guarded(t, [&] {
     using clock = std::chrono::steady_clock;
@@ -60,7 +60,7 @@ void time_slice(render::Renderer& renderer, const render::RenderConfig& config, 
   });
 }
 
-void finish_timing(render::Renderer& renderer, const render::RenderConfig& config, ConfigTiming& t) {
+void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config, ConfigTiming& t) {
   guarded(t, [&] {
     const auto counted = renderer.render(config, {.counters = true});
     if (!counted.valid) {
@@ -73,7 +73,7 @@ void finish_timing(render::Renderer& renderer, const render::RenderConfig& confi
   });
 }
 
-ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
+ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderConfig& config,
                                 const TimingOptions& o) {
   ConfigTiming t;
   warm_up(renderer, config, o.warmup, t);
@@ -83,13 +83,13 @@ ConfigTiming time_configuration(render::Renderer& renderer, const render::Render
 }
 
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
-                         const render::RenderConfig& config, const ConfigTiming& t) {
+                         const scene::RenderConfig& config, const ConfigTiming& t) {
   store::Transaction tx(db);
   db.prepare("INSERT INTO configuration (config_hash, params) VALUES (?, ?) ON CONFLICT (config_hash) DO NOTHING")
-      .bind_all(render::config_hash(config), render::canonical_json(config))
+      .bind_all(scene::config_hash(config), scene::canonical_json(config))
       .run();
   auto id_query = db.prepare("SELECT configuration_id FROM configuration WHERE config_hash = ?");
-  id_query.bind(1, render::config_hash(config));
+  id_query.bind(1, scene::config_hash(config));
   id_query.step();
   const std::int64_t config_id = id_query.int64(0);
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/stats.hpp"
-#include "render/config.hpp"
+#include "scene/config.hpp"
 #include "render/renderer.hpp"
 #include "store/database.hpp"
 
@@ -32,20 +32,20 @@ struct ConfigTiming {
   std::optional<render::FrameCounters> counters;  // from one extra, untimed frame
 };
 
-ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
+ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderConfig& config,
                                 const TimingOptions& options);
 
 // The same in steps, for timing in rounds: warm-up frames, then slices of `budget_ms` / `min_reps` each
 // (call once per round), then the counters frame and the summary. A failed step marks `timing` failed
 // and later steps leave it alone.
-void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int frames, ConfigTiming& timing);
-void time_slice(render::Renderer& renderer, const render::RenderConfig& config, double budget_ms, int min_reps,
+void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& timing);
+void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, double budget_ms, int min_reps,
                 int max_reps, ConfigTiming& timing);
-void finish_timing(render::Renderer& renderer, const render::RenderConfig& config, ConfigTiming& timing);
+void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config, ConfigTiming& timing);
 
 // The configuration, its result and its samples in one transaction.
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
-                         const render::RenderConfig& config, const ConfigTiming& timing);
+                         const scene::RenderConfig& config, const ConfigTiming& timing);
 
 // A drift probe: the volume's first configuration timed again after sequence position `after_seq`.
 void store_anchor(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int after_seq,

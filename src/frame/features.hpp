@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "render/bricks.hpp"
-#include "render/config.hpp"
+#include "scene/bricks.hpp"
+#include "scene/config.hpp"
+#include "scene/work_probe.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::frame {
@@ -58,43 +59,26 @@ struct ProbeResult {
 // test R^2 as good within run-to-run noise (README: frame prediction).
 inline constexpr int default_probe_resolution = 16;
 
-// Per-brick value histograms of the rendered volume (once per volume, like the brick grid), so a
-// transfer-function change can estimate each brick's opacity per sample without touching voxels.
-inline constexpr int brick_histogram_bins = 32;
-
 class FeatureProbe {
  public:
   // `grid` and `volume` (the rendered level) must outlive the probe. resolution: rays along the larger
   // image side (the other side in proportion, at least 1).
-  FeatureProbe(const volume::Volume& volume, const render::BrickGrid& grid, int resolution = default_probe_resolution);
+  FeatureProbe(const volume::Volume& volume, const scene::BrickGrid& grid, int resolution = default_probe_resolution)
+      : volume_(volume), probe_(volume, grid, resolution) {}
 
   // Features of the frame `config` will render with brick visibility `visible` (Renderer::visibility,
   // rebuilt only on transfer-function changes; its cost belongs to the renderer, not to prediction).
-  ProbeResult compute(const render::RenderConfig& config, const std::vector<std::uint8_t>& visible);
+  ProbeResult compute(const scene::RenderConfig& config, const std::vector<std::uint8_t>& visible);
 
-  int resolution() const { return resolution_; }
-  // Rays of the pre-pass for an image: resolution along the larger side.
-  std::array<int, 2> probe_size(int width, int height) const;
-  // Wall time of the last per-brick opacity update (runs only when the transfer function or step changes).
-  double last_tf_us() const { return tf_us_; }
-  std::size_t tf_updates() const { return tf_updates_; }
-  const std::vector<float>& brick_alpha() const { return brick_alpha_; }
+  int resolution() const { return probe_.resolution(); }
+  std::array<int, 2> probe_size(int width, int height) const { return probe_.probe_size(width, height); }
+  double last_tf_us() const { return probe_.last_tf_us(); }
+  std::size_t tf_updates() const { return probe_.tf_updates(); }
+  const std::vector<float>& brick_alpha() const { return probe_.brick_alpha(); }
 
  private:
-  void update_opacity(const render::RenderConfig& config);
-
   const volume::Volume& volume_;
-  const render::BrickGrid& grid_;
-  int resolution_;
-  std::vector<std::uint32_t> histograms_;  // brick_histogram_bins per brick
-  std::vector<std::uint32_t> brick_voxels_;
-  std::vector<float> brick_alpha_;  // expected opacity of one sample in the brick (step-corrected)
-  std::vector<double> brick_log_transmittance_;  // log(1 - brick_alpha_)
-  std::vector<double> brick_shown_;  // share of the brick's voxels the transfer function gives opacity > 0
-  render::TransferFunction tf_;  // what the opacities were computed for
-  double tf_step_ = 0, tf_noise_ = 0;
-  double tf_us_ = 0;
-  std::size_t tf_updates_ = 0;
+  scene::WorkProbe probe_;  // the brick-grid walk, shared with the work estimate of plan and inspect
 };
 
 }  // namespace volperf::frame

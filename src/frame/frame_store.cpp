@@ -7,12 +7,12 @@
 namespace volperf::frame {
 namespace {
 
-std::int64_t configuration_id(const store::Database& db, const render::RenderConfig& c) {
+std::int64_t configuration_id(const store::Database& db, const scene::RenderConfig& c) {
   db.prepare("INSERT INTO configuration (config_hash, params) VALUES (?, ?) ON CONFLICT (config_hash) DO NOTHING")
-      .bind_all(render::config_hash(c), render::canonical_json(c))
+      .bind_all(scene::config_hash(c), scene::canonical_json(c))
       .run();
   store::Statement s = db.prepare("SELECT configuration_id FROM configuration WHERE config_hash = ?");
-  s.bind_all(render::config_hash(c));
+  s.bind_all(scene::config_hash(c));
   s.step();
   return s.int64(0);
 }
@@ -90,7 +90,7 @@ std::vector<FrameRecord> load_frames(const store::Database& db, const std::strin
     f.feature_us = s.real(5);
     f.tf_us = s.real(6);
     f.work = {std::uint64_t(s.int64(7)), std::uint64_t(s.int64(8))};
-    f.config = render::from_json(nlohmann::json::parse(s.text(9)));
+    f.config = scene::from_json(nlohmann::json::parse(s.text(9)));
     f.min_ms = s.real(10);
     f.ms = statistic == MeasureOptions::Statistic::Min ? f.min_ms : f.median_ms;
     feature.reset();

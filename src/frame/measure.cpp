@@ -5,7 +5,7 @@
 
 namespace volperf::frame {
 
-FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const render::RenderConfig& config) {
+FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const scene::RenderConfig& config) {
   FrameRecord r;
   r.config = config;
   const std::size_t updates = probe.tf_updates();
@@ -22,7 +22,7 @@ FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const r
 // rounds seconds apart is far less affected by one burst than the median of repeats inside it; measuring
 // the training and test sequences in the same rounds keeps a burst from shifting one against the other.
 std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& renderer, FeatureProbe& probe,
-                                                        const std::vector<std::vector<render::RenderConfig>>& sequences,
+                                                        const std::vector<std::vector<scene::RenderConfig>>& sequences,
                                                         const MeasureOptions& o) {
   std::vector<std::vector<FrameRecord>> out(sequences.size());
   int total = 0, done = 0;
@@ -30,7 +30,7 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
   for (int round = 0; round < o.repeats; ++round)
     for (std::size_t q = 0; q < sequences.size(); ++q)
       for (std::size_t i = 0; i < sequences[q].size(); ++i) {
-        const render::RenderConfig& c = sequences[q][i];
+        const scene::RenderConfig& c = sequences[q][i];
         if (round == 0) {
           out[q].push_back(probe_frame(renderer, probe, c));  // features before the frame is first rendered
           out[q].back().seq = int(i);
@@ -55,7 +55,7 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
 }
 
 std::vector<FrameRecord> measure_sequence(render::Renderer& renderer, FeatureProbe& probe,
-                                          const std::vector<render::RenderConfig>& configs, const MeasureOptions& o) {
+                                          const std::vector<scene::RenderConfig>& configs, const MeasureOptions& o) {
   return measure_sequences(renderer, probe, {configs}, o).front();
 }
 

@@ -13,7 +13,7 @@ namespace volperf::frame {
 
 struct FrameRecord {
   int seq = 0;
-  render::RenderConfig config;
+  scene::RenderConfig config;
   FeatureVector features{};
   ProbeWork work;
   double feature_us = 0;  // per-frame pre-pass
@@ -39,14 +39,14 @@ struct MeasureOptions {
 // `probe` must have been built on renderer.rendered_volume / brick_grid of the configurations' down-sampling
 // and brick size. Throws Error(Runtime) when a frame's image is invalid.
 std::vector<FrameRecord> measure_sequence(render::Renderer& renderer, FeatureProbe& probe,
-                                          const std::vector<render::RenderConfig>& configs, const MeasureOptions& options);
+                                          const std::vector<scene::RenderConfig>& configs, const MeasureOptions& options);
 
 // Several sequences measured in the same rounds (each keeps its own order).
 std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& renderer, FeatureProbe& probe,
-                                                        const std::vector<std::vector<render::RenderConfig>>& sequences,
+                                                        const std::vector<std::vector<scene::RenderConfig>>& sequences,
                                                         const MeasureOptions& options);
 
 // Features only (no rendering): what a predictor sees for a configuration.
-FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const render::RenderConfig& config);
+FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const scene::RenderConfig& config);
 
 }  // namespace volperf::frame

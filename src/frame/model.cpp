@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "core/stats.hpp"
-#include "frame/nnls.hpp"
+#include "model/nnls.hpp"
 
 namespace volperf::frame {
 
@@ -81,7 +81,7 @@ model::OlsFit fit_nonnegative(const Eigen::MatrixXd& x, const Eigen::VectorXd& y
   a.rightCols(x.cols()) = x;
   std::vector<std::string> all = {"(intercept)"};
   all.insert(all.end(), names.begin(), names.end());
-  const NnlsFit nn = fit_nnls(a, y, all);
+  const model::NnlsFit nn = model::fit_nnls(a, y, all);
   model::OlsFit f;
   f.names = all;
   f.coefficients = nn.coefficients;
@@ -104,6 +104,7 @@ model::OlsFit fit_nonnegative(const Eigen::MatrixXd& x, const Eigen::VectorXd& y
   f.r_squared = tss > 0 ? 1.0 - f.residuals.squaredNorm() / tss : NAN;
   f.residual_sd = f.df_residual > 0 ? std::sqrt(f.residuals.squaredNorm() / double(f.df_residual)) : NAN;
   for (const auto& w : nn.passive.warnings) f.warnings.push_back(w);
+  if (!nn.converged) f.warnings.push_back("non-negative least squares stopped at its iteration limit before the optimality conditions held");
   return f;
 }
 

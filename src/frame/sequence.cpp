@@ -36,11 +36,11 @@ double wrap_degrees(double d) {
 
 }  // namespace
 
-render::TransferFunction random_transfer_function(std::uint64_t seed, double value_lo, double value_hi) {
+scene::TransferFunction random_transfer_function(std::uint64_t seed, double value_lo, double value_hi) {
   Rng rng(seed * 0x9E3779B97F4A7C15ull + 17);
   if (rng.uniform(0, 1) < 0.2) {
-    const auto names = render::preset_names();
-    return render::preset(names[std::size_t(rng.below(int(names.size())))]);
+    const auto names = scene::preset_names();
+    return scene::preset(names[std::size_t(rng.below(int(names.size())))]);
   }
   value_lo = std::clamp(value_lo, 0.0, 0.95);
   value_hi = std::clamp(value_hi, value_lo + 0.05, 1.0);
@@ -49,7 +49,7 @@ render::TransferFunction random_transfer_function(std::uint64_t seed, double val
   const double hi = std::min(1.0, lo + span * rng.uniform(0.1, 0.6));
   const double peak = std::pow(10.0, rng.uniform(-1.5, 0));
   const double r = rng.uniform(0.3, 1), g = rng.uniform(0.2, 1), b = rng.uniform(0.1, 1);
-  std::vector<render::ControlPoint> points = {{0, r, g, b, 0}, {lo, r, g, b, 0}};
+  std::vector<scene::ControlPoint> points = {{0, r, g, b, 0}, {lo, r, g, b, 0}};
   std::string name;
   if (rng.uniform(0, 1) < 0.5) {
     name = "random-ramp";
@@ -61,16 +61,16 @@ render::TransferFunction random_transfer_function(std::uint64_t seed, double val
     points.push_back({hi, r, g, b, 0});
     if (hi < 1) points.push_back({1, r, g, b, 0});
   }
-  return render::TransferFunction(name, points);
+  return scene::TransferFunction(name, points);
 }
 
-std::vector<render::RenderConfig> make_sequence(const render::RenderConfig& base, const SequenceOptions& o) {
+std::vector<scene::RenderConfig> make_sequence(const scene::RenderConfig& base, const SequenceOptions& o) {
   Rng rng(o.seed);
-  std::vector<render::RenderConfig> out;
+  std::vector<scene::RenderConfig> out;
   out.reserve(std::size_t(std::max(0, o.frames)));
   if (o.kind == SequenceKind::Random) {
     for (int i = 0; i < o.frames; ++i) {
-      render::RenderConfig c = base;
+      scene::RenderConfig c = base;
       c.rotate_x_deg = rng.uniform(0, 360);
       c.rotate_y_deg = rng.uniform(0, 360);
       c.distance = rng.uniform(o.min_distance, o.max_distance);
@@ -84,8 +84,8 @@ std::vector<render::RenderConfig> make_sequence(const render::RenderConfig& base
   // Loaded functions: two saved presets (soft: long transparent rays; bone: dense, early termination) and
   // two drawn for this volume's value range, in an order that depends on the seed. Switching between them
   // makes the leaps of the thesis's Fig. 4.5.
-  std::vector<render::TransferFunction> loaded = {
-      render::preset("soft"), render::preset("bone"),
+  std::vector<scene::TransferFunction> loaded = {
+      scene::preset("soft"), scene::preset("bone"),
       random_transfer_function(o.seed * 7919 + 101, o.value_lo, o.value_hi),
       random_transfer_function(o.seed * 7919 + 102, o.value_lo, o.value_hi)};
   for (std::size_t k = loaded.size() - 1; k > 0; --k) std::swap(loaded[k], loaded[std::size_t(rng.below(int(k) + 1))]);
@@ -105,7 +105,7 @@ std::vector<render::RenderConfig> make_sequence(const render::RenderConfig& base
     rx += drx;
     ry += dry;
     distance = std::clamp(distance + dd, o.min_distance, o.max_distance);
-    render::RenderConfig c = base;
+    scene::RenderConfig c = base;
     c.rotate_x_deg = wrap_degrees(rx);
     c.rotate_y_deg = wrap_degrees(ry);
     c.distance = distance;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "render/config.hpp"
+#include "scene/config.hpp"
 
 namespace volperf::frame {
 
@@ -29,10 +29,10 @@ struct SequenceOptions {
 
 // Configurations on top of `base` (image size, step, mode, acceleration are kept; camera and transfer
 // function vary). Rotations are kept in [0, 360).
-std::vector<render::RenderConfig> make_sequence(const render::RenderConfig& base, const SequenceOptions& options);
+std::vector<scene::RenderConfig> make_sequence(const scene::RenderConfig& base, const SequenceOptions& options);
 
 // A random transfer function: a ramp or a band over part of [value_lo, value_hi] with a peak opacity
 // between 0.03 and 1, or now and then one of the presets.
-render::TransferFunction random_transfer_function(std::uint64_t seed, double value_lo, double value_hi);
+scene::TransferFunction random_transfer_function(std::uint64_t seed, double value_lo, double value_hi);
 
 }  // namespace volperf::frame

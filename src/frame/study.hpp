@@ -16,7 +16,7 @@ struct StudyOptions {
   int train_frames = 70;
   int test_frames = 70;
   std::uint64_t seed = 1;  // training sequence; the test sequence uses seed + 1
-  render::RenderConfig base;  // image size, step, mode; camera and transfer function come from the sequences
+  scene::RenderConfig base;  // image size, step, mode; camera and transfer function come from the sequences
   int probe_resolution = default_probe_resolution;
   MeasureOptions measure;
   CorrectionOptions correction;

@@ -5,7 +5,7 @@
 #include <thread>
 #include <tuple>
 
-#include "render/camera.hpp"
+#include "scene/camera.hpp"
 
 namespace volperf::render {
 namespace {
@@ -86,7 +86,7 @@ std::array<double, 4> cast(const Sampler& sample, const RenderConfig& c, const C
     switch (c.mode) {
       case Mode::Dvr: {
         if (s < c.noise_threshold) break;
-        const Rgba tf = c.tf.evaluate(s);
+        const scene::Rgba tf = c.tf.evaluate(s);
         const double a = 1.0 - std::pow(1.0 - tf.a, c.step);  // opacity corrected for the step length
         double lit = 1, specular = 0;
         if (c.shading && a > 0) std::tie(lit, specular) = blinn_phong(sample.gradient(p), dir_world);

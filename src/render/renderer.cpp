@@ -6,8 +6,8 @@
 
 #include "core/error.hpp"
 #include "core/util.hpp"
-#include "render/camera.hpp"
-#include "render/downsample.hpp"
+#include "scene/camera.hpp"
+#include "scene/downsample.hpp"
 
 namespace volperf::render {
 
@@ -97,7 +97,7 @@ Renderer::Level& Renderer::level(int downsample) {
   if (downsample == 1) {
     lv->volume = &source_;
   } else {
-    lv->owned = std::make_unique<volume::Volume>(render::downsample(source_, downsample));
+    lv->owned = std::make_unique<volume::Volume>(scene::downsample(source_, downsample));
     lv->volume = lv->owned.get();
     check_renderable(*lv->volume);
   }

@@ -10,8 +10,7 @@
 #include <vector>
 
 #include "device/session.hpp"
-#include "render/bricks.hpp"
-#include "render/config.hpp"
+#include "render/scene_names.hpp"
 #include "render/image.hpp"
 #include "volume/volume.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "device/discovery.hpp"
 #include "device/session.hpp"
-#include "render/config.hpp"
+#include "scene/config.hpp"
 #include "render/image.hpp"
 
 namespace volperf::test {
@@ -16,8 +16,8 @@ inline device::Session& render_session() {
 }
 
 // A small configuration: the defaults (comparison settings) at a test-sized image.
-inline render::RenderConfig small_config(render::Mode mode, int size = 48) {
-  render::RenderConfig c;
+inline scene::RenderConfig small_config(scene::Mode mode, int size = 48) {
+  scene::RenderConfig c;
   c.mode = mode;
   c.width = c.height = size;
   return c;

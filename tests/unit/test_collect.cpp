@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "collect/collector.hpp"
-#include "collect/sequence.hpp"
+#include "scene/sequence.hpp"
 #include "core/error.hpp"
 #include "store/database.hpp"
 #include "store/merge.hpp"
@@ -89,14 +89,14 @@ std::string only_run_uuid(const std::string& db) {
 }  // namespace
 
 TEST_CASE("the configuration sequence depends only on its seed", "[collect]") {
-  const auto a = collect::configuration_sequence({20, 5, 64, 64});
-  const auto b = collect::configuration_sequence({20, 5, 64, 64});
-  const auto c = collect::configuration_sequence({20, 6, 64, 64});
+  const auto a = scene::configuration_sequence({20, 5, 64, 64});
+  const auto b = scene::configuration_sequence({20, 5, 64, 64});
+  const auto c = scene::configuration_sequence({20, 6, 64, 64});
   REQUIRE(a.size() == 20);
   std::set<std::string> hashes, transfer_functions;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    CHECK(render::config_hash(a[i]) == render::config_hash(b[i]));
-    hashes.insert(render::config_hash(a[i]));
+    CHECK(scene::config_hash(a[i]) == scene::config_hash(b[i]));
+    hashes.insert(scene::config_hash(a[i]));
     transfer_functions.insert(a[i].tf.name());
     CHECK(a[i].rotate_x_deg >= 0);
     CHECK(a[i].rotate_x_deg <= 360);
@@ -105,9 +105,9 @@ TEST_CASE("the configuration sequence depends only on its seed", "[collect]") {
   }
   CHECK(hashes.size() == 20);
   CHECK(transfer_functions.size() >= 3);
-  CHECK(render::config_hash(a[0]) != render::config_hash(c[0]));
+  CHECK(scene::config_hash(a[0]) != scene::config_hash(c[0]));
   // A fixed value of the generator guards against an accidental change of the sequence.
-  collect::Random r(1);
+  scene::Random r(1);
   CHECK(r.next() == 0x910a2dec89025cc1ULL);
 }
 

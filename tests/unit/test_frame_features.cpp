@@ -15,15 +15,15 @@ using frame::FeatureProbe;
 
 namespace {
 
-render::RenderConfig sphere_config(int size, int brick) {
-  render::RenderConfig c = test::small_config(render::Mode::Dvr, size);
-  c.tf = render::preset("opaque");
+scene::RenderConfig sphere_config(int size, int brick) {
+  scene::RenderConfig c = test::small_config(scene::Mode::Dvr, size);
+  c.tf = scene::preset("opaque");
   c.brick_size = brick;
   return c;
 }
 
 // Share of the image covered by the disc a sphere of `radius` voxels projects to (pinhole, square image).
-double disc_fraction(const render::RenderConfig& c, double radius, double half_extent) {
+double disc_fraction(const scene::RenderConfig& c, double radius, double half_extent) {
   const double d = c.distance * half_extent;
   const double r_px = std::tan(std::asin(std::min(1.0, radius / d))) / std::tan(c.fov_y_deg * std::numbers::pi / 360) * c.height / 2;
   return std::numbers::pi * r_px * r_px / (double(c.width) * c.height);
@@ -35,10 +35,10 @@ TEST_CASE("frame features: a sphere's footprint lies between its projected disc 
   const auto vol = volume::generate("sphere", {64, 64, 64}, 0);
   const double r = volume::sphere_radius_voxels(vol.dims), half = 31.5;
   for (int brick : {2, 4, 8}) {
-    render::RenderConfig c = sphere_config(64, brick);
-    const render::BrickGrid grid = render::build_brick_grid(vol, brick);
+    scene::RenderConfig c = sphere_config(64, brick);
+    const scene::BrickGrid grid = scene::build_brick_grid(vol, brick);
     FeatureProbe probe(vol, grid, 64);
-    const auto visible = render::brick_visibility(grid, c);
+    const auto visible = scene::brick_visibility(grid, c);
     for (double rx : {0.0, 37.0, 90.0}) {
       c.rotate_x_deg = rx;
       c.rotate_y_deg = 2 * rx + 10;
@@ -53,10 +53,10 @@ TEST_CASE("frame features: a sphere's footprint lies between its projected disc 
 
 TEST_CASE("frame features: depth grows and footprint shrinks with distance; zoom in, the image fills", "[frame]") {
   const auto vol = volume::generate("sphere", {48, 48, 48}, 0);
-  const render::BrickGrid grid = render::build_brick_grid(vol, 8);
+  const scene::BrickGrid grid = scene::build_brick_grid(vol, 8);
   FeatureProbe probe(vol, grid, 32);
-  render::RenderConfig c = sphere_config(48, 8);
-  const auto visible = render::brick_visibility(grid, c);
+  scene::RenderConfig c = sphere_config(48, 8);
+  const auto visible = scene::brick_visibility(grid, c);
   double last_depth = 0, last_footprint = 2;
   for (double d : {1.8, 2.5, 3.5, 5.0}) {
     c.distance = d;
@@ -72,11 +72,11 @@ TEST_CASE("frame features: depth grows and footprint shrinks with distance; zoom
 
 TEST_CASE("frame features: a transfer function that shows nothing gives zero footprint, depth and samples", "[frame]") {
   const auto vol = volume::generate("phantom", {48, 48, 48}, 3);
-  const render::BrickGrid grid = render::build_brick_grid(vol, 16);
+  const scene::BrickGrid grid = scene::build_brick_grid(vol, 16);
   FeatureProbe probe(vol, grid, 32);
-  render::RenderConfig c = test::small_config(render::Mode::Dvr, 40);
-  c.tf = render::TransferFunction("empty", {{0, 1, 1, 1, 0}, {1, 1, 1, 1, 0}});
-  const auto visible = render::brick_visibility(grid, c);
+  scene::RenderConfig c = test::small_config(scene::Mode::Dvr, 40);
+  c.tf = scene::TransferFunction("empty", {{0, 1, 1, 1, 0}, {1, 1, 1, 1, 0}});
+  const auto visible = scene::brick_visibility(grid, c);
   const auto p = probe.compute(c, visible);
   CHECK(p.features[frame::Footprint] == 0);
   CHECK(p.features[frame::Depth] == 0);
@@ -89,13 +89,13 @@ TEST_CASE("frame features: a transfer function that shows nothing gives zero foo
 
 TEST_CASE("frame features: deterministic, and the pre-pass does a bounded, counted amount of work", "[frame]") {
   const auto vol = volume::generate("phantom", {64, 48, 40}, 5);
-  const render::BrickGrid grid = render::build_brick_grid(vol, 16);
+  const scene::BrickGrid grid = scene::build_brick_grid(vol, 16);
   FeatureProbe probe(vol, grid, 32);
-  render::RenderConfig c = test::small_config(render::Mode::Dvr, 64);
+  scene::RenderConfig c = test::small_config(scene::Mode::Dvr, 64);
   c.width = 96;
   c.rotate_x_deg = 20;
   c.rotate_y_deg = 70;
-  const auto visible = render::brick_visibility(grid, c);
+  const auto visible = scene::brick_visibility(grid, c);
   const auto a = probe.compute(c, visible), b = probe.compute(c, visible);
   CHECK(a.features == b.features);
   CHECK(probe.tf_updates() == 1);  // the per-brick opacities are rebuilt only when the function changes
@@ -109,8 +109,8 @@ TEST_CASE("frame features: deterministic, and the pre-pass does a bounded, count
   c.width = 960;
   c.height = 640;
   CHECK(probe.compute(c, visible).work.rays == 32 * 21);
-  c.tf = render::preset("bone");
-  probe.compute(c, render::brick_visibility(grid, c));
+  c.tf = scene::preset("bone");
+  probe.compute(c, scene::brick_visibility(grid, c));
   CHECK(probe.tf_updates() == 2);
 }
 
@@ -119,8 +119,8 @@ TEST_CASE("frame features: the sample estimate matches the real kernel's sample 
   const auto vol = volume::generate("phantom", {64, 64, 64}, 2);
   render::Renderer renderer(session, vol);
   FeatureProbe probe(renderer.rendered_volume(1), renderer.brick_grid(1, 16), 48);
-  render::RenderConfig c = test::small_config(render::Mode::Dvr, 96);
-  c.tf = render::preset("soft");
+  scene::RenderConfig c = test::small_config(scene::Mode::Dvr, 96);
+  c.tf = scene::preset("soft");
   for (double ry : {0.0, 50.0, 130.0}) {
     c.rotate_y_deg = ry;
     c.rotate_x_deg = ry / 3;
@@ -131,12 +131,12 @@ TEST_CASE("frame features: the sample estimate matches the real kernel's sample 
     CHECK(f[frame::EstSamples] == Approx(counted).epsilon(0.05));
     // With early termination the kernel takes fewer samples, and so does the estimate.
     c.ert = true;
-    c.tf = render::preset("bone");
+    c.tf = scene::preset("bone");
     const auto g = frame::probe_frame(renderer, probe, c).features;
     const double counted_ert = double(renderer.render(c, {.counters = true}).counters->samples) / 1e6;
     INFO("bone with ERT: estimated " << g[frame::EstSamplesErt] << " M, counted " << counted_ert << " M");
     CHECK(g[frame::EstSamplesErt] <= g[frame::EstSamples]);
     CHECK(g[frame::EstSamplesErt] == Approx(counted_ert).epsilon(0.5));
-    c.tf = render::preset("soft");
+    c.tf = scene::preset("soft");
   }
 }

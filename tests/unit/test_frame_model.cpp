@@ -9,9 +9,9 @@
 #include <Eigen/QR>
 
 #include "frame/evaluate.hpp"
-#include "frame/nnls.hpp"
+#include "model/nnls.hpp"
 #include "frame/sequence.hpp"
-#include "render/bricks.hpp"
+#include "scene/bricks.hpp"
 #include "volume/generate.hpp"
 
 using namespace volperf;
@@ -166,18 +166,18 @@ TEST_CASE("frame correction: applies to small changes only, from the last frames
 TEST_CASE("frame correction: on a realistic sequence it acts within runs of small changes, never on a big one", "[frame]") {
   // Real features from the pre-pass over a generated volume, a constructed time.
   const auto vol = volume::generate("phantom", {48, 48, 48}, 4);
-  const render::BrickGrid grid = render::build_brick_grid(vol, 16);
+  const scene::BrickGrid grid = scene::build_brick_grid(vol, 16);
   FeatureProbe probe(vol, grid, 24);
-  render::RenderConfig base;
+  scene::RenderConfig base;
   base.width = base.height = 64;
   const auto configs = make_sequence(base, {.kind = SequenceKind::Realistic, .frames = 144, .seed = 4});
   const auto train_configs = make_sequence(base, {.kind = SequenceKind::Random, .frames = 70, .seed = 3});
-  auto frames_of = [&](const std::vector<render::RenderConfig>& cs) {
+  auto frames_of = [&](const std::vector<scene::RenderConfig>& cs) {
     std::vector<FrameRecord> out;
     for (const auto& c : cs) {
       FrameRecord f;
       f.config = c;
-      f.features = probe.compute(c, render::brick_visibility(grid, c)).features;
+      f.features = probe.compute(c, scene::brick_visibility(grid, c)).features;
       f.ms = 1 + 4 * f.features[EstSamplesErt];
       out.push_back(f);
     }
@@ -220,8 +220,9 @@ TEST_CASE("frame nnls: the active-set solution is the best non-negative subset f
       y[i] = 2 * a(i, 0) - 1.5 * a(i, 1) + 0.3 * a(i, 3) + 0.5 * g(rng);
     }
     const std::vector<std::string> names = {"a", "b", "c", "d"};
-    const NnlsFit fit = fit_nnls(a, y, names);
+    const model::NnlsFit fit = model::fit_nnls(a, y, names);
     REQUIRE((fit.coefficients.array() >= 0).all());
+    CHECK(fit.converged);
     // Brute force: the best least-squares fit over every column subset whose coefficients are all positive.
     double best = (y).squaredNorm();
     Eigen::VectorXd best_x = Eigen::VectorXd::Zero(k);

@@ -18,7 +18,7 @@ using namespace volperf;
 using namespace volperf::frame;
 
 TEST_CASE("frame sequences: deterministic per seed, random jumps, realistic small steps with switches", "[frame]") {
-  render::RenderConfig base;
+  scene::RenderConfig base;
   base.width = base.height = 64;
   const auto a = make_sequence(base, {.kind = SequenceKind::Random, .frames = 70, .seed = 3});
   const auto b = make_sequence(base, {.kind = SequenceKind::Random, .frames = 70, .seed = 3});
@@ -34,7 +34,7 @@ TEST_CASE("frame sequences: deterministic per seed, random jumps, realistic smal
     CHECK(c.rotate_y_deg < 360);
     CHECK(c.distance >= 1.6);
     CHECK(c.distance <= 4.0);
-    CHECK_NOTHROW(render::validate(c));
+    CHECK_NOTHROW(scene::validate(c));
     tfs.insert(c.tf.to_json().dump());
   }
   CHECK(tfs.size() > 40);  // a new transfer function nearly every frame

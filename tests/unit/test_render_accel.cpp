@@ -1,14 +1,14 @@
 // Early ray termination and empty-space skipping: they must save samples and (almost) not change images.
 #include <catch2/catch.hpp>
 
-#include "render/camera.hpp"
+#include "scene/camera.hpp"
 #include "render/reference.hpp"
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
 
 using namespace volperf;
-using render::Mode;
+using scene::Mode;
 
 namespace {
 
@@ -16,13 +16,13 @@ namespace {
 // rounding; early termination drops at most (1 - threshold) of each pixel's opacity.
 constexpr double kEssMax = 1e-5;
 
-render::FrameResult frame(render::Renderer& r, render::RenderConfig c, bool ert, bool ess) {
+render::FrameResult frame(render::Renderer& r, scene::RenderConfig c, bool ert, bool ess) {
   c.ert = ert;
   c.ess = ess;
   return r.render(c, {.counters = true});
 }
 
-std::size_t centre_pixel(const render::RenderConfig& c) { return std::size_t(c.height / 2) * c.width + c.width / 2; }
+std::size_t centre_pixel(const scene::RenderConfig& c) { return std::size_t(c.height / 2) * c.width + c.width / 2; }
 
 }  // namespace
 
@@ -33,7 +33,7 @@ TEST_CASE("skipping leaps over empty space inside the volume, not only in front 
     render::Renderer renderer(test::render_session(), vol);
     renderer.packet = packet;
     auto c = test::small_config(Mode::Dvr, 32);
-    c.tf = render::preset("soft");  // faint: rays cross the whole shell without terminating
+    c.tf = scene::preset("soft");  // faint: rays cross the whole shell without terminating
     c.brick_size = 8;
     INFO("packet " << packet);
     const auto all = frame(renderer, c, false, false);
@@ -63,7 +63,7 @@ TEST_CASE("skipping does not change any mode's image and saves samples", "[rende
     c.brick_size = 8;
     c.noise_threshold = 0.1;
     c.iso_value = 0.4;
-    INFO(render::to_string(mode));
+    INFO(scene::to_string(mode));
     const auto all = frame(renderer, c, false, false);
     const auto skip = frame(renderer, c, false, true);
     const auto d = test::diff(all.image, skip.image);
@@ -80,7 +80,7 @@ TEST_CASE("early ray termination changes the image by at most the remaining tran
     render::Renderer renderer(test::render_session(), vol);
     renderer.packet = packet;
     auto c = test::small_config(Mode::Dvr, 32);
-    c.tf = render::preset("bone");  // nearly opaque: most rays terminate
+    c.tf = scene::preset("bone");  // nearly opaque: most rays terminate
     c.ert_threshold = 0.95;
     INFO("packet " << packet);
     const auto full = frame(renderer, c, false, true);
@@ -103,7 +103,7 @@ TEST_CASE("MIP and line-of-sight stop only where the image cannot change", "[ren
     render::Renderer renderer(test::render_session(), vol);
     auto c = test::small_config(mode, 32);
     c.los_scale = 4;
-    INFO(render::to_string(mode));
+    INFO(scene::to_string(mode));
     const auto full = frame(renderer, c, false, true);
     const auto ert = frame(renderer, c, true, true);
     CHECK(test::diff(full.image, ert.image).max < 1e-5);
@@ -121,12 +121,12 @@ TEST_CASE("the sample counter counts every sample from box entry to exit", "[ren
   c.ert = c.ess = false;
   const auto f = renderer.render(c, {.counters = true});
   // The same count from the camera maths in double precision.
-  const auto cam = render::make_camera(c, vol.dims, vol.spacing);
+  const auto cam = scene::make_camera(c, vol.dims, vol.spacing);
   std::uint64_t expected = 0, rays = 0;
   for (int y = 0; y < c.height; ++y)
     for (int x = 0; x < c.width; ++x) {
       double t0, t1;
-      if (!render::intersect_box(cam.ray(x, y), vol.dims, t0, t1)) continue;
+      if (!scene::intersect_box(cam.ray(x, y), vol.dims, t0, t1)) continue;
       expected += std::uint64_t(std::floor((t1 - t0) / cam.step_world(c.step))) + 1;
       ++rays;
     }

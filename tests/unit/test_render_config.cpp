@@ -3,15 +3,15 @@
 
 #include "core/error.hpp"
 #include "core/util.hpp"
-#include "render/camera.hpp"
-#include "render/config.hpp"
+#include "scene/camera.hpp"
+#include "scene/config.hpp"
 #include "support.hpp"
 
 using namespace volperf;
-using render::Mode;
+using scene::Mode;
 
 TEST_CASE("the default configuration is the issue's comparison setting", "[render]") {
-  const render::RenderConfig c;
+  const scene::RenderConfig c;
   CHECK(c.width == 512);
   CHECK(c.height == 512);
   CHECK(c.step == 1.0);
@@ -22,36 +22,36 @@ TEST_CASE("the default configuration is the issue's comparison setting", "[rende
   CHECK(c.mode == Mode::Dvr);
   CHECK(c.brick_size == 16);
   // Eye on the z axis at twice the largest half-extent from the centre.
-  const auto cam = render::make_camera(c, {256, 128, 64}, {1, 1, 1});
+  const auto cam = scene::make_camera(c, {256, 128, 64}, {1, 1, 1});
   CHECK(cam.eye_world[0] == 0);
   CHECK(cam.eye_world[1] == 0);
   CHECK(cam.eye_world[2] == Approx(255.0));
 }
 
 TEST_CASE("configurations round-trip through canonical JSON with a stable hash", "[render]") {
-  render::RenderConfig c;
+  scene::RenderConfig c;
   c.mode = Mode::Iso;
   c.rotate_y_deg = 12.5;
-  c.tf = render::preset("bone");
+  c.tf = scene::preset("bone");
   c.noise_threshold = 0.1;
-  const auto j = render::to_json(c);
-  const render::RenderConfig back = render::from_json(nlohmann::json::parse(render::canonical_json(c)));
+  const auto j = scene::to_json(c);
+  const scene::RenderConfig back = scene::from_json(nlohmann::json::parse(scene::canonical_json(c)));
   CHECK(back == c);
-  CHECK(render::config_hash(back) == render::config_hash(c));
-  CHECK(render::config_hash(c) == util::hex64(util::fnv1a64(render::canonical_json(c))));
+  CHECK(scene::config_hash(back) == scene::config_hash(c));
+  CHECK(scene::config_hash(c) == util::hex64(util::fnv1a64(scene::canonical_json(c))));
   // Canonical: compact with sorted keys, so equal configurations give byte-equal JSON.
-  CHECK_THAT(render::canonical_json(c), Catch::StartsWith("{\"brick_size\":16,\"distance\":2.0,\"downsample\":1,"));
-  render::RenderConfig d = c;
+  CHECK_THAT(scene::canonical_json(c), Catch::StartsWith("{\"brick_size\":16,\"distance\":2.0,\"downsample\":1,"));
+  scene::RenderConfig d = c;
   d.rotate_y_deg = 13.5;
-  CHECK(render::config_hash(d) != render::config_hash(c));
+  CHECK(scene::config_hash(d) != scene::config_hash(c));
   // Missing fields take their defaults.
-  CHECK(render::from_json(nlohmann::json::object()) == render::RenderConfig{});
+  CHECK(scene::from_json(nlohmann::json::object()) == scene::RenderConfig{});
 }
 
 TEST_CASE("invalid configurations are refused with the field named", "[render]") {
   auto refuses = [](const nlohmann::json& j, const std::string& what) {
     try {
-      render::from_json(j);
+      scene::from_json(j);
       FAIL("accepted " << j.dump());
     } catch (const std::invalid_argument& e) {
       CHECK_THAT(e.what(), Catch::Contains(what));
@@ -67,7 +67,7 @@ TEST_CASE("invalid configurations are refused with the field named", "[render]")
 }
 
 TEST_CASE("the ramp preset is the issue's definition", "[render]") {
-  const auto tf = render::preset("ramp");
+  const auto tf = scene::preset("ramp");
   CHECK(tf.evaluate(0.25).a == Approx(0.0));
   CHECK(tf.evaluate(0.2).a == Approx(0.0));
   CHECK(tf.evaluate(0.6).a == Approx(0.2));
@@ -81,20 +81,20 @@ TEST_CASE("the ramp preset is the issue's definition", "[render]") {
   CHECK(tf.evaluate(1.0).b == Approx(0.9));
   // Average alpha: 0.35 * 0.1 + 0.4 * 0.5 = 0.235 (trapezoids of the opacity ramp).
   CHECK(tf.average_alpha() == Approx(0.235));
-  for (const auto& name : render::preset_names()) {
-    const auto p = render::preset(name);
+  for (const auto& name : scene::preset_names()) {
+    const auto p = scene::preset(name);
     CHECK(p.name() == name);
     CHECK(p.average_alpha() > 0);
     if (name != "ramp") CHECK_FALSE(p == tf);
   }
-  CHECK_THROWS_AS(render::preset("nope"), std::invalid_argument);
+  CHECK_THROWS_AS(scene::preset("nope"), std::invalid_argument);
 }
 
 TEST_CASE("the kernel table is premultiplied and corrected for the step", "[render]") {
-  const auto tf = render::preset("ramp");
+  const auto tf = scene::preset("ramp");
   for (double step : {1.0, 0.5, 2.0}) {
-    const auto table = tf.kernel_table(render::kernel_table_size, step);
-    const float* last = table.data() + 4 * (render::kernel_table_size - 1);
+    const auto table = tf.kernel_table(scene::kernel_table_size, step);
+    const float* last = table.data() + 4 * (scene::kernel_table_size - 1);
     const double a = 1 - std::pow(1 - 0.8, step);
     CHECK(last[3] == Approx(a));
     CHECK(last[0] == Approx(1.0 * a));
@@ -107,17 +107,17 @@ TEST_CASE("transfer-function files: CSV control points, errors name file and lin
   test::TempDir dir;
   const auto good = dir.file("tf.csv");
   test::write_file(good, "# value,r,g,b,a\nvalue,r,g,b,a\n0, 0,0,0, 0\n0.3,1,0,0,0.1  # red\n1,1,1,1,1\n");
-  const auto tf = render::load_transfer_function(good);
+  const auto tf = scene::load_transfer_function(good);
   CHECK(tf.points().size() == 3);
   CHECK(tf.evaluate(0.3).r == Approx(1.0));
   CHECK(tf.evaluate(0.65).a == Approx(0.55));
-  CHECK(render::resolve_transfer_function("soft").name() == "soft");
+  CHECK(scene::resolve_transfer_function("soft").name() == "soft");
 
   auto fails = [&](const std::string& content, const std::string& expected) {
     const auto path = dir.file("bad.csv");
     test::write_file(path, content);
     try {
-      render::load_transfer_function(path);
+      scene::load_transfer_function(path);
       FAIL("accepted " << content);
     } catch (const Error& e) {
       CHECK(e.kind() == ErrorKind::Input);
@@ -131,7 +131,7 @@ TEST_CASE("transfer-function files: CSV control points, errors name file and lin
   fails("0,0,0,0,0\n", "at least 2 control points");
   fails("", "at least 2 control points");
   try {
-    render::resolve_transfer_function(dir.file("missing.csv"));
+    scene::resolve_transfer_function(dir.file("missing.csv"));
     FAIL("a missing file was accepted");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::Input);
@@ -139,11 +139,11 @@ TEST_CASE("transfer-function files: CSV control points, errors name file and lin
 }
 
 TEST_CASE("camera conventions: orbit, projection and rays", "[render]") {
-  render::RenderConfig c;
+  scene::RenderConfig c;
   c.width = 200;
   c.height = 100;
   const std::array<std::uint32_t, 3> dims{65, 33, 17};
-  const auto cam = render::make_camera(c, dims, {1, 1, 1});
+  const auto cam = scene::make_camera(c, dims, {1, 1, 1});
   // The volume centre projects to the image centre; +x to the right, +y up (row 0 is the top).
   const auto centre = cam.project({0, 0, 0});
   CHECK(centre[0] == Approx(100.0));
@@ -159,12 +159,12 @@ TEST_CASE("camera conventions: orbit, projection and rays", "[render]") {
   CHECK(cam.eye_world[2] + t * d[2] == Approx(7.0));
   // Orbiting 90 degrees about y puts the eye on +x; about x by 90 degrees on -y (right-handed).
   c.rotate_y_deg = 90;
-  const auto side = render::make_camera(c, dims, {1, 1, 1});
+  const auto side = scene::make_camera(c, dims, {1, 1, 1});
   CHECK(side.eye_world[0] == Approx(64.0));
   CHECK(side.eye_world[2] == Approx(0.0).margin(1e-9));
   c.rotate_y_deg = 0;
   c.rotate_x_deg = 90;
-  const auto top = render::make_camera(c, dims, {1, 1, 1});
+  const auto top = scene::make_camera(c, dims, {1, 1, 1});
   CHECK(top.eye_world[1] == Approx(-64.0));
   // Voxel and world coordinates: the centre voxel coordinate is (dims - 1) / 2.
   const auto v = cam.world_to_voxel({0, 0, 0});

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "render/bricks.hpp"
+#include "scene/bricks.hpp"
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
 #include "volume/generate.hpp"
 
 using namespace volperf;
-using render::Mode;
+using scene::Mode;
 
 namespace {
 
@@ -69,7 +69,7 @@ TEST_CASE("an off-centre sphere lands where the orbit puts it", "[render]") {
     render::Renderer renderer(test::render_session(), vol);
     auto cfg = test::small_config(mode, 96);
     cfg.rotate_y_deg = 90;
-    cfg.tf = render::preset("opaque");
+    cfg.tf = scene::preset("opaque");
     const auto s = silhouette(renderer.render(cfg).image);
     // Independent pinhole maths: the sphere's centre is at angle alpha left of the axis and its
     // silhouette spans alpha -/+ theta; image x = W/2 (1 + tan(angle)) for a 90 degree FOV.
@@ -78,7 +78,7 @@ TEST_CASE("an off-centre sphere lands where the orbit puts it", "[render]") {
     const double theta = std::asin(radius / std::hypot(offset, distance));
     const double left = cfg.width / 2.0 * (1 - std::tan(alpha + theta));
     const double right = cfg.width / 2.0 * (1 - std::tan(alpha - theta));
-    INFO(render::to_string(mode));
+    INFO(scene::to_string(mode));
     CHECK(s.xmin == Approx(left).margin(1.0));
     CHECK(s.xmax == Approx(right).margin(1.0));
     CHECK(s.cy == Approx(cfg.height / 2.0).margin(0.3));
@@ -107,7 +107,7 @@ TEST_CASE("a frame with NaN is reported invalid", "[render]") {
     renderer.packet = packet;
     auto c = test::small_config(Mode::Dvr, 16);
     REQUIRE(renderer.render(c).valid);
-    c.tf = render::TransferFunction("broken", {{0, 1, 1, 1, NAN}, {1, 1, 1, 1, NAN}});
+    c.tf = scene::TransferFunction("broken", {{0, 1, 1, 1, NAN}, {1, 1, 1, 1, NAN}});
     const auto f = renderer.render(c);
     INFO("packet " << packet);
     CHECK_FALSE(f.valid);
@@ -117,7 +117,7 @@ TEST_CASE("a frame with NaN is reported invalid", "[render]") {
 
 TEST_CASE("brick ranges include the voxels a sample reads and visibility follows the configuration", "[render]") {
   const auto vol = test::random_volume({21, 18, 17}, 3);
-  const auto grid = render::build_brick_grid(vol, 8);
+  const auto grid = scene::build_brick_grid(vol, 8);
   CHECK(grid.dims == std::array<std::uint32_t, 3>{3, 3, 3});
   // Brute force: the brick's sample region [8b, 8b + 8) reads voxels 8b .. 8b + 8 (clipped).
   for (std::uint32_t bz = 0; bz < 3; ++bz)
@@ -137,11 +137,11 @@ TEST_CASE("brick ranges include the voxels a sample reads and visibility follows
 
   // A sphere: with an opaque TF (alpha > 0 from 0.5) a brick is visible exactly when it reaches 0.5.
   const auto sphere = test::sphere_volume(48, {23.5, 23.5, 23.5}, 12);
-  const auto sg = render::build_brick_grid(sphere, 8);
+  const auto sg = scene::build_brick_grid(sphere, 8);
   auto c = test::small_config(Mode::Dvr);
   c.brick_size = 8;
-  c.tf = render::preset("opaque");
-  const auto visible = render::brick_visibility(sg, c);
+  c.tf = scene::preset("opaque");
+  const auto visible = scene::brick_visibility(sg, c);
   std::size_t shown = 0;
   for (std::size_t i = 0; i < sg.count(); ++i) {
     if (sg.max[i] >= 0.5f) CHECK(visible[i]);
@@ -152,11 +152,11 @@ TEST_CASE("brick ranges include the voxels a sample reads and visibility follows
   CHECK(shown < sg.count());
   c.mode = Mode::Iso;  // iso: the range must contain the iso value, so the solid core is invisible too
   c.iso_value = 0.5;
-  const auto iso = render::brick_visibility(sg, c);
+  const auto iso = scene::brick_visibility(sg, c);
   for (std::size_t i = 0; i < sg.count(); ++i) CHECK(bool(iso[i]) == (sg.min[i] <= 0.5f && sg.max[i] >= 0.5f));
   c.mode = Mode::Mip;
   c.noise_threshold = 0.99;  // MIP: only bricks reaching the threshold
-  const auto mip = render::brick_visibility(sg, c);
+  const auto mip = scene::brick_visibility(sg, c);
   for (std::size_t i = 0; i < sg.count(); ++i) CHECK(bool(mip[i]) == (sg.max[i] >= 0.99f));
 }
 
@@ -172,7 +172,7 @@ TEST_CASE("visibility is rebuilt only when the transfer function or threshold ch
     renderer.render(c);
   }
   CHECK(renderer.visibility_builds() == builds);
-  c.tf = render::preset("bone");
+  c.tf = scene::preset("bone");
   renderer.render(c);
   CHECK(renderer.visibility_builds() == builds + 1);
   c.noise_threshold = 0.3;

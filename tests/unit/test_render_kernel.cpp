@@ -1,15 +1,15 @@
 // The OpenCL ray caster (both kernel variants, real PoCL kernels) against the CPU reference renderer.
 #include <catch2/catch.hpp>
 
-#include "render/downsample.hpp"
+#include "scene/downsample.hpp"
 #include "render/reference.hpp"
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
 
 using namespace volperf;
-using render::Mode;
-using render::Sampling;
+using scene::Mode;
+using scene::Sampling;
 
 namespace {
 
@@ -27,7 +27,7 @@ struct Case {
   int packet;  // 0 = one ray per work-item, 16 = SIMD packets
 };
 
-render::RenderConfig case_config(const Case& k) {
+scene::RenderConfig case_config(const Case& k) {
   auto c = test::small_config(k.mode, 40);
   c.sampling = k.sampling;
   c.rotate_x_deg = 23;
@@ -51,7 +51,7 @@ TEST_CASE("every mode matches the CPU reference on a small volume", "[render]") 
     render::Renderer renderer(test::render_session(), vol);
     renderer.packet = k.packet;
     auto c = case_config(k);
-    INFO(render::to_string(k.mode) << " " << render::to_string(k.sampling) << " packet " << k.packet);
+    INFO(scene::to_string(k.mode) << " " << scene::to_string(k.sampling) << " packet " << k.packet);
     const auto frame = renderer.render(c);
     const auto ref = render::render_reference(vol, c);
     const auto d = test::diff(frame.image, ref);
@@ -90,7 +90,7 @@ TEST_CASE("shading, 16-bit voxels, anisotropic spacing and down-sampling match t
       c.downsample = var.downsample;
       INFO(var.what << ", packet " << packet);
       const auto frame = renderer.render(c);
-      const auto ref = render::render_reference(render::downsample(*var.volume, var.downsample), c);
+      const auto ref = render::render_reference(scene::downsample(*var.volume, var.downsample), c);
       const auto d = test::diff(frame.image, ref);
       INFO(d.describe());
       CHECK(test::coverage(ref) > 0.2);

@@ -1,9 +1,9 @@
-#include "render/downsample.hpp"
+#include "scene/downsample.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace volperf::render {
+namespace volperf::scene {
 namespace {
 
 template <class T>
@@ -51,4 +51,4 @@ volume::Volume downsample(const volume::Volume& v, int f) {
   return out;
 }
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "render/transfer_function.hpp"
+#include "scene/transfer_function.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 enum class Mode { Dvr, Mip, Los, Iso };
 enum class Sampling { Nearest, Trilinear };
@@ -51,4 +51,4 @@ std::string config_hash(const RenderConfig& config);     // 16 hex digits
 // Throws std::invalid_argument naming the field when a value is out of range.
 void validate(const RenderConfig& config);
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

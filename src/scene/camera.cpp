@@ -1,10 +1,10 @@
-#include "render/camera.hpp"
+#include "scene/camera.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace volperf::render {
+namespace volperf::scene {
 namespace {
 
 Vec3 rotate_x(const Vec3& v, double rad) {
@@ -99,4 +99,4 @@ bool intersect_box(const Ray& r, const std::array<std::uint32_t, 3>& dims, doubl
   return t_enter <= t_exit;
 }
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

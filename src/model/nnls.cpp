@@ -1,14 +1,14 @@
-#include "frame/nnls.hpp"
+#include "model/nnls.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace volperf::frame {
+namespace volperf::model {
 namespace {
 
 // OLS on the columns flagged free; their coefficients scattered into a full-length vector.
 Eigen::VectorXd solve_free(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, const std::vector<std::string>& names,
-                           const std::vector<bool>& free, model::OlsFit* fit_out) {
+                           const std::vector<bool>& free, OlsFit* fit_out) {
   std::vector<Eigen::Index> cols;
   std::vector<std::string> sub_names;
   for (Eigen::Index j = 0; j < a.cols(); ++j)
@@ -18,9 +18,9 @@ Eigen::VectorXd solve_free(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, c
     }
   Eigen::MatrixXd sub(a.rows(), Eigen::Index(cols.size()));
   for (std::size_t k = 0; k < cols.size(); ++k) sub.col(Eigen::Index(k)) = a.col(cols[k]);
-  model::OlsOptions options;
+  OlsOptions options;
   options.intercept = false;
-  model::OlsFit fit = model::fit_ols(sub, y, sub_names, options);
+  OlsFit fit = fit_ols(sub, y, sub_names, options);
   Eigen::VectorXd full = Eigen::VectorXd::Zero(a.cols());
   for (std::size_t k = 0; k < cols.size(); ++k) full[cols[k]] = fit.coefficients[Eigen::Index(k)];
   if (fit_out) *fit_out = std::move(fit);
@@ -49,7 +49,10 @@ NnlsFit fit_nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, const std::
         best_w = w[j] / norms[j];
         best = j;
       }
-    if (best < 0) break;  // Kuhn-Tucker conditions hold
+    if (best < 0) {  // Kuhn-Tucker conditions hold
+      out.converged = true;
+      break;
+    }
     out.free[std::size_t(best)] = true;
     for (int inner = 0; inner < 3 * int(n) + 10; ++inner) {
       ++out.iterations;
@@ -85,4 +88,4 @@ NnlsFit fit_nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, const std::
   return out;
 }
 
-}  // namespace volperf::frame
+}  // namespace volperf::model

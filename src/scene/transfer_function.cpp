@@ -1,4 +1,4 @@
-#include "render/transfer_function.hpp"
+#include "scene/transfer_function.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "core/util.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 namespace {
 
 struct Knot {
@@ -200,4 +200,4 @@ TransferFunction resolve_transfer_function(const std::string& preset_or_file) {
   return load_transfer_function(preset_or_file);
 }
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

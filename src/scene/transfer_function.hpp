@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace volperf::render {
+namespace volperf::scene {
 
 struct ControlPoint {
   double value = 0;  // 0..1 of the value range (uint8 / 255, uint16 / 65535)
@@ -59,4 +59,4 @@ TransferFunction load_transfer_function(const std::string& path);
 // A preset name or a file path.
 TransferFunction resolve_transfer_function(const std::string& preset_or_file);
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/config.hpp"
+#include "scene/config.hpp"
 
-namespace volperf::collect {
+namespace volperf::scene {
 
 inline constexpr int sequence_version = 1;
 
@@ -20,7 +20,7 @@ struct SequenceOptions {
 // Camera orbits (rotation about x and y anywhere on the sphere), distances from 1.5 to 3 half-extents
 // and transfer functions drawn from a fixed list; DVR with early ray termination and empty-space
 // skipping on, one sample per voxel, as in the thesis's system tests (§4.2.3).
-std::vector<render::RenderConfig> configuration_sequence(const SequenceOptions& options);
+std::vector<RenderConfig> configuration_sequence(const SequenceOptions& options);
 
 // splitmix64: the same numbers on every compiler and standard library (std:: distributions are not).
 class Random {
@@ -33,4 +33,4 @@ class Random {
   std::uint64_t state_;
 };
 
-}  // namespace volperf::collect
+}  // namespace volperf::scene

@@ -11,9 +11,9 @@
 #include <array>
 #include <cstdint>
 
-#include "render/config.hpp"
+#include "scene/config.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 using Vec3 = std::array<double, 3>;
 
@@ -47,4 +47,4 @@ Camera make_camera(const RenderConfig& config, std::array<std::uint32_t, 3> dims
 // inside). Returns false when the ray misses.
 bool intersect_box(const Ray& ray, const std::array<std::uint32_t, 3>& dims, double& t_enter, double& t_exit);
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

@@ -1,11 +1,11 @@
-#include "render/bricks.hpp"
+#include "scene/bricks.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/util.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 std::array<double, 6> BrickGrid::bounds(std::size_t i) const {
   const std::uint32_t b[3] = {std::uint32_t(i % dims[0]), std::uint32_t(i / dims[0] % dims[1]),
@@ -102,4 +102,4 @@ std::string visibility_key(const RenderConfig& c) {
   return util::hex64(util::fnv1a64(j.dump()));
 }
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

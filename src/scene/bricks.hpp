@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/config.hpp"
+#include "scene/config.hpp"
 #include "volume/volume.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 struct BrickGrid {
   int brick_size = 16;
@@ -38,4 +38,4 @@ std::vector<std::uint8_t> brick_visibility(const BrickGrid& grid, const RenderCo
 // The part of a configuration visibility depends on; equal keys give equal visibility.
 std::string visibility_key(const RenderConfig& config);
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

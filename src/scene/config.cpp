@@ -1,4 +1,4 @@
-#include "render/config.hpp"
+#include "scene/config.hpp"
 
 #include <cmath>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include "core/util.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 std::string to_string(Mode m) {
   switch (m) {
@@ -130,4 +130,4 @@ std::string canonical_json(const RenderConfig& c) { return to_json(c).dump(); }
 
 std::string config_hash(const RenderConfig& c) { return util::hex64(util::fnv1a64(canonical_json(c))); }
 
-}  // namespace volperf::render
+}  // namespace volperf::scene

@@ -1,0 +1,81 @@
+#pragma once
+// The CPU pre-pass over a volume's brick grid: a low-resolution grid of rays walks the same brick
+// visibility grid the kernel skips with (3D DDA, same camera, same step), with each brick's expected
+// opacity per sample from its value histogram, and adds up what the kernel will do: samples (stopped
+// where the estimated opacity reaches the ERT threshold), brick steps, skipped bricks, the bricks that
+// take samples. Device-free, so plan can estimate the work of a volume that was never rendered, and the
+// frame predictor takes its per-frame features from the same walk.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "scene/bricks.hpp"
+#include "scene/config.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::scene {
+
+// Per-brick value histograms of the rendered volume (once per volume, like the brick grid), so a
+// transfer-function change can estimate each brick's opacity per sample without touching voxels.
+inline constexpr int brick_histogram_bins = 32;
+
+// Sums over the probe rays of one frame (world units; t along each ray from the eye).
+struct ProbeTotals {
+  std::uint64_t rays = 0;         // probe rays cast
+  std::uint64_t box_hits = 0;     // of those, rays that meet the volume's box (the kernel counts these as rays)
+  std::uint64_t hits = 0;         // rays that meet a visible brick
+  std::uint64_t brick_steps = 0;  // brick cells walked by the pre-pass (its own cost)
+  double entry_exit = 0;          // sum over hit rays of (entry + exit) / 2 of the visible geometry
+  double thickness = 0;           // sum over hit rays of exit - entry
+  double visible_length = 0;      // world length inside visible bricks
+  double samples = 0;             // samples until the estimated opacity reaches the ERT threshold
+  double composited = 0;          // of those, the expected number with opacity > 0
+  double sample_depth = 0;        // sum over those samples of their t
+  double bricks_visited = 0;      // brick-DDA steps up to that stop (the kernel's bricks_visited)
+  double bricks_skipped = 0;      // of those, invisible bricks
+  double dt = 0;                  // world length of one step
+  double far = 0;                 // eye-to-centre distance plus the box's half-diagonal
+  double tan_half_fov_y = 1;
+};
+
+class WorkProbe {
+ public:
+  // `grid` and `volume` (the rendered level) must outlive the probe. resolution: rays along the larger
+  // image side (the other side in proportion, at least 1).
+  WorkProbe(const volume::Volume& volume, const BrickGrid& grid, int resolution);
+
+  // Walks the frame `config` renders with brick visibility `visible`. `touched`, when given, gets 1 for
+  // every brick a probe ray took samples in (sized to the grid).
+  ProbeTotals trace(const RenderConfig& config, const std::vector<std::uint8_t>& visible,
+                    std::vector<std::uint8_t>* touched = nullptr);
+
+  // The per-brick opacity for the configuration's transfer function, step and noise threshold; trace calls
+  // it too, and it does nothing when they are unchanged.
+  void prepare(const RenderConfig& config);
+
+  int resolution() const { return resolution_; }
+  // Rays of the pre-pass for an image: resolution along the larger side.
+  std::array<int, 2> probe_size(int width, int height) const;
+  // Wall time of the last per-brick opacity update (runs only when the transfer function or step changes).
+  double last_tf_us() const { return tf_us_; }
+  std::size_t tf_updates() const { return tf_updates_; }
+  const std::vector<float>& brick_alpha() const { return brick_alpha_; }
+  // Voxels of brick i (the partition of the volume into bricks, without apron).
+  std::uint32_t brick_voxels(std::size_t i) const { return brick_voxels_[i]; }
+
+ private:
+  const volume::Volume& volume_;
+  const BrickGrid& grid_;
+  int resolution_;
+  std::vector<std::uint32_t> histograms_;  // brick_histogram_bins per brick
+  std::vector<std::uint32_t> brick_voxels_;
+  std::vector<float> brick_alpha_;  // expected opacity of one sample in the brick (step-corrected)
+  std::vector<double> brick_log_transmittance_;  // log(1 - brick_alpha_)
+  std::vector<double> brick_shown_;  // share of the brick's voxels the transfer function gives opacity > 0
+  TransferFunction tf_;  // what the opacities were computed for
+  double tf_step_ = 0, tf_noise_ = 0;
+  double tf_us_ = 0;
+  std::size_t tf_updates_ = 0;
+};
+
+}  // namespace volperf::scene
