@@ -53,7 +53,8 @@ inline float2 blinn_phong(float3 grad, float3 ray_dir) {
 __kernel void raycast(__global const voxel_t* vol, const int4 dims, __global const int* brick_visible,
                       const int4 brick_dims, __global const float4* tf, __global float4* image, const int width,
                       const int height, const float4 eye, const float4 forward, const float4 right,
-                      const float4 up, const float4 inv_spacing, const params_t prm, __global uint4* counters) {
+                      const float4 up, const float4 inv_spacing, const params_t prm, __global uint4* counters,
+                      __global uchar* touched) {
   const int px = get_global_id(0), py = get_global_id(1);
   if (px >= width || py >= height) return;
 
@@ -176,7 +177,11 @@ __kernel void raycast(__global const voxel_t* vol, const int4 dims, __global con
       // Last sample before the brick's exit: t_enter + k * dt < tb.
       const int kend = (int)fmin(ceil((tb - t_enter) / dt) - 1.0f, (float)kmax);
       ++n_visited;
-      if (brick_visible[(b.z * brick_dims.y + b.y) * brick_dims.x + b.x]) {
+      const int brick = (b.z * brick_dims.y + b.y) * brick_dims.x + b.x;
+      if (brick_visible[brick]) {
+#ifdef COUNTERS
+        if (k <= kend) touched[brick] = 1;  // the working set: bricks that take samples (same-value races are benign)
+#endif
 #ifdef MODE_ISO
         // Entering after a gap: take the sample before the brick too, so the pair that straddles the
         // brick boundary is tested as it is without skipping.

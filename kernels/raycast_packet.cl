@@ -115,7 +115,7 @@ __kernel void raycast_packet(__global const uint* vol, const int4 dims, __global
                              const int4 brick_dims, __global const float* tf, __global float4* image,
                              const int width, const int height, const float4 eye, const float4 forward,
                              const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
-                             __global uint4* counters) {
+                             __global uint4* counters, __global uchar* touched) {
   const vi lane = LANES;
   const vi px = (int)get_global_id(0) * TILE_W + (lane & (TILE_W - 1));
   const vi py = (int)get_global_id(1) * TILE_H + lane / TILE_W;
@@ -170,17 +170,30 @@ __kernel void raycast_packet(__global const uint* vol, const int4 dims, __global
   vf tnz = (VF(bz - pos_z) * BRICK - oz) * iz;
   // Last sample index inside the current brick (t_enter + k * dt < brick exit), and its visibility.
 #define BRICK_END() VI(fmin(ceil((fmin(fmin(tnx, tny), tnz) - t_enter) / dt) - 1.0f, VF(kmax)))
-#define BRICK_VISIBLE()                                                                         \
-  (GATHER(int, brick_visible,                                                                   \
-          (clamp(bz, 0, brick_dims.z - 1) * brick_dims.y + clamp(by, 0, brick_dims.y - 1)) *    \
-                  brick_dims.x +                                                                \
-              clamp(bx, 0, brick_dims.x - 1)) != 0)
+#define BRICK_INDEX()                                                                                       \
+  ((clamp(bz, 0, brick_dims.z - 1) * brick_dims.y + clamp(by, 0, brick_dims.y - 1)) * brick_dims.x + \
+   clamp(bx, 0, brick_dims.x - 1))
+#define BRICK_VISIBLE() (GATHER(int, brick_visible, BRICK_INDEX()) != 0)
+#ifdef COUNTERS
+  // The working set: flags the bricks of lanes in mask m, which stand in a visible brick with a sample to take.
+#define MARK_TOUCHED(m)                                   \
+  if (ANY(m)) {                                           \
+    int mark[PACKET], brick[PACKET];                      \
+    VSTORE((m), 0, mark);                                 \
+    VSTORE(BRICK_INDEX(), 0, brick);                      \
+    for (int l = 0; l < PACKET; ++l)                      \
+      if (mark[l]) touched[brick[l]] = 1;                 \
+  }
+#else
+#define MARK_TOUCHED(m)
+#endif
   vi kend = BRICK_END();
   {
     const vi skip = active & ~BRICK_VISIBLE();
     k = select(k, kend + 1, skip);
     n_skipped -= skip;
     n_visited -= active;
+    MARK_TOUCHED(active & ~skip & (k <= kend) & (k <= kmax))
   }
 #endif
 
@@ -209,7 +222,9 @@ __kernel void raycast_packet(__global const uint* vol, const int4 dims, __global
       n_skipped -= skip;
       n_visited -= need;
       active &= ~(need & (k > kmax));
+      const vi stepped = need;
       need &= active & (k > kend);
+      MARK_TOUCHED(stepped & active & ~need)
     }
 #endif
     if (!ANY(active)) break;

@@ -10,6 +10,8 @@
 #include "model/model.hpp"
 #include "plan/planner.hpp"
 #include "store/database.hpp"
+#include "scene/sequence.hpp"
+#include "scene/work.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
 
@@ -69,6 +71,9 @@ plan::PlanRequest request_from(const PlanOptions& o) {
     r.shape = {double(v.file_bytes), v.dims, volume::bits_of(v.source_type)};
     r.content_hash = volume::content_hash(v);
     r.fill = volume::compute_stats(v).fill_fraction;
+    // The work of the collector's default sequence (what the collected times average over) at the requested
+    // image: the work model's input for a volume that was never collected.
+    r.work = scene::estimate_work(v, scene::configuration_sequence({.width = r.width, .height = r.height}));
     return r;
   }
   if (!(*o.file_size >= 1) || *o.file_size != std::floor(*o.file_size))

@@ -82,6 +82,8 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"note", r.basis.note},
                           {"volume_measured", r.basis.workload_measured},
                           {"size_fit", r.basis.size_fit},
+                          {"volume_basis", r.basis.volume_basis},
+                          {"volume_basis_note", r.basis.volume_basis_note},
                           {"errors", errors},
                           {"candidates", candidates},
                           {"collected_pixels", json_number(r.basis.collected_pixels)},
@@ -118,7 +120,8 @@ void print_plan(const plan::PlanResult& r) {
                                                      : (ms(*q.budget_ms) + " ms per frame").c_str());
   std::printf("\nbasis: %s, %s\n", r.basis.method == "model" ? ("model " + r.basis.model).c_str() : "bandwidth scaling",
               r.basis.note.c_str());
-  std::printf("volume step: %s\n", r.basis.size_fit.c_str());
+  std::printf("volume step: %s (%s: %s)\n", r.basis.size_fit.c_str(), r.basis.volume_basis.c_str(),
+              r.basis.volume_basis_note.c_str());
   for (const auto& e : r.basis.errors)
     std::printf("errors: %s (median %s)\n", e.description.c_str(), percent(e.median_rel_error).c_str());
   std::printf("memory: %s needed (volume %s, image %s, bricks and transfer function %s) within 90 %% of VRAM\n\n",

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "cli/numbers.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -29,23 +30,6 @@ struct RenderOptions {
   bool no_ert = false, no_ess = false, compare_reference = false;
   int frames = 20, warmup = 1, packet = -1;
 };
-
-std::vector<double> parse_numbers(const std::string& text, char separator, const std::string& option) {
-  std::vector<double> out;
-  std::stringstream s(text);
-  for (std::string cell; std::getline(s, cell, separator);) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != cell.size() || !std::isfinite(v)) fail_usage(option + ": '" + text + "' is not a list of numbers");
-    out.push_back(v);
-  }
-  return out;
-}
 
 std::optional<volume::RawSpec> raw_spec(const RenderOptions& o) {
   if (o.dims.empty() && o.type.empty()) return std::nullopt;
@@ -88,8 +72,11 @@ scene::RenderConfig build_config(RenderOptions& o) {
 json counters_json(const render::Series& s) {
   json j = {{"samples_per_frame", s.mean_samples()}, {"samples_per_s", s.samples_per_second()}};
   if (s.counters.empty()) return j;
-  double rays = 0, early = 0, skipped = 0, visited = 0;
+  double rays = 0, early = 0, skipped = 0, visited = 0, working_set = 0;
+  bool have_working_set = true;
   for (const auto& c : s.counters) {
+    have_working_set = have_working_set && c.working_set_bytes.has_value();
+    working_set += double(c.working_set_bytes.value_or(0));
     rays += double(c.rays);
     early += double(c.rays_terminated_early);
     skipped += double(c.bricks_skipped);
@@ -100,6 +87,7 @@ json counters_json(const render::Series& s) {
   j["rays_terminated_early_per_frame"] = early / n;
   j["bricks_skipped_per_frame"] = skipped / n;
   j["bricks_visited_per_frame"] = visited / n;
+  j["working_set_bytes_per_frame"] = have_working_set ? json(working_set / n) : json(nullptr);
   return j;
 }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/work_options.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "device/discovery.hpp"
@@ -131,12 +132,14 @@ struct InspectOptions {
   std::string file, device;
   bool counts = false;
   ReadOptions read;
+  WorkOptions work;
 };
 
 void run_inspect(const Globals& g, const InspectOptions& o) {
   const volume::Volume v = volume::load(o.file, raw_spec(o.read));
   const auto stats = volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size);
   json j = describe(v, stats, volume::content_hash(v), o.counts);
+  if (o.work.enabled) j["work"] = work_json(scene::estimate_work(v, work_frames(o.work)), o.work.collect_sequence);
   if (!o.device.empty()) {
     const auto chosen = device::select(device::discover(), o.device).front();
     volume::check_fits_device(v, chosen);
@@ -145,6 +148,14 @@ void run_inspect(const Globals& g, const InspectOptions& o) {
   if (g.json) return print_json(j);
   print_description(j);
   if (j.contains("device")) std::printf("%-16s fits %s\n", "device", j["device"]["name"].get<std::string>().c_str());
+  if (j.contains("work")) {
+    const json& w = j["work"];
+    std::printf("%-16s %.4g rays, %.4g samples, %.4g bricks visited (%.4g skipped), working set %s per frame (%s; "
+                "estimated in %.1f ms)\n", "work", w["rays"].get<double>(), w["samples"].get<double>(),
+                w["bricks_visited"].get<double>(), w["bricks_skipped"].get<double>(),
+                format_bytes(w["working_set_bytes"].get<double>()).c_str(), w["over"].get<std::string>().c_str(),
+                w["estimate_ms"].get<double>());
+  }
 }
 
 struct GenerateOptions {
@@ -255,7 +266,11 @@ void setup(CLI::App& parent, Globals& g) {
   add_read_options(i, inspect->read);
   i->add_flag("--histogram", inspect->counts, "include all 256 histogram counts in --json output");
   i->add_option("--device", inspect->device, "also check that the volume fits this OpenCL device");
-  i->callback([&g, inspect] { run_inspect(g, *inspect); });
+  add_work_options(i, inspect->work);
+  i->callback([&g, inspect, i] {
+    if (!inspect->work.enabled && work_options_given(*i)) fail_usage("--image, --tf, --mode, --step, --rotate and --collect-sequence need --work");
+    run_inspect(g, *inspect);
+  });
 
   auto gen = std::make_shared<GenerateOptions>();
   CLI::App* ge = cmd->add_subcommand("generate", "Write a synthetic volume as .raw with .dat and .nhdr headers");

@@ -98,8 +98,8 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   auto insert = db.prepare(R"(
     INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
                                mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
-                               finished_at)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
+                               finished_at, rays, bricks_visited, working_set_bytes)
+    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
   insert.bind_all(run_id, volume_id, config_id, seq, std::string(t.ok ? "ok" : "failed"));
   insert.bind(6, t.ok ? std::optional<std::string>() : std::optional<std::string>(t.reason));
   insert.bind(7, std::int64_t(t.ok ? t.samples_ms.size() : 0));
@@ -116,6 +116,13 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
     for (int i = 13; i <= 15; ++i) insert.bind(i, std::nullopt);
   }
   insert.bind(16, util::utc_now_iso8601());
+  if (t.counters) {
+    insert.bind(17, std::int64_t(t.counters->rays)).bind(18, std::int64_t(t.counters->bricks_visited));
+    insert.bind(19, t.counters->working_set_bytes ? std::optional<std::int64_t>(std::int64_t(*t.counters->working_set_bytes))
+                                                  : std::optional<std::int64_t>());
+  } else {
+    for (int i = 17; i <= 19; ++i) insert.bind(i, std::nullopt);
+  }
   insert.run();
   const std::int64_t result_id = db.last_insert_id();
   auto sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");

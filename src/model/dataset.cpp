@@ -3,6 +3,7 @@
 #include <map>
 
 #include "core/util.hpp"
+#include "store/work.hpp"
 
 namespace volperf::model {
 
@@ -91,6 +92,7 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
   s.bind(2, default_collect_pixels);
   std::map<std::int64_t, int> workload_of_volume;
   std::map<std::string, int> name_uses;
+  const auto work = store::collected_volume_work(db, filter.image_pixels, default_collect_pixels);
   while (s.step()) {
     const int device = devices.get(s.int64(0));
     if (device < 0) continue;
@@ -105,6 +107,11 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
       w.bytes = s.real(3);
       w.voxels = s.real(4);
       w.fill = real_or_missing(s, 5);
+      if (const auto it = work.find(volume_id); it != work.end()) {
+        w.rays = it->second.rays;
+        w.samples = it->second.samples;
+        w.working_set = it->second.working_set_bytes;
+      }
       it = workload_of_volume.emplace(volume_id, int(data.workloads.size())).first;
       data.workloads.push_back(std::move(w));
     }

@@ -32,6 +32,9 @@ struct Workload {
   double bytes = missing;   // file size of a volume, memory footprint of an external workload
   double voxels = missing;  // resolution x*y*z
   double fill = missing;    // fraction of voxels above the noise threshold
+  // The work of rendering it, mean per frame over the collection sequence: counted by the kernel for a
+  // collected volume, estimated by the brick-grid pre-pass (scene/work.hpp) for one that was not.
+  double rays = missing, samples = missing, working_set = missing;  // working_set in bytes
 };
 
 struct Observation {

@@ -17,11 +17,15 @@ double base_value(std::string_view name, const Device& d, const Workload& w) {
   if (name == "size") return w.bytes;
   if (name == "res") return w.voxels;
   if (name == "fill") return w.fill;
+  if (name == "samples") return w.samples;
+  if (name == "rays") return w.rays;
+  if (name == "working_set") return w.working_set;
   throw std::invalid_argument("unknown feature '" + std::string(name) + "'");
 }
 
 bool is_base(std::string_view n) {
-  for (const char* b : {"bw", "mbw", "cores", "clock", "flops", "cores_clock", "size", "res", "fill"})
+  for (const char* b : {"bw", "mbw", "cores", "clock", "flops", "cores_clock", "size", "res", "fill", "samples", "rays",
+                        "working_set"})
     if (n == b) return true;
   return false;
 }

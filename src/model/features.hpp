@@ -4,7 +4,9 @@
 // Device:   bw (vendor bandwidth, GB/s), mbw (measured bandwidth where the device was measured, else
 //           vendor), cores (stream processors), clock (MHz), flops (vendor FP32 GFLOPS),
 //           cores_clock (cores x clock), and log_ / sqrt_ of each.
-// Workload: size (bytes), res (voxels), fill (fraction), log_size, log_res.
+// Workload: size (bytes), res (voxels), fill (fraction), log_size, log_res; the work per frame: samples,
+//           rays, working_set (bytes) and log_ of each (missing for workloads without counted or
+//           estimated work, e.g. imported kernels and databases collected before schema 9).
 // Products are written "a*b" (e.g. "log_size*log_bw"). vendor and architecture are categorical: one
 // indicator column per level seen in training except the most common one (the baseline); a level
 // never seen in training gets the baseline.

@@ -9,5 +9,6 @@ namespace volperf::model {
 std::unique_ptr<Model> make_nearest_gpu();
 std::unique_ptr<Model> make_latency_throughput();
 std::unique_ptr<Model> make_naive_ratio();
+std::unique_ptr<Model> make_work_rates();
 
 }  // namespace volperf::model

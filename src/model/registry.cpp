@@ -49,7 +49,7 @@ const std::vector<ModelInfo>& model_catalog() {
   static const std::vector<ModelInfo> catalog = [] {
     std::vector<ModelInfo> out;
     for (const auto& s : linear_specs()) out.push_back({s.name, s.description, s.name.rfind("thesis-", 0) == 0, false});
-    for (auto make : {make_nearest_gpu, make_latency_throughput, make_naive_ratio}) {
+    for (auto make : {make_nearest_gpu, make_latency_throughput, make_work_rates, make_naive_ratio}) {
       const auto m = make();
       out.push_back({m->name(), m->description(), false, m->name() == "naive-ratio"});
     }
@@ -67,7 +67,7 @@ std::vector<std::string> model_names() {
 std::unique_ptr<Model> make_model(const std::string& name) {
   for (auto& s : linear_specs())
     if (s.name == name) return std::make_unique<LinearModel>(std::move(s));
-  for (auto make : {make_nearest_gpu, make_latency_throughput, make_naive_ratio}) {
+  for (auto make : {make_nearest_gpu, make_latency_throughput, make_work_rates, make_naive_ratio}) {
     auto m = make();
     if (m->name() == name) return m;
   }

@@ -41,7 +41,7 @@ std::string fingerprint(const model::Dataset& data, const std::string& model_nam
   }
   for (const auto& w : data.workloads) {
     for (const auto* t : {&w.name, &w.family, &w.source}) put(s, *t);
-    for (double v : {w.bytes, w.voxels, w.fill}) put(s, v);
+    for (double v : {w.bytes, w.voxels, w.fill, w.rays, w.samples, w.working_set}) put(s, v);
   }
   for (const auto& o : data.rows) {
     put(s, double(o.device));

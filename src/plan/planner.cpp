@@ -11,6 +11,7 @@
 #include "plan/rows.hpp"
 #include "plan/size_stage.hpp"
 #include "plan/subset.hpp"
+#include "plan/work_stage.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -46,6 +47,11 @@ model::Workload requested_workload(const PlanRequest& req, const model::Dataset&
   w.bytes = req.shape.file_bytes;
   if (req.shape.dims) w.voxels = double((*req.shape.dims)[0]) * (*req.shape.dims)[1] * (*req.shape.dims)[2];
   w.fill = req.fill;
+  if (req.work) {
+    w.rays = req.work->work.rays;
+    w.samples = req.work->work.samples;
+    w.working_set = req.work->work.working_set_bytes;
+  }
   return w;
 }
 
@@ -67,7 +73,31 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   const int known = find_collected(db, collected, req.content_hash);
   const model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
-  SizeStage size = size_stage(cache, collected, request, known);
+  const double pixels = double(req.width) * req.height;
+  SizeStage size;
+  if (known >= 0) {
+    size = size_stage(cache, collected, request, known);
+    r.basis.volume_basis = "measured";
+    r.basis.volume_basis_note = "the requested volume was collected";
+  } else if (req.work) {
+    size = work_stage(cache, collected, request, pixels / reference_pixels);
+    r.basis.volume_basis = "work";
+    r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(req.work->frames) +
+                                "-frame collection sequence at the requested image, estimated in " +
+                                std::to_string(req.work->estimate_ms).substr(0, 5) + " ms) and the work model";
+    if (!size.used_fit) {
+      size = size_stage(cache, collected, request, known);
+      r.basis.volume_basis = "size";
+      r.basis.volume_basis_note = "size model: no collected volume has counted work (collected before schema 9); "
+                                  "recollect to plan from the scene's work";
+      r.warnings.push_back("the database has no counted work: the volume step falls back to the size model");
+    }
+  } else {
+    size = size_stage(cache, collected, request, known);
+    r.basis.volume_basis = "size";
+    r.basis.volume_basis_note = "size model: --file-size gives no scene whose work could be estimated "
+                                "(give --volume FILE for the work model)";
+  }
   r.basis.size_fit = size.summary;
   if (size.used_fit) r.basis.errors.push_back(size.source);
   r.warnings.insert(r.warnings.end(), size.warnings.begin(), size.warnings.end());
@@ -112,8 +142,8 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   }
 
   r.basis.collected_pixels = model::common_collect_pixels(db);
-  const double pixels = double(req.width) * req.height;
-  if (pixels != r.basis.collected_pixels)
+  // The work path estimated the work at the requested image itself, so its times need no pixel rule.
+  if (pixels != r.basis.collected_pixels && !size.from_work)
     r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +
                          ": times scaled from the collected " + image_text(r.basis.collected_pixels) +
                          " by pixel count (x" + std::to_string(pixels / r.basis.collected_pixels).substr(0, 5) +

@@ -20,6 +20,7 @@
 #include "model/dataset.hpp"
 #include "plan/catalog.hpp"
 #include "plan/memory.hpp"
+#include "scene/work.hpp"
 #include "store/database.hpp"
 
 namespace volperf::plan {
@@ -32,6 +33,9 @@ struct PlanRequest {
   VolumeShape shape;
   std::optional<std::string> content_hash;  // --volume: matched against the collected volumes
   double fill = model::missing;
+  // --volume: the file's estimated work per frame, the mean over the collector's sequence at the requested
+  // image; step 1 then uses the work model. Unset (--file-size): the size fit.
+  std::optional<scene::WorkEstimate> work;
   int width = 512, height = 512;
   std::optional<double> budget_ms;  // from --fps or --budget-ms
   std::optional<double> fps;        // as given
@@ -84,6 +88,10 @@ struct PlanBasis {
   std::string note;                   // e.g. "error not validated: 1 measured device(s)"
   bool workload_measured = false;     // the requested volume itself was collected
   std::string size_fit;               // how step 1 answered (form, or the cube-root rule)
+  // What step 1 rested on: "work" (the file's estimated work and the work model), "size" (file size and
+  // the size model: --file-size, or no counted work in the database) or "measured".
+  std::string volume_basis;
+  std::string volume_basis_note;      // why, in words
   std::vector<ErrorSource> errors;    // what the intervals are built from
   std::vector<ModelScore> candidates;
   double collected_pixels = model::missing;  // image size of the collected runs (most common)

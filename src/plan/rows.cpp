@@ -53,7 +53,7 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
   if (c.stage.uses_size_fit && !band.empty()) band = ErrorBand::combine(c.size.band, band);
   const std::string basis = c.stage.validated ? "cv" : "proxy";
   std::string model = c.stage.model;
-  if (c.stage.uses_size_fit && c.size.used_fit) model += " + " + std::string(size_model);
+  if (c.stage.uses_size_fit && c.size.used_fit) model += " + " + c.size.model;
 
   std::vector<PlanRow> rows;
   for (const auto& gpu : catalog) {
@@ -88,10 +88,10 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
       row.price_usd = limits->second.price_usd;
       row.memory = check_memory(c.need, limits->second.global_mem_bytes, limits->second.max_alloc_bytes);
     }
-    row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : size_model;
+    row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : c.size.model;
     row.detail = t.how;
     if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
-    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? "size-fit-cv" : "measured");
+    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? c.size.interval_kind : "measured");
     if (t.measured) row.interval_basis = "measured";
     rows.push_back(std::move(row));
   }

@@ -203,6 +203,13 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
     counter_buffer_ = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint4));
     counter_pixels_ = 1;
   }
+  // One flag per brick, cleared before each counting frame; a one-byte placeholder otherwise.
+  const std::size_t touched_bricks = options.counters ? grid.count() : std::max<std::size_t>(touched_bricks_, 1);
+  if (touched_bricks != touched_bricks_) {
+    touched_buffer_ = cl::Buffer(ctx, CL_MEM_READ_WRITE, touched_bricks);
+    touched_bricks_ = touched_bricks;
+  }
+  if (options.counters) session_.queue().enqueueFillBuffer(touched_buffer_, cl_uchar(0), 0, touched_bricks);
 
   const double tan_y = cam.tan_half_fov_y, tan_x = tan_y * cam.aspect;
   const Vec3 right = {cam.right[0] * tan_x, cam.right[1] * tan_x, cam.right[2] * tan_x};
@@ -237,6 +244,7 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   kernel.setArg(arg++, f4(inv_spacing));
   kernel.setArg(arg++, sizeof(prm), &prm);
   kernel.setArg(arg++, counter_buffer_);
+  kernel.setArg(arg++, touched_buffer_);
 
   // Work-items cover 1x1 pixels (scalar) or 4 x lanes/4 (packet); the grid is rounded up to work-groups.
   const std::size_t tile_w = lanes ? tile_width(lanes) : 1, tile_h = lanes ? lanes / tile_w : 1;
@@ -269,6 +277,11 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
       fc.bricks_skipped += h.s[2];
       fc.bricks_visited += h.s[3];
     }
+    if (c.ess) {
+      std::vector<std::uint8_t> touched(grid.count());
+      q.enqueueReadBuffer(touched_buffer_, CL_TRUE, 0, touched.size(), touched.data());
+      fc.working_set_bytes = scene::working_set_bytes(grid, touched, v.storage == volume::ValueType::UInt8 ? 1 : 2);
+    }
     r.counters = fc;
   }
   return r;
@@ -282,7 +295,7 @@ MemoryUse Renderer::memory() const {
   }
   m.image = image_pixels_ * sizeof(cl_float4);
   m.transfer_function = tf_bytes_;
-  m.counters = counter_pixels_ * sizeof(cl_uint4);
+  m.counters = counter_pixels_ * sizeof(cl_uint4) + touched_bricks_;
   return m;
 }
 

@@ -26,6 +26,8 @@ struct FrameCounters {
   std::uint64_t rays_terminated_early = 0;  // ERT stopped the ray (DVR opacity, MIP max, LOS saturation)
   std::uint64_t bricks_skipped = 0;         // invisible bricks crossed by rays, summed over rays
   std::uint64_t bricks_visited = 0;         // bricks crossed by rays (ESS only), summed over rays
+  // Bytes (stored voxel size) of the bricks any ray took samples in: the working set (ESS only, else unset).
+  std::optional<std::uint64_t> working_set_bytes;
 };
 
 struct FrameResult {
@@ -84,9 +86,9 @@ class Renderer {
   const volume::Volume& source_;
   std::map<int, std::unique_ptr<Level>> levels_;
   std::size_t visibility_builds_ = 0;
-  cl::Buffer tf_buffer_, image_buffer_, counter_buffer_;
+  cl::Buffer tf_buffer_, image_buffer_, counter_buffer_, touched_buffer_;
   std::string tf_key_;
-  std::size_t image_pixels_ = 0, counter_pixels_ = 0;
+  std::size_t image_pixels_ = 0, counter_pixels_ = 0, touched_bricks_ = 0;
   std::uint64_t tf_bytes_ = 0;
 };
 

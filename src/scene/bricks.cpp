@@ -18,6 +18,25 @@ std::array<double, 6> BrickGrid::bounds(std::size_t i) const {
   return out;
 }
 
+std::uint64_t BrickGrid::voxels(std::size_t i) const {
+  const std::uint32_t b[3] = {std::uint32_t(i % dims[0]), std::uint32_t(i / dims[0] % dims[1]),
+                              std::uint32_t(i / (std::size_t(dims[0]) * dims[1]))};
+  std::uint64_t n = 1;
+  for (int a = 0; a < 3; ++a) {
+    // The last brick along an axis takes every voxel beyond it (the grid has floor((n - 1) / B) + 1 bricks).
+    const std::uint32_t lo = b[a] * brick_size, hi = b[a] + 1 == dims[a] ? volume_dims[a] : lo + brick_size;
+    n *= hi - lo;
+  }
+  return n;
+}
+
+std::uint64_t working_set_bytes(const BrickGrid& grid, const std::vector<std::uint8_t>& touched, int bytes_per_voxel) {
+  std::uint64_t voxels = 0;
+  for (std::size_t i = 0; i < touched.size() && i < grid.count(); ++i)
+    if (touched[i]) voxels += grid.voxels(i);
+  return voxels * std::uint64_t(bytes_per_voxel);
+}
+
 namespace {
 
 template <class T>

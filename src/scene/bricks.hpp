@@ -26,7 +26,12 @@ struct BrickGrid {
   }
   // Sample region of brick i in voxel coordinates: [lo, hi) per axis, clipped to the box [0, dims - 1].
   std::array<double, 6> bounds(std::size_t i) const;
+  // Voxels of brick i in the partition of the volume into bricks (no apron): what it adds to a working set.
+  std::uint64_t voxels(std::size_t i) const;
 };
+
+// The working set: bytes of the bricks flagged in `touched` (one flag per brick), at the stored voxel size.
+std::uint64_t working_set_bytes(const BrickGrid& grid, const std::vector<std::uint8_t>& touched, int bytes_per_voxel);
 
 BrickGrid build_brick_grid(const volume::Volume& volume, int brick_size);
 

@@ -179,9 +179,15 @@ RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& i
       out.exit = t_out;
       out.visible_length += length;
       if (!stopped) {
+        // The kernel's first sample sits on the box entry itself, so a visible entry brick takes
+        // ceil(length / dt) samples: length / dt + 1/2 on average over the sample phase.
+        const double n = length / in.dt + (t == t0 ? 0.5 : 0.0);
         // Transmittance in log form: one multiply-add per brick instead of a pow.
-        const double n = length / in.dt, lt = in.log_transmittance[i], after = log_t + n * lt;
-        const double taken = in.ert && lt < 0 && after <= in.log_stop ? (in.log_stop - log_t) / lt : n;
+        const double lt = in.log_transmittance[i], after = log_t + n * lt;
+        // A ray stops on the first sample that reaches the threshold: a whole number of samples.
+        const double taken = in.ert && lt < 0 && after <= in.log_stop
+                                 ? std::min(n, std::ceil((in.log_stop - log_t) / lt - 1e-9))
+                                 : n;
         out.samples += taken;
         out.composited += taken * in.shown[i];
         out.sample_depth += taken * (t + 0.5 * taken * in.dt);

@@ -157,10 +157,11 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
              JOIN temp.run_map map ON map.src_id = cr.run_id)", alias));
   c.added["config_result"] = insert(R"(
     INSERT INTO main.config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
-      mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped, finished_at)
+      mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped, finished_at, rays, bricks_visited,
+      working_set_bytes)
     SELECT map.dst_id, mv.volume_id, mc.configuration_id, cr.seq, cr.status, cr.reason, cr.n, cr.median_ms,
       cr.min_ms, cr.mad_ms, cr.mean_ms, cr.outliers, cr.samples_taken, cr.rays_terminated, cr.bricks_skipped,
-      cr.finished_at
+      cr.finished_at, cr.rays, cr.bricks_visited, cr.working_set_bytes
     FROM src.config_result cr JOIN temp.run_map map ON map.src_id = cr.run_id
     JOIN src.volume sv ON sv.volume_id = cr.volume_id JOIN main.volume mv ON mv.content_hash = sv.content_hash
     JOIN src.configuration sc ON sc.configuration_id = cr.configuration_id

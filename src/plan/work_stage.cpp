@@ -1,0 +1,69 @@
+#include "plan/work_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "model/model.hpp"
+
+namespace volperf::plan {
+
+SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio) {
+  SizeStage out;
+  out.model = work_model;
+  out.interval_kind = "work-fit-cv";
+  out.from_work = true;
+  out.times.resize(data.devices.size());
+  std::size_t with_work = 0;
+  for (const auto& w : data.workloads) with_work += std::isfinite(w.samples) && std::isfinite(w.rays);
+  if (with_work < 2) return out;
+
+  const auto fit = model::make_model(work_model);
+  std::vector<std::size_t> all(data.rows.size());
+  std::iota(all.begin(), all.end(), 0);
+  fit->fit(data, all, {model::Scheme::Lovo});
+  std::string terms;
+  for (const auto& t : fit->kept_features()) terms += (terms.empty() ? "" : " + ") + t;
+  for (std::size_t d = 0; d < data.devices.size(); ++d) {
+    // The model gives the time at the requested image (the work was estimated there); the planner keeps
+    // step-1 times at reference_pixels and scales them by pixel count, so the time is stored divided by it.
+    const double ms = fit->predict_ms(data.devices[d], request);
+    if (!(ms > 0)) continue;
+    auto& t = out.times[d];
+    t.ms = ms / pixel_ratio;
+    t.fitted = true;
+    t.min_bytes = t.max_bytes = request.bytes;
+    for (const auto& o : data.rows)
+      if (std::size_t(o.device) == d) {
+        const double b = data.workloads[std::size_t(o.workload)].bytes;
+        t.min_bytes = std::min(t.min_bytes, b), t.max_bytes = std::max(t.max_bytes, b);
+      }
+    t.how = std::string(work_model) + " (" + terms + ") from the file's estimated work: " +
+            std::to_string(std::llround(request.samples)) + " samples, " + std::to_string(std::llround(request.rays)) +
+            " rays per frame";
+    out.used_fit = true;
+  }
+  if (!out.used_fit) return out;
+
+  const auto cv = cache.get(work_model, data, model::Scheme::Lovo, "raycast-work");
+  out.source.kind = out.interval_kind;
+  out.source.model = work_model;
+  out.source.data = "collected ray-caster timings and counted work, leave one volume out";
+  out.source.devices = data.devices.size();
+  out.source.timings = cv.rows;
+  out.source.errors = cv.log_errors.size();
+  out.source.median_rel_error = cv.median_rel_error;
+  out.source.from_cache = cv.from_cache;
+  out.source.cv_ms = cv.cv_ms;
+  out.source.description = "work fit (" + std::string(work_model) + ": " + terms +
+                           ") held out one collected volume at a time: " + std::to_string(cv.log_errors.size()) + " errors";
+  if (cv.log_errors.size() >= 3)
+    out.band = ErrorBand(cv.log_errors);
+  else
+    out.warnings.push_back("the work fit's error is not validated: only " + std::to_string(cv.log_errors.size()) +
+                           " held-out volume prediction(s); collect more volumes");
+  out.summary = std::string(work_model) + " work fit (" + terms + ") on the file's estimated work at the requested image";
+  return out;
+}
+
+}  // namespace volperf::plan

@@ -1,0 +1,67 @@
+#include "scene/work.hpp"
+
+#include <chrono>
+#include <map>
+#include <memory>
+
+#include "scene/bricks.hpp"
+#include "scene/downsample.hpp"
+#include "scene/work_probe.hpp"
+
+namespace volperf::scene {
+namespace {
+
+// What the estimate keeps per rendered level and brick size, built on first use.
+struct Level {
+  std::unique_ptr<volume::Volume> owned;
+  const volume::Volume* volume = nullptr;
+  std::map<int, std::unique_ptr<BrickGrid>> grids;
+  std::map<int, std::unique_ptr<WorkProbe>> probes;
+};
+
+}  // namespace
+
+WorkEstimate estimate_work(const volume::Volume& source, const std::vector<RenderConfig>& frames, int resolution) {
+  const auto start = std::chrono::steady_clock::now();
+  WorkEstimate out;
+  std::map<int, Level> levels;
+  std::map<std::string, std::vector<std::uint8_t>> visibility;
+  std::vector<std::uint8_t> touched;
+  const int voxel_bytes = source.storage == volume::ValueType::UInt8 ? 1 : 2;
+  for (const RenderConfig& c : frames) {
+    validate(c);
+    Level& lv = levels[c.downsample];
+    if (!lv.volume) {
+      if (c.downsample > 1) lv.owned = std::make_unique<volume::Volume>(downsample(source, c.downsample));
+      lv.volume = lv.owned ? lv.owned.get() : &source;
+    }
+    auto& grid = lv.grids[c.brick_size];
+    if (!grid) grid = std::make_unique<BrickGrid>(build_brick_grid(*lv.volume, c.brick_size));
+    auto& probe = lv.probes[c.brick_size];
+    if (!probe) probe = std::make_unique<WorkProbe>(*lv.volume, *grid, resolution);
+    // Without empty-space skipping the kernel samples every brick and walks none.
+    const std::string key = c.ess ? visibility_key(c) : "all";
+    auto vis = visibility.find(key);
+    if (vis == visibility.end())
+      vis = visibility.emplace(key, c.ess ? brick_visibility(*grid, c) : std::vector<std::uint8_t>(grid->count(), 1)).first;
+    const ProbeTotals t = probe->trace(c, vis->second, &touched);
+    const double per_ray = double(c.width) * c.height / double(t.rays);
+    out.work.rays += double(t.box_hits) * per_ray;
+    out.work.samples += t.samples * per_ray;
+    if (c.ess) {
+      out.work.bricks_visited += t.bricks_visited * per_ray;
+      out.work.bricks_skipped += t.bricks_skipped * per_ray;
+    }
+    out.work.working_set_bytes += double(working_set_bytes(*grid, touched, voxel_bytes));
+    ++out.frames;
+  }
+  if (out.frames) {
+    const double n = double(out.frames);
+    out.work.rays /= n, out.work.samples /= n, out.work.bricks_visited /= n, out.work.bricks_skipped /= n;
+    out.work.working_set_bytes /= n;
+  }
+  out.estimate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace volperf::scene

@@ -1,0 +1,37 @@
+#pragma once
+// The work a scene asks of the ray caster, estimated on the CPU without a device: rays cast, samples taken
+// (after early ray termination and empty-space skipping), bricks visited and skipped, and the bytes of the
+// bricks the rays take samples in (the working set). The same quantities the kernel counts
+// (render::FrameCounters), so a model fitted on counted work can predict from estimated work.
+#include <cstdint>
+#include <vector>
+
+#include "scene/config.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::scene {
+
+struct Work {
+  double rays = 0;               // rays that meet the volume's box
+  double samples = 0;            // volume samples taken
+  double bricks_visited = 0;     // brick-DDA steps, summed over rays (0 without empty-space skipping)
+  double bricks_skipped = 0;     // of those, invisible bricks
+  double working_set_bytes = 0;  // bytes of the bricks any ray takes samples in
+};
+
+// Probe rays along the larger image side. 64 keeps the sample estimate within a few per cent of the kernel's
+// count on the real volumes (tests/bench/work_estimate.sh) for about 1 ms per frame.
+inline constexpr int work_probe_resolution = 64;
+
+struct WorkEstimate {
+  Work work;                // mean over the frames
+  double estimate_ms = 0;   // wall time of the estimate (brick grid, histograms and the walks)
+  std::size_t frames = 0;
+};
+
+// The mean work of rendering `frames` of `volume` (the source volume; a configuration's down-sampling is
+// applied here as the renderer applies it). Throws std::invalid_argument for an invalid configuration.
+WorkEstimate estimate_work(const volume::Volume& volume, const std::vector<RenderConfig>& frames,
+                           int resolution = work_probe_resolution);
+
+}  // namespace volperf::scene

@@ -1,0 +1,22 @@
+#pragma once
+// The measured work of collected volumes (schema 9's volume_work view), for the models' work features.
+#include <cstdint>
+#include <map>
+#include <optional>
+
+#include "store/database.hpp"
+
+namespace volperf::store {
+
+struct VolumeWork {  // NaN where no collected configuration of the volume has the counter
+  double rays, samples, bricks_visited, bricks_skipped, working_set_bytes;
+};
+
+// Per volume id: the mean over 'collect' runs (complete or partial) of each run's mean work over its
+// sequence. With `image_pixels`, the per-ray amounts (rays, samples, bricks) of a run are scaled to that
+// many pixels (t x pixels / run pixels, as load_dataset scales times; a run without "image" in its
+// parameters is taken at `default_pixels`); the working set is not scaled.
+std::map<std::int64_t, VolumeWork> collected_volume_work(const Database& db, std::optional<double> image_pixels,
+                                                         double default_pixels);
+
+}  // namespace volperf::store

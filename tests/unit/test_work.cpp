@@ -1,0 +1,122 @@
+// The work of a scene: the CPU brick-grid estimate (scene/work.hpp) against the kernel's own counters on
+// generated boxes whose counts are known in closed form, the counted work the collector stores (schema 9)
+// and the work model's folds.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "render/renderer.hpp"
+#include "render_support.hpp"
+#include "render_volumes.hpp"
+#include "scene/camera.hpp"
+#include "scene/work.hpp"
+
+using namespace volperf;
+
+namespace {
+
+constexpr int image = 40;
+
+// The kernel's counters for one frame (the packet kernel PoCL runs, as the collector's counting frame).
+render::FrameCounters counted(const volume::Volume& v, const scene::RenderConfig& c) {
+  render::Renderer renderer(test::render_session(), v);
+  const auto frame = renderer.render(c, {.counters = true});
+  REQUIRE(frame.counters);
+  return *frame.counters;
+}
+
+// Probe rays at the image's own resolution: one per pixel, so rays and bricks are comparable one to one.
+scene::Work estimated(const volume::Volume& v, const scene::RenderConfig& c) {
+  return scene::estimate_work(v, {c}, image).work;
+}
+
+// Closed form of the kernel's samples without early termination or skipping: samples k = 0..floor(L / dt)
+// along every ray that meets the box (L = its length inside [0, dims - 1]).
+double box_samples(const volume::Volume& v, const scene::RenderConfig& c, double& rays) {
+  const scene::Camera cam = scene::make_camera(c, v.dims, v.spacing);
+  const double dt = cam.step_world(c.step);
+  double samples = 0;
+  rays = 0;
+  for (int j = 0; j < c.height; ++j)
+    for (int i = 0; i < c.width; ++i) {
+      double t0 = 0, t1 = 0;
+      if (!scene::intersect_box(cam.ray(i, j), v.dims, t0, t1)) continue;
+      samples += std::floor((t1 - t0) / dt) + 1;
+      ++rays;
+    }
+  return samples;
+}
+
+scene::RenderConfig config(const std::string& tf, bool ert) {
+  scene::RenderConfig c = test::small_config(scene::Mode::Dvr, image);
+  c.tf = scene::preset(tf);
+  c.ert = ert;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("work: a fully transparent box takes no samples, and the estimate says so", "[work]") {
+  const auto v = test::make_volume({32, 32, 32}, [](double, double, double) { return 0.0; });
+  const auto c = config("ramp", true);
+  double rays = 0;
+  box_samples(v, c, rays);
+  const auto k = counted(v, c);
+  const auto e = estimated(v, c);
+  CHECK(k.samples == 0);
+  CHECK(e.samples == 0);
+  CHECK(double(k.rays) == Approx(rays).epsilon(0.01));
+  CHECK(e.rays == Approx(double(k.rays)).epsilon(0.01));
+  CHECK(k.bricks_skipped == k.bricks_visited);  // every brick a ray crosses is skipped
+  CHECK(e.bricks_visited == Approx(double(k.bricks_visited)).epsilon(0.03));
+  REQUIRE(k.working_set_bytes);
+  CHECK(*k.working_set_bytes == 0);
+  CHECK(e.working_set_bytes == 0);
+}
+
+TEST_CASE("work: a dense box without early termination takes floor(L / dt) + 1 samples per ray", "[work]") {
+  const auto v = test::make_volume({32, 32, 32}, [](double, double, double) { return 0.8; });
+  const auto c = config("ramp", false);
+  double rays = 0;
+  const double closed = box_samples(v, c, rays);
+  const auto k = counted(v, c);
+  const auto e = estimated(v, c);
+  CHECK(double(k.samples) == Approx(closed).epsilon(0.005));
+  CHECK(e.samples == Approx(double(k.samples)).epsilon(0.03));
+  CHECK(e.rays == Approx(double(k.rays)).epsilon(0.01));
+  CHECK(e.bricks_visited == Approx(double(k.bricks_visited)).epsilon(0.05));
+  CHECK(k.bricks_skipped == 0);
+  CHECK(e.bricks_skipped == 0);
+  // The whole box is in view and every brick is crossed: the working set is the volume.
+  REQUIRE(k.working_set_bytes);
+  CHECK(*k.working_set_bytes == v.storage_bytes());
+  CHECK(e.working_set_bytes == double(v.storage_bytes()));
+}
+
+TEST_CASE("work: an opaque box stops every ray on its first sample, in its front bricks", "[work]") {
+  const auto v = test::make_volume({32, 32, 32}, [](double, double, double) { return 1.0; });
+  const auto c = config("opaque", true);
+  double rays = 0;
+  box_samples(v, c, rays);
+  const auto k = counted(v, c);
+  const auto e = estimated(v, c);
+  CHECK(k.samples == k.rays);
+  CHECK(k.rays_terminated_early == k.rays);
+  CHECK(double(k.rays) == Approx(rays).epsilon(0.01));
+  CHECK(e.samples == Approx(e.rays).epsilon(1e-9));
+  CHECK(e.rays == Approx(double(k.rays)).epsilon(0.01));
+  // The eye looks down -z from outside the z = 31 face: only the 2 x 2 bricks of the front layer are touched.
+  REQUIRE(k.working_set_bytes);
+  CHECK(*k.working_set_bytes == 4u * 16 * 16 * 16);
+  CHECK(e.working_set_bytes == 4.0 * 16 * 16 * 16);
+}
+
+TEST_CASE("work: the estimate over a sequence is the mean of its frames", "[work]") {
+  const auto v = test::sphere_volume(32, {15.5, 15.5, 15.5}, 10);
+  auto a = config("ramp", true), b = config("soft", true);
+  b.rotate_y_deg = 40;
+  const auto ea = scene::estimate_work(v, {a}), eb = scene::estimate_work(v, {b}), both = scene::estimate_work(v, {a, b});
+  CHECK(both.frames == 2);
+  CHECK(both.work.samples == Approx(0.5 * (ea.work.samples + eb.work.samples)));
+  CHECK(both.work.rays == Approx(0.5 * (ea.work.rays + eb.work.rays)));
+  CHECK(both.estimate_ms > 0);
+}
