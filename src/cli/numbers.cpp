@@ -25,4 +25,10 @@ std::vector<double> parse_numbers(const std::string& text, char separator, const
   return out;
 }
 
+std::array<double, 2> parse_rotation(const std::string& text) {
+  const auto rot = parse_numbers(text, ',', "--rotate");
+  if (rot.size() != 2) fail_usage("--rotate: expected X,Y degrees, got '" + text + "'");
+  return {rot[0], rot[1]};
+}
+
 }  // namespace volperf::cli

@@ -84,6 +84,8 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"size_fit", r.basis.size_fit},
                           {"volume_basis", r.basis.volume_basis},
                           {"volume_basis_note", r.basis.volume_basis_note},
+                          {"work_estimate_ms", json_number(r.basis.work_estimate_ms)},
+                          {"work_model_ms", json_number(r.basis.work_model_ms)},
                           {"errors", errors},
                           {"candidates", candidates},
                           {"collected_pixels", json_number(r.basis.collected_pixels)},

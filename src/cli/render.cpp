@@ -54,8 +54,7 @@ scene::RenderConfig build_config(RenderOptions& o) {
   const ImageSize size = parse_image_size(o.image);
   c.width = size.width;
   c.height = size.height;
-  const auto rot = parse_numbers(o.rotate, ',', "--rotate");
-  if (rot.size() != 2) fail_usage("--rotate: expected X,Y degrees, got '" + o.rotate + "'");
+  const auto rot = parse_rotation(o.rotate);
   c.rotate_x_deg = rot[0];
   c.rotate_y_deg = rot[1];
   c.ert = !o.no_ert;

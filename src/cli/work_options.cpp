@@ -45,8 +45,7 @@ std::vector<scene::RenderConfig> work_frames(const WorkOptions& o) {
   c.width = size.width;
   c.height = size.height;
   c.step = o.step;
-  const auto rot = parse_numbers(o.rotate, ',', "--rotate");
-  if (rot.size() != 2) fail_usage("--rotate: expected X,Y degrees, got '" + o.rotate + "'");
+  const auto rot = parse_rotation(o.rotate);
   c.rotate_x_deg = rot[0];
   c.rotate_y_deg = rot[1];
   c.tf = scene::resolve_transfer_function(o.tf);  // exit 3 for a bad file
@@ -66,7 +65,8 @@ json work_json(const scene::WorkEstimate& e, bool sequence) {
           {"working_set_bytes", e.work.working_set_bytes},
           {"frames", e.frames},
           {"over", sequence ? "collection sequence (mean per frame)" : "one frame"},
-          {"estimate_ms", e.estimate_ms}};
+          {"estimate_ms", e.estimate_ms},
+          {"estimate_cpu_ms", e.estimate_cpu_ms}};
 }
 
 }  // namespace volperf::cli

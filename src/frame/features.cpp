@@ -41,7 +41,7 @@ ProbeResult FeatureProbe::compute(const scene::RenderConfig& c, const std::vecto
   f[VisibleFraction] = visible.empty() ? 0 : double(shown) / double(visible.size());
   f[Distance] = c.distance;
   f[Megapixels] = pixels / 1e6;
-  f[EstSamples] = t.visible_length / t.dt * per_ray / 1e6;
+  f[EstSamples] = (t.visible_length / t.dt + t.entry_samples) * per_ray / 1e6;
   f[EstSamplesErt] = t.samples * per_ray / 1e6;
   f[EstBrickSteps] = t.bricks_visited * per_ray / 1e6;
   f[EstComposited] = t.composited * per_ray / 1e6;

@@ -1,7 +1,8 @@
 // work-rates: the work-based unseen-volume model. On one device a frame costs a launch, a cost per ray
 // and a cost per sample, and a sample costs more once the bricks the rays touch no longer fit the
 // device's caches:
-//   t = launch + per_ray x rays + per_sample x samples + per_uncached_sample x samples x [working set > W]
+//   t = launch + per_ray x rays + per_sample x samples + per_level x samples x log2(working set / 1 KiB)
+//       + per_uncached_sample x samples x [working set > W]
 // with every rate >= 0 (the project's NNLS), so a time is never negative. The work (rays, samples,
 // working set) is the kernel's count for collected volumes and the brick-grid estimate for a volume that
 // was never rendered. Fitted per device on the training volumes only; the terms, and the cache size W
@@ -28,10 +29,15 @@ struct Point {
 
 bool has_work(const Workload& w) { return std::isfinite(w.rays) && std::isfinite(w.samples) && w.rays >= 0 && w.samples >= 0; }
 
-// "rays", "samples" or "samples_uncached>W" (W in bytes).
+// "rays", "samples", "samples*log_ws" (samples x log2 of the working set in KiB, 0 below 1 KiB: a sample
+// costs more the more cache levels its bricks spill over, each level a multiple larger than the last) or
+// "samples_uncached>W" (the samples of scenes whose working set exceeds W bytes). Every term is >= 0.
 double term_value(const std::string& term, double rays, double samples, double working_set) {
   if (term == "rays") return rays;
   if (term == "samples") return samples;
+  if (term == "samples*log_ws")
+    return std::isfinite(working_set) ? samples * std::log2(std::max(working_set, 1024.0) / 1024.0)
+                                      : std::numeric_limits<double>::quiet_NaN();
   const auto gt = term.find('>');
   if (gt == std::string::npos) throw std::invalid_argument("work-rates: unknown term '" + term + "'");
   if (!std::isfinite(working_set)) return std::numeric_limits<double>::quiet_NaN();
@@ -81,7 +87,8 @@ class WorkRates : public Model {
  public:
   std::string name() const override { return "work-rates"; }
   std::string description() const override {
-    return "per device t = launch + per-ray x rays + per-sample x samples (+ per-sample beyond a cache size), "
+    return "per device t = launch + per-ray x rays + per-sample x samples (+ per-sample x log2 working set, + per-sample "
+           "beyond a cache size), "
            "rates >= 0 by NNLS on the counted work of the other volumes; terms by nested leave-one-volume-out CV";
   }
   std::vector<std::string> feature_set() const override { return {"rays", "samples", "working_set"}; }
@@ -99,7 +106,7 @@ class WorkRates : public Model {
       if (std::isfinite(w.working_set)) sets.insert(w.working_set);
     }
     // Cache sizes to try: half-way (geometrically) between consecutive training working sets.
-    std::vector<std::string> candidates = {"rays", "samples"};
+    std::vector<std::string> candidates = {"rays", "samples", "samples*log_ws"};
     for (auto it = sets.begin(); it != sets.end() && std::next(it) != sets.end(); ++it)
       candidates.push_back("samples_uncached>" + std::to_string(std::llround(std::sqrt(std::max(1.0, *it) * *std::next(it)))));
     const Selection chosen = forward_select({}, candidates, [&](const std::vector<std::string>& t) { return score(t); }, 3);

@@ -1,6 +1,7 @@
 #include "plan/planner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -80,7 +81,10 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     r.basis.volume_basis = "measured";
     r.basis.volume_basis_note = "the requested volume was collected";
   } else if (req.work) {
+    const auto start = std::chrono::steady_clock::now();
     size = work_stage(cache, collected, request, pixels / reference_pixels);
+    r.basis.work_model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    r.basis.work_estimate_ms = req.work->estimate_ms;
     r.basis.volume_basis = "work";
     r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(req.work->frames) +
                                 "-frame collection sequence at the requested image, estimated in " +

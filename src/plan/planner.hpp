@@ -92,6 +92,8 @@ struct PlanBasis {
   // the size model: --file-size, or no counted work in the database) or "measured".
   std::string volume_basis;
   std::string volume_basis_note;      // why, in words
+  double work_estimate_ms = model::missing;  // "work": the pre-pass's wall time (estimated by the caller)
+  double work_model_ms = model::missing;     // "work": fitting the work model and predicting (CV from cache)
   std::vector<ErrorSource> errors;    // what the intervals are built from
   std::vector<ModelScore> candidates;
   double collected_pixels = model::missing;  // image size of the collected runs (most common)

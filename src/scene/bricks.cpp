@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/util.hpp"
 
@@ -43,24 +44,38 @@ template <class T>
 void brick_ranges(const volume::Volume& v, const std::vector<T>& data, double scale, BrickGrid& g) {
   const std::uint32_t B = g.brick_size;
   std::vector<T> lo(g.count(), std::numeric_limits<T>::max()), hi(g.count(), 0);
-  // Each voxel belongs to the brick that contains it and, when it lies on a brick's lower face, also to
-  // the previous brick (its apron), so a voxel feeds up to 2 bricks per axis.
+  std::vector<T> row_lo(g.dims[0]), row_hi(g.dims[0]);
+  // Brick b along an axis reads voxels B*b .. min(B*(b + 1), n - 1): its own and one voxel of apron on the
+  // high side (the next brick's first). Rows are reduced per brick span first (contiguous, so the compiler
+  // vectorises it: 256^3 in a few ms), then merged into the one or two bricks each row belongs to per axis.
+  const auto range = [B](std::uint32_t i, std::uint32_t bricks, std::uint32_t& b0, std::uint32_t& b1) {
+    b1 = std::min(i / B, bricks - 1);
+    b0 = (i % B == 0 && i > 0) ? i / B - 1 : b1;
+  };
   for (std::uint32_t z = 0; z < v.dims[2]; ++z) {
-    const std::uint32_t bz1 = std::min(z / B, g.dims[2] - 1), bz0 = (z % B == 0 && z > 0) ? z / B - 1 : bz1;
+    std::uint32_t bz0, bz1;
+    range(z, g.dims[2], bz0, bz1);
     for (std::uint32_t y = 0; y < v.dims[1]; ++y) {
-      const std::uint32_t by1 = std::min(y / B, g.dims[1] - 1), by0 = (y % B == 0 && y > 0) ? y / B - 1 : by1;
+      std::uint32_t by0, by1;
+      range(y, g.dims[1], by0, by1);
       const T* row = data.data() + v.index(0, y, z);
-      for (std::uint32_t x = 0; x < v.dims[0]; ++x) {
-        const std::uint32_t bx1 = std::min(x / B, g.dims[0] - 1), bx0 = (x % B == 0 && x > 0) ? x / B - 1 : bx1;
-        const T value = row[x];
-        for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
-          for (std::uint32_t by = by0; by <= by1; ++by)
-            for (std::uint32_t bx = bx0; bx <= bx1; ++bx) {
-              const std::size_t i = g.index(bx, by, bz);
-              lo[i] = std::min(lo[i], value);
-              hi[i] = std::max(hi[i], value);
-            }
+      for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+        const std::uint32_t x0 = bx * B, x1 = std::min((bx + 1) * B, v.dims[0] - 1);
+        T mn = row[x0], mx = row[x0];
+        for (std::uint32_t x = x0 + 1; x <= x1; ++x) {
+          mn = std::min(mn, row[x]);
+          mx = std::max(mx, row[x]);
+        }
+        row_lo[bx] = mn, row_hi[bx] = mx;
       }
+      for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
+        for (std::uint32_t by = by0; by <= by1; ++by) {
+          const std::size_t base = g.index(0, by, bz);
+          for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+            lo[base + bx] = std::min(lo[base + bx], row_lo[bx]);
+            hi[base + bx] = std::max(hi[base + bx], row_hi[bx]);
+          }
+        }
     }
   }
   g.min.resize(g.count());

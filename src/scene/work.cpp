@@ -1,6 +1,7 @@
 #include "scene/work.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <map>
 #include <memory>
 
@@ -10,6 +11,12 @@
 
 namespace volperf::scene {
 namespace {
+
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 // What the estimate keeps per rendered level and brick size, built on first use.
 struct Level {
@@ -23,6 +30,7 @@ struct Level {
 
 WorkEstimate estimate_work(const volume::Volume& source, const std::vector<RenderConfig>& frames, int resolution) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_ms();
   WorkEstimate out;
   std::map<int, Level> levels;
   std::map<std::string, std::vector<std::uint8_t>> visibility;
@@ -61,6 +69,7 @@ WorkEstimate estimate_work(const volume::Volume& source, const std::vector<Rende
     out.work.working_set_bytes /= n;
   }
   out.estimate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.estimate_cpu_ms = thread_cpu_ms() - cpu_start;
   return out;
 }
 

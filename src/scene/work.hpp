@@ -25,7 +25,8 @@ inline constexpr int work_probe_resolution = 64;
 
 struct WorkEstimate {
   Work work;                // mean over the frames
-  double estimate_ms = 0;   // wall time of the estimate (brick grid, histograms and the walks)
+  double estimate_ms = 0;      // wall time of the estimate (brick grid, histograms and the walks)
+  double estimate_cpu_ms = 0;  // its CPU time: on a loaded host the part that does not depend on the others' load
   std::size_t frames = 0;
 };
 

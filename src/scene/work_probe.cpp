@@ -31,14 +31,19 @@ void fill_histograms(const volume::Volume& v, const std::vector<T>& data, const 
                      std::vector<std::uint32_t>& histograms, std::vector<std::uint32_t>& voxels) {
   const std::vector<std::uint8_t> bins = bin_table<T>(sizeof(T) == 1 ? 255.0 : 65535.0);
   const std::uint32_t B = grid.brick_size;
-  std::vector<std::size_t> brick_x(v.dims[0]);
-  for (std::uint32_t x = 0; x < v.dims[0]; ++x) brick_x[x] = std::min(x / B, grid.dims[0] - 1);
-  for (std::uint32_t z = 0; z < v.dims[2]; ++z)
-    for (std::uint32_t y = 0; y < v.dims[1]; ++y) {
+  // A brick's opacity per sample is an average over its value distribution; above 2^22 voxels every other
+  // row and slice (a quarter of the voxels, still >= 1024 per full brick) estimates it as well, and keeps the
+  // pre-pass of a 256^3 volume inside plan's budget.
+  const std::uint32_t stride = v.voxel_count() > (std::uint64_t(1) << 22) ? 2 : 1;
+  for (std::uint32_t z = 0; z < v.dims[2]; z += stride)
+    for (std::uint32_t y = 0; y < v.dims[1]; y += stride) {
       const std::size_t row_brick = grid.index(0, std::min(y / B, grid.dims[1] - 1), std::min(z / B, grid.dims[2] - 1));
       const T* row = data.data() + v.index(0, y, z);
-      for (std::uint32_t x = 0; x < v.dims[0]; ++x)
-        ++histograms[(row_brick + brick_x[x]) * brick_histogram_bins + bins[row[x]]];
+      for (std::uint32_t bx = 0; bx < grid.dims[0]; ++bx) {
+        std::uint32_t* h = &histograms[(row_brick + bx) * brick_histogram_bins];
+        const std::uint32_t x1 = bx + 1 == grid.dims[0] ? v.dims[0] : (bx + 1) * B;
+        for (std::uint32_t x = bx * B; x < x1; ++x) ++h[bins[row[x]]];
+      }
     }
   for (std::size_t b = 0; b < grid.count(); ++b)
     for (int k = 0; k < brick_histogram_bins; ++k) voxels[b] += histograms[b * brick_histogram_bins + k];
@@ -131,7 +136,7 @@ bool enter_box(const ProbeRay& r, const std::array<std::uint32_t, 3>& dims, doub
 struct RayTrace {
   bool hit = false;
   double entry = 0, exit = 0;  // world t of the first visible brick's entry and the last one's exit
-  double visible_length = 0, samples = 0, composited = 0, sample_depth = 0;
+  double visible_length = 0, entry_samples = 0, samples = 0, composited = 0, sample_depth = 0;
   std::uint32_t steps = 0, skipped = 0;  // bricks crossed (and invisible ones) up to the ERT stop
 };
 
@@ -181,7 +186,9 @@ RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& i
       if (!stopped) {
         // The kernel's first sample sits on the box entry itself, so a visible entry brick takes
         // ceil(length / dt) samples: length / dt + 1/2 on average over the sample phase.
-        const double n = length / in.dt + (t == t0 ? 0.5 : 0.0);
+        const double entry = t == t0 ? 0.5 : 0.0;
+        out.entry_samples += entry;
+        const double n = length / in.dt + entry;
         // Transmittance in log form: one multiply-add per brick instead of a pow.
         const double lt = in.log_transmittance[i], after = log_t + n * lt;
         // A ray stops on the first sample that reaches the threshold: a whole number of samples.
@@ -260,6 +267,7 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
       out.entry_exit += 0.5 * (rt.entry + rt.exit);
       out.thickness += rt.exit - rt.entry;
       out.visible_length += rt.visible_length;
+      out.entry_samples += rt.entry_samples;
       out.samples += rt.samples;
       out.composited += rt.composited;
       out.sample_depth += rt.sample_depth;

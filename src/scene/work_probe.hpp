@@ -28,6 +28,7 @@ struct ProbeTotals {
   double entry_exit = 0;          // sum over hit rays of (entry + exit) / 2 of the visible geometry
   double thickness = 0;           // sum over hit rays of exit - entry
   double visible_length = 0;      // world length inside visible bricks
+  double entry_samples = 0;       // the half sample per ray whose entry brick is visible (in visible_length's count)
   double samples = 0;             // samples until the estimated opacity reaches the ERT threshold
   double composited = 0;          // of those, the expected number with opacity > 0
   double sample_depth = 0;        // sum over those samples of their t
@@ -60,8 +61,6 @@ class WorkProbe {
   double last_tf_us() const { return tf_us_; }
   std::size_t tf_updates() const { return tf_updates_; }
   const std::vector<float>& brick_alpha() const { return brick_alpha_; }
-  // Voxels of brick i (the partition of the volume into bricks, without apron).
-  std::uint32_t brick_voxels(std::size_t i) const { return brick_voxels_[i]; }
 
  private:
   const volume::Volume& volume_;

@@ -5,15 +5,15 @@
 # counters at the same settings). Prints per volume the counted and estimated samples and rays, the
 # relative error and the estimate's wall time; then the median |estimated - counted| / counted samples
 # (target <= 5 %) and the estimate's time on the 256^3 volume (target < 50 ms, the median of 5 runs).
-#   tests/bench/work_estimate.sh        env: VOLPERF (binary), BENCH_DIR (work folder), IMAGE, VOLPERF_SHARED
+#   tests/bench/work_estimate.sh        env: VOLPERF (binary), BENCH_DIR (work folder), IMAGE, VOLPERF_SHARED, NO_LOCK
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 volperf=${VOLPERF:-$root/build/volperf}
 work=${BENCH_DIR:-${TMPDIR:-/tmp}/volperf-work-bench}
 image=${IMAGE:-512x512}
 source "$root/tests/bench/bench_volumes.sh"
-exec 9>/tmp/volperf-bench.lock
-flock 9
+# NO_LOCK=1 skips waiting for /tmp/volperf-bench.lock (then say so with the figures).
+if [ -z "${NO_LOCK:-}" ]; then exec 9>/tmp/volperf-bench.lock; flock 9; fi
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 for v in "${volumes[@]}"; do
   name=$(basename "$v" .nhdr)
@@ -40,7 +40,10 @@ print(f"median |estimated - counted| / counted samples over {len(errors)} volume
       f"{100*statistics.median(errors):.2f} % (max {100*max(errors):.2f} %)")
 big = [os.path.basename(v)[:-5] for v in vols if "256x256x256" in v]
 for name in big:
-    ms = statistics.median(json.load(open(f"{work}/{name}.work.{i}.json"))["work"]["estimate_ms"] for i in range(1, 6))
-    print(f"estimate time on {name} (256^3): median of 5 runs {ms:.1f} ms (target < 50 ms)")
+    runs = [json.load(open(f"{work}/{name}.work.{i}.json"))["work"] for i in range(1, 6)]
+    wall = sorted(r["estimate_ms"] for r in runs)
+    cpu = sorted(r.get("estimate_cpu_ms", float("nan")) for r in runs)
+    print(f"estimate time on {name} (256^3), 5 runs: wall median {wall[2]:.1f} ms (min {wall[0]:.1f}, max {wall[4]:.1f}), "
+          f"CPU median {cpu[2]:.1f} ms (min {cpu[0]:.1f}, max {cpu[4]:.1f}) (target < 50 ms)")
 PY
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"

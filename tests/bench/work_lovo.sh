@@ -24,7 +24,20 @@ for size in $sizes; do
   [ -f "$db" ] || "$volperf" --db "$db" --quiet collect --volumes "${volumes[@]}" --image "$size" --budget-ms "$budget" \
     --rounds "$rounds" --min-reps 3
   echo "collected in $(( $(date +%s) - start )) s; load $(cut -d' ' -f1-3 /proc/loadavg)"
-  "$volperf" --db "$db" --json report lovo --model all --out "$work/reports_$size" >"$work/lovo_$size.json"
+  # The thesis model needs a vendor bandwidth, which OpenCL does not report for a CPU: a copy of the database
+  # gives each device its best measured bandwidth (on one device it is a constant, so the thesis model is
+  # then time ~ log(file size) over the same folds).
+  cp -f "$db" "$work/thesis_$size.sqlite"
+  "$volperf" --db "$work/thesis_$size.sqlite" db init >/dev/null
+  python3 - "$work/thesis_$size.sqlite" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+db.execute("""UPDATE device SET vendor_bandwidth_gbs = (SELECT max(value) FROM device_measurement m WHERE
+              m.device_id = device.device_id AND m.status = 'ok' AND m.unit = 'GB/s' AND m.metric LIKE 'bandwidth%')
+              WHERE vendor_bandwidth_gbs IS NULL""")
+db.commit()
+PY
+  "$volperf" --db "$work/thesis_$size.sqlite" --json report lovo --model all --out "$work/reports_$size" >"$work/lovo_$size.json"
   python3 - "$work/lovo_$size.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))

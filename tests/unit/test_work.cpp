@@ -120,3 +120,25 @@ TEST_CASE("work: the estimate over a sequence is the mean of its frames", "[work
   CHECK(both.work.rays == Approx(0.5 * (ea.work.rays + eb.work.rays)));
   CHECK(both.estimate_ms > 0);
 }
+
+TEST_CASE("work: the brick grid's ranges are each brick's voxels with one voxel of apron on the high side", "[work]") {
+  const auto v = test::random_volume({37, 20, 33}, 5);
+  const auto g = scene::build_brick_grid(v, 8);
+  REQUIRE(g.dims == std::array<std::uint32_t, 3>{5, 3, 5});
+  for (std::uint32_t bz = 0; bz < g.dims[2]; ++bz)
+    for (std::uint32_t by = 0; by < g.dims[1]; ++by)
+      for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+        float lo = 1, hi = 0;
+        for (std::uint32_t z = bz * 8; z <= std::min((bz + 1) * 8, v.dims[2] - 1); ++z)
+          for (std::uint32_t y = by * 8; y <= std::min((by + 1) * 8, v.dims[1] - 1); ++y)
+            for (std::uint32_t x = bx * 8; x <= std::min((bx + 1) * 8, v.dims[0] - 1); ++x)
+              lo = std::min(lo, v.normalized(x, y, z)), hi = std::max(hi, v.normalized(x, y, z));
+        const std::size_t i = g.index(bx, by, bz);
+        CHECK(g.min[i] == Approx(lo).margin(1e-6));
+        CHECK(g.max[i] == Approx(hi).margin(1e-6));
+      }
+  // The partition without apron: every voxel in exactly one brick.
+  std::uint64_t voxels = 0;
+  for (std::size_t i = 0; i < g.count(); ++i) voxels += g.voxels(i);
+  CHECK(voxels == v.voxel_count());
+}
