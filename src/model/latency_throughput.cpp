@@ -123,15 +123,13 @@ class LatencyThroughput : public Model {
   }
 
   double in_sample_r2() const {
-    double rss = 0, sum = 0, sum2 = 0, n = 0;
+    std::vector<double> fitted, measured;
     for (const auto& [key, points] : cells_)
       for (const auto& p : points) {
-        const double fitted = predict_from(pointers(points, ""), p.bytes, form_);
-        rss += (fitted - p.ms) * (fitted - p.ms);
-        sum += p.ms, sum2 += p.ms * p.ms, ++n;
+        fitted.push_back(predict_from(pointers(points, ""), p.bytes, form_));
+        measured.push_back(p.ms);
       }
-    const double tss = sum2 - sum * sum / std::max(n, 1.0);
-    return tss > 0 ? 1 - rss / tss : missing;
+    return r_squared(fitted, measured);
   }
 
   std::map<std::string, std::vector<Point>> cells_;

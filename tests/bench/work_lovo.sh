@@ -6,7 +6,7 @@
 # its own database; then `volperf report lovo --model all --json` on each prints every model's median
 # relative error, R^2 and fit + cross-validation time over the same folds.
 #   tests/bench/work_lovo.sh   env: VOLPERF, BENCH_DIR, VOLPERF_SHARED; BUDGET_MS (per configuration,
-#                              default 150), ROUNDS (default 3), SIZES (default "512x512 256x256")
+#                              default 150), ROUNDS (default 3), SIZES (default "512x512 256x256"), NO_LOCK
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 volperf=${VOLPERF:-$root/build/volperf}
@@ -15,8 +15,8 @@ budget=${BUDGET_MS:-150}
 rounds=${ROUNDS:-3}
 sizes=${SIZES:-512x512 256x256}
 source "$root/tests/bench/bench_volumes.sh"
-exec 9>/tmp/volperf-bench.lock
-flock 9
+# NO_LOCK=1 skips waiting for /tmp/volperf-bench.lock (then say so with the figures).
+if [ -z "${NO_LOCK:-}" ]; then exec 9>/tmp/volperf-bench.lock; flock 9; fi
 for size in $sizes; do
   db=$work/lovo_$size.sqlite
   echo "== $size: collecting ${#volumes[@]} volumes into $db (budget $budget ms, $rounds rounds); load $(cut -d' ' -f1-3 /proc/loadavg)"
