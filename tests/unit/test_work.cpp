@@ -3,12 +3,14 @@
 // and the work model's folds.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
 #include "scene/camera.hpp"
 #include "scene/work.hpp"
+#include "support.hpp"
 
 using namespace volperf;
 
@@ -141,4 +143,26 @@ TEST_CASE("work: the brick grid's ranges are each brick's voxels with one voxel 
   std::uint64_t voxels = 0;
   for (std::size_t i = 0; i < g.count(); ++i) voxels += g.voxels(i);
   CHECK(voxels == v.voxel_count());
+}
+
+TEST_CASE("volumes inspect --work reports the estimate; its options without --work are a usage error", "[work]") {
+  test::TempDir dir;
+  REQUIRE(test::run_volperf("volumes generate --kind sphere --dims 32 32 32 --out " + dir.path().string() + " --name s").exit_code == 0);
+  const std::string file = dir.file("s.nhdr");
+  const auto r = test::run_volperf("--json volumes inspect " + file + " --work --image 40x40 --tf opaque");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto w = nlohmann::json::parse(r.out)["work"];
+  CHECK(w["frames"] == 1);
+  CHECK(w["rays"].get<double>() > 0);
+  CHECK(w["rays"].get<double>() <= 40 * 40);
+  CHECK(w["samples"].get<double>() > 0);
+  CHECK(w["working_set_bytes"].get<double>() <= 32 * 32 * 32);
+  CHECK(w["estimate_ms"].get<double>() >= 0);
+  const auto seq = nlohmann::json::parse(
+      test::run_volperf("--json volumes inspect " + file + " --work --collect-sequence --configs 3 --image 40x40").out)["work"];
+  CHECK(seq["frames"] == 3);
+  const auto bad = test::run_volperf("volumes inspect " + file + " --image 40x40");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Catch::Contains("need --work"));
 }
