@@ -33,7 +33,7 @@ void guarded(ConfigTiming& t, Step step) {
 
 }  // namespace
 
-void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int frames, ConfigTiming& t) {
+void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& t) {
   guarded(t, [&] {
     for (int i = 0; i < frames && t.ok; ++i) {
       const auto frame = renderer.render(config);
@@ -42,7 +42,7 @@ void warm_up(render::Renderer& renderer, const render::RenderConfig& config, int
   });
 }
 
-void time_slice(render::Renderer& renderer, const render::RenderConfig& config, double budget_ms, int min_reps,
+void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, double budget_ms, int min_reps,
                 int max_reps, ConfigTiming& t) {
   guarded(t, [&] {
     using clock = std::chrono::steady_clock;
@@ -60,7 +60,7 @@ void time_slice(render::Renderer& renderer, const render::RenderConfig& config, 
   });
 }
 
-void finish_timing(render::Renderer& renderer, const render::RenderConfig& config, ConfigTiming& t) {
+void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config, ConfigTiming& t) {
   guarded(t, [&] {
     const auto counted = renderer.render(config, {.counters = true});
     if (!counted.valid) {
@@ -73,7 +73,7 @@ void finish_timing(render::Renderer& renderer, const render::RenderConfig& confi
   });
 }
 
-ConfigTiming time_configuration(render::Renderer& renderer, const render::RenderConfig& config,
+ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderConfig& config,
                                 const TimingOptions& o) {
   ConfigTiming t;
   warm_up(renderer, config, o.warmup, t);
@@ -83,13 +83,13 @@ ConfigTiming time_configuration(render::Renderer& renderer, const render::Render
 }
 
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
-                         const render::RenderConfig& config, const ConfigTiming& t) {
+                         const scene::RenderConfig& config, const ConfigTiming& t) {
   store::Transaction tx(db);
   db.prepare("INSERT INTO configuration (config_hash, params) VALUES (?, ?) ON CONFLICT (config_hash) DO NOTHING")
-      .bind_all(render::config_hash(config), render::canonical_json(config))
+      .bind_all(scene::config_hash(config), scene::canonical_json(config))
       .run();
   auto id_query = db.prepare("SELECT configuration_id FROM configuration WHERE config_hash = ?");
-  id_query.bind(1, render::config_hash(config));
+  id_query.bind(1, scene::config_hash(config));
   id_query.step();
   const std::int64_t config_id = id_query.int64(0);
 
@@ -98,8 +98,8 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   auto insert = db.prepare(R"(
     INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
                                mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
-                               finished_at)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
+                               finished_at, rays, bricks_visited, working_set_bytes)
+    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
   insert.bind_all(run_id, volume_id, config_id, seq, std::string(t.ok ? "ok" : "failed"));
   insert.bind(6, t.ok ? std::optional<std::string>() : std::optional<std::string>(t.reason));
   insert.bind(7, std::int64_t(t.ok ? t.samples_ms.size() : 0));
@@ -116,6 +116,13 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
     for (int i = 13; i <= 15; ++i) insert.bind(i, std::nullopt);
   }
   insert.bind(16, util::utc_now_iso8601());
+  if (t.counters) {
+    insert.bind(17, std::int64_t(t.counters->rays)).bind(18, std::int64_t(t.counters->bricks_visited));
+    insert.bind(19, t.counters->working_set_bytes ? std::optional<std::int64_t>(std::int64_t(*t.counters->working_set_bytes))
+                                                  : std::optional<std::int64_t>());
+  } else {
+    for (int i = 17; i <= 19; ++i) insert.bind(i, std::nullopt);
+  }
   insert.run();
   const std::int64_t result_id = db.last_insert_id();
   auto sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");

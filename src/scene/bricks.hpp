@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/config.hpp"
+#include "scene/config.hpp"
 #include "volume/volume.hpp"
 
-namespace volperf::render {
+namespace volperf::scene {
 
 struct BrickGrid {
   int brick_size = 16;
@@ -26,7 +26,12 @@ struct BrickGrid {
   }
   // Sample region of brick i in voxel coordinates: [lo, hi) per axis, clipped to the box [0, dims - 1].
   std::array<double, 6> bounds(std::size_t i) const;
+  // Voxels of brick i in the partition of the volume into bricks (no apron): what it adds to a working set.
+  std::uint64_t voxels(std::size_t i) const;
 };
+
+// The working set: bytes of the bricks flagged in `touched` (one flag per brick), at the stored voxel size.
+std::uint64_t working_set_bytes(const BrickGrid& grid, const std::vector<std::uint8_t>& touched, int bytes_per_voxel);
 
 BrickGrid build_brick_grid(const volume::Volume& volume, int brick_size);
 
@@ -38,4 +43,4 @@ std::vector<std::uint8_t> brick_visibility(const BrickGrid& grid, const RenderCo
 // The part of a configuration visibility depends on; equal keys give equal visibility.
 std::string visibility_key(const RenderConfig& config);
 
-}  // namespace volperf::render
+}  // namespace volperf::scene
