@@ -30,6 +30,7 @@ nlohmann::json row_json(const plan::PlanRow& r, std::size_t rank, bool has_targe
           {"low_ms", json_number(r.low_ms)},
           {"high_ms", json_number(r.high_ms)},
           {"interval_basis", r.interval_basis},
+          {"wide_interval", r.wide_interval},
           {"fps", json_number(1000.0 / r.predicted_ms)},
           {"meets_target", has_target ? nlohmann::json(r.meets_target) : nlohmann::json(nullptr)},
           {"confidence", json_number(r.confidence)},
@@ -49,6 +50,7 @@ nlohmann::json error_json(const plan::ErrorSource& e) {
   return {{"kind", e.kind},       {"description", e.description}, {"model", e.model},
           {"data", e.data},       {"devices", e.devices},         {"timings", e.timings},
           {"errors", e.errors},   {"median_rel_error", json_number(e.median_rel_error)},
+          {"transfer", e.transfer}, {"coverage_80", json_number(e.coverage_80)},
           {"cached", e.from_cache}, {"cv_ms", e.cv_ms}};
 }
 
@@ -103,6 +105,8 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
           {"considered", r.considered},
           {"filtered_out", r.filtered_out},
           {"meets_any", q.budget_ms ? nlohmann::json(r.meets_any) : nlohmann::json(nullptr)},
+          {"ranking_only", r.ranking_only},
+          {"widest_interval_ratio", json_number(r.widest_span)},
           {"ranked", r.ranked},
           {"cheapest_meeting", r.cheapest_meeting ? nlohmann::json(r.cheapest_meeting->name) : nlohmann::json(nullptr)},
           {"message", r.message},
@@ -120,7 +124,8 @@ void print_plan(const plan::PlanResult& r) {
               r.basis.note.c_str());
   std::printf("volume step: %s\n", r.basis.size_fit.c_str());
   for (const auto& e : r.basis.errors)
-    std::printf("errors: %s (median %s)\n", e.description.c_str(), percent(e.median_rel_error).c_str());
+    std::printf("errors: %s (median %s, coverage of its 80 %% intervals %s)\n", e.description.c_str(),
+                percent(e.median_rel_error).c_str(), std::isfinite(e.coverage_80) ? format_fixed(e.coverage_80, 2).c_str() : "-");
   std::printf("memory: %s needed (volume %s, image %s, bricks and transfer function %s) within 90 %% of VRAM\n\n",
               plan::format_size(r.need.total()).c_str(), plan::format_size(r.need.volume).c_str(),
               plan::format_size(r.need.image).c_str(), plan::format_size(r.need.bricks + r.need.transfer_function).c_str());

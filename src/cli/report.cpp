@@ -16,6 +16,7 @@ namespace {
 
 struct ReportOptions {
   std::string model = "all", format = "md", out = "reports", source, device_type;
+  std::string from = "cpu", to = "gpu";  // report transfer
   bool no_ablation = false;
 };
 
@@ -39,6 +40,8 @@ std::vector<std::string> chosen_models(const std::string& option) {
 
 void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) {
   const auto models = chosen_models(o.model);
+  if (scheme == model::Scheme::Transfer && o.from == o.to)
+    fail_usage("--from and --to name the same device type '" + o.from + "'");
   auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
   model::DatasetFilter filter;
   if (!o.source.empty()) filter.source = o.source;
@@ -48,7 +51,18 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
     throw Error(ErrorKind::Input, g.db_path + ": no timings to report on" +
                                       (o.source.empty() ? "" : " from source '" + o.source + "'") +
                                       " (collect some, or 'volperf import' published ones)");
-  auto r = report::build(data, scheme, models, !o.no_ablation);
+  model::FitContext context{scheme};
+  if (scheme == model::Scheme::Transfer) {
+    context.from_type = o.from, context.to_type = o.to;
+    for (const auto* type : {&o.from, &o.to}) {
+      bool any = false;
+      for (const auto& d : data.devices) any = any || d.device_type == *type;
+      if (!any)
+        throw Error(ErrorKind::Input, g.db_path + ": no timings of " + *type + " devices to transfer " +
+                                          (type == &o.from ? "from" : "to"));
+    }
+  }
+  auto r = report::build(data, context, models, !o.no_ablation);
   r.database = g.db_path;
   if (!o.source.empty()) r.filter = "source " + o.source;
   if (!o.device_type.empty()) r.filter += (r.filter.empty() ? "" : ", ") + std::string("device type ") + o.device_type;
@@ -71,11 +85,11 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
                 {"summary", summary}});
     return;
   }
-  Table t({"model", "median rel. err", "mean rel. err", "R^2", "predicted", "fit+CV ms"});
+  Table t({"model", "median rel. err", "mean rel. err", "R^2", "coverage 80", "predicted", "fit+CV ms"});
   for (const auto& v : r.validations)
     t.add({v.summary.model, report::percent(v.summary.median_rel_error), report::percent(v.summary.mean_rel_error),
-           report::fixed(v.summary.r2, 3), std::to_string(v.summary.predicted) + "/" + std::to_string(v.summary.rows),
-           report::fixed(v.summary.fit_ms, 0)});
+           report::fixed(v.summary.r2, 3), report::fixed(v.summary.coverage_80, 2),
+           std::to_string(v.summary.predicted) + "/" + std::to_string(v.summary.rows), report::fixed(v.summary.fit_ms, 0)});
   t.print();
   if (!r.not_applicable.empty()) {
     std::string names;
@@ -140,6 +154,10 @@ void add_summary(CLI::App* parent, Globals& g) {
 void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help, model::Scheme scheme) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = parent->add_subcommand(name, help);
+  if (scheme == model::Scheme::Transfer) {
+    cmd->add_option("--from", o->from, "device type trained from (gpu, cpu, accelerator, other)")->capture_default_str();
+    cmd->add_option("--to", o->to, "device type predicted")->capture_default_str();
+  }
   cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
   cmd->add_option("--format", o->format, "md, json or html")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
   cmd->add_option("--out", o->out, "directory the report is written to")->capture_default_str();
@@ -155,6 +173,10 @@ void setup(CLI::App& parent, Globals& g) {
   add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::Logo);
   add_scheme(report, g, "lovo", "Leave one workload out: how well each model predicts an unseen volume or size",
              model::Scheme::Lovo);
+  add_scheme(report, g, "transfer",
+             "Devices of one type predicted from another (--from cpu --to gpu): each fold holds out one workload's "
+             "timings on the target type, as a workload measured on the source type only",
+             model::Scheme::Transfer);
   add_summary(report, g);
 }
 

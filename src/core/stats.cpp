@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace volperf::stats {
@@ -14,6 +15,13 @@ double median(std::vector<double> v) {
   const double upper = v[mid];
   const double lower = *std::max_element(v.begin(), v.begin() + mid);
   return 0.5 * (lower + upper);
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double h = q * double(sorted.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(h)), hi = std::min(sorted.size() - 1, lo + 1);
+  return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
 }
 
 double mad(const std::vector<double>& v, double med) {

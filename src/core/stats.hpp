@@ -14,6 +14,9 @@ struct Summary {
 };
 
 double median(std::vector<double> values);
+// Linear interpolation between order statistics of sorted values (type 7, R's and NumPy's default);
+// NaN for no values.
+double quantile(const std::vector<double>& sorted, double q);
 double mad(const std::vector<double>& values, double median);
 Summary summarize(const std::vector<double>& values);
 // Outlier flags: |x - median| > k * 1.4826 * MAD (1.4826 makes MAD estimate sigma for normal data).

@@ -14,6 +14,7 @@ double base_value(std::string_view name, const Device& d, const Workload& w) {
   if (name == "clock") return d.clock_mhz;
   if (name == "flops") return d.fp32_gflops;
   if (name == "cores_clock") return d.stream_processors * d.clock_mhz;
+  if (name == "gpu") return d.device_type == "gpu" ? 1.0 : 0.0;
   if (name == "size") return w.bytes;
   if (name == "res") return w.voxels;
   if (name == "fill") return w.fill;
@@ -21,7 +22,7 @@ double base_value(std::string_view name, const Device& d, const Workload& w) {
 }
 
 bool is_base(std::string_view n) {
-  for (const char* b : {"bw", "mbw", "cores", "clock", "flops", "cores_clock", "size", "res", "fill"})
+  for (const char* b : {"bw", "mbw", "cores", "clock", "flops", "cores_clock", "gpu", "size", "res", "fill"})
     if (n == b) return true;
   return false;
 }
@@ -104,6 +105,57 @@ bool Design::row(const Device& d, const Workload& w, Eigen::Ref<Eigen::RowVector
     out[c++] = v;
   }
   return true;
+}
+
+const std::vector<double>& FeatureColumns::column(const std::string& feature) const {
+  std::lock_guard lock(mutex_);
+  auto [it, fresh] = columns_.try_emplace(feature);
+  if (fresh) {
+    it->second.resize(data_.rows.size());
+    for (std::size_t r = 0; r < data_.rows.size(); ++r) {
+      const Observation& o = data_.rows[r];
+      it->second[r] = is_categorical(feature) ? 0.0
+                                              : numeric_feature(feature, data_.devices[std::size_t(o.device)],
+                                                                data_.workloads[std::size_t(o.workload)]);
+    }
+  }
+  return it->second;  // std::map nodes never move, so the reference outlives the lock
+}
+
+bool Design::row(const Dataset& data, std::size_t r, const std::vector<const std::vector<double>*>& columns,
+                 Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> out) const {
+  Eigen::Index c = 0;
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    const auto& t = terms_[i];
+    if (is_categorical(t.feature)) {
+      const auto level = categorical_value(t.feature, data.devices[std::size_t(data.rows[r].device)]);
+      for (const auto& l : t.levels) out[c++] = level == l ? 1.0 : 0.0;
+      continue;
+    }
+    const double v = (*columns[i])[r];
+    if (!std::isfinite(v)) return false;
+    out[c++] = v;
+  }
+  return true;
+}
+
+DesignData build(const Design& design, const Dataset& data, const std::vector<std::size_t>& rows, bool log_time,
+                 const FeatureColumns& columns) {
+  std::vector<const std::vector<double>*> values;
+  for (const auto& f : design.features()) values.push_back(&columns.column(f));
+  DesignData out;
+  out.x.resize(Eigen::Index(rows.size()), design.width());
+  out.y.resize(Eigen::Index(rows.size()));
+  Eigen::Index k = 0;
+  for (std::size_t r : rows) {
+    if (!design.row(data, r, values, out.x.row(k))) continue;
+    out.y[k] = log_time ? std::log(data.rows[r].time_ms) : data.rows[r].time_ms;
+    out.rows.push_back(r);
+    ++k;
+  }
+  out.x.conservativeResize(k, Eigen::NoChange);
+  out.y.conservativeResize(k);
+  return out;
 }
 
 DesignData build(const Design& design, const Dataset& data, const std::vector<std::size_t>& rows, bool log_time) {

@@ -91,7 +91,11 @@ class LatencyThroughput : public Model {
       if (s < best - 0.002) best = s, form_ = f;  // prefer the earlier, simpler-to-read form on ties
     }
     train_r2_ = in_sample_r2();
+    std::vector<double> predicted, measured;
+    held_out(form_, predicted, measured);
+    inner_errors_ = log_errors(predicted, measured);
   }
+  std::vector<double> inner_log_errors() const override { return inner_errors_; }
 
   double predict_ms(const Device& device, const Workload& workload) const override {
     const auto it = cells_.find(cell(device, workload));
@@ -112,13 +116,16 @@ class LatencyThroughput : public Model {
   }
 
   // Leave-one-workload-out inside the training data: each point predicted from its cell's others.
-  double score(Form form) const {
-    std::vector<double> predicted, measured;
+  void held_out(Form form, std::vector<double>& predicted, std::vector<double>& measured) const {
     for (const auto& [key, points] : cells_)
       for (const auto& p : points) {
         predicted.push_back(predict_from(pointers(points, p.workload), p.bytes, form));
         measured.push_back(p.ms);
       }
+  }
+  double score(Form form) const {
+    std::vector<double> predicted, measured;
+    held_out(form, predicted, measured);
     return median_relative_error(predicted, measured);
   }
 
@@ -137,6 +144,7 @@ class LatencyThroughput : public Model {
   std::map<std::string, std::vector<Point>> cells_;
   Form form_ = Form::Linear;
   double train_r2_ = missing;
+  std::vector<double> inner_errors_;
 };
 
 }  // namespace

@@ -19,7 +19,7 @@ std::vector<std::string> LinearModel::feature_set() const {
 bool LinearModel::handles(Scheme scheme) const {
   using P = LinearSpec::Pool;
   if (scheme == Scheme::Lovo) return spec_.pool == P::All || spec_.pool == P::AbsorbFamily;
-  return true;
+  return true;  // Transfer: a per-workload fit sees the held-out workload on the source devices only
 }
 
 std::string LinearModel::group_key(const Workload& w) const {
@@ -85,9 +85,14 @@ void LinearModel::fit(const Dataset& data, const std::vector<std::size_t>& rows,
   std::vector<std::string> features = spec_.mandatory;
   if (!spec_.candidates.empty())
     features = forward_select(spec_.mandatory, spec_.candidates,
-                              [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context.selection); })
+                              [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context); })
                    .features;
   fit_features(data, rows, features);
+  inner_errors_.clear();
+  if (context.intervals && handles(context.selection)) {
+    const Held held = cv_predictions(data, rows, features, context);
+    inner_errors_ = log_errors(held.predicted, held.measured);
+  }
 }
 
 double LinearModel::predict_ms(const Device& device, const Workload& workload) const {
@@ -107,30 +112,57 @@ double LinearModel::predict_ms(const Device& device, const Workload& workload) c
 }
 
 double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>& rows,
-                             const std::vector<std::string>& features, Scheme scheme) const {
-  if (!handles(scheme) || (absorbing(spec_.pool) && features.empty())) return std::numeric_limits<double>::infinity();
-  std::vector<double> measured, predicted;
+                             const std::vector<std::string>& features, const FitContext& context) const {
+  if (!handles(context.selection) || (absorbing(spec_.pool) && features.empty()))
+    return std::numeric_limits<double>::infinity();
+  const Held held = cv_predictions(data, rows, features, context);
+  return median_relative_error(held.predicted, held.measured);
+}
+
+LinearModel::Held LinearModel::cv_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
+                                              const std::vector<std::string>& features,
+                                              const FitContext& context) const {
+  Held held;
+  if (absorbing(spec_.pool) && features.empty()) return held;
+  auto& measured = held.measured;
+  auto& predicted = held.predicted;
+  // Feature values are gathered from columns computed once per cross-validation, not re-derived by
+  // name for every candidate feature set of every fold.
+  std::shared_ptr<const FeatureColumns> columns;
+  if (context.memo && !context.exact_refits)
+    columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
   auto evaluate = [&](const std::vector<std::size_t>& part_rows) {
     const Design design(features, data, part_rows);
-    const DesignData dd = build(design, data, part_rows, spec_.log_time);
-    std::map<std::size_t, double> prediction;
+    const DesignData dd = columns ? build(design, data, part_rows, spec_.log_time, *columns)
+                                  : build(design, data, part_rows, spec_.log_time);
+    Eigen::VectorXd p;  // by position in dd.rows, which keeps part_rows' order
     if (!dd.rows.empty() && (design.width() > 0 || !absorbing(spec_.pool))) {
       OlsOptions options;
-      std::map<std::string, int> ids;
-      if (absorbing(spec_.pool))
-        for (std::size_t r : dd.rows)
-          options.absorb.push_back(ids.emplace(group_key(data.workloads[std::size_t(data.rows[r].workload)]),
-                                               int(ids.size())).first->second);
+      if (absorbing(spec_.pool)) {
+        // Absorbed effect ids in order of first appearance, looked up by workload index (a key per
+        // workload, not per row).
+        std::map<std::string, int> ids;
+        std::vector<int> of_workload(data.workloads.size(), -1);
+        for (std::size_t r : dd.rows) {
+          int& id = of_workload[std::size_t(data.rows[r].workload)];
+          if (id < 0)
+            id = ids.emplace(group_key(data.workloads[std::size_t(data.rows[r].workload)]), int(ids.size())).first->second;
+          options.absorb.push_back(id);
+        }
+      }
       std::vector<int> groups;
-      for (std::size_t r : dd.rows) groups.push_back(group_of(data, r, scheme));
-      const Eigen::VectorXd p = group_loo_predictions(dd.x, dd.y, groups, options);
-      for (std::size_t k = 0; k < dd.rows.size(); ++k)
-        prediction[dd.rows[k]] = spec_.log_time ? std::exp(p[Eigen::Index(k)]) : p[Eigen::Index(k)];
+      for (std::size_t r : dd.rows) groups.push_back(group_of(data, r, context));
+      p = context.exact_refits ? group_refit_predictions(dd.x, dd.y, groups, options)
+                               : group_loo_predictions(dd.x, dd.y, groups, options);
     }
+    std::size_t k = 0;
     for (std::size_t r : part_rows) {
+      const bool fitted = k < dd.rows.size() && dd.rows[k] == r && p.size();
+      const double value = fitted ? p[Eigen::Index(k)] : missing;
+      k += k < dd.rows.size() && dd.rows[k] == r;
+      if (group_of(data, r, context) < 0) continue;  // never held out, so never scored
       measured.push_back(data.rows[r].time_ms);
-      const auto it = prediction.find(r);
-      predicted.push_back(it == prediction.end() ? missing : it->second);
+      predicted.push_back(fitted && spec_.log_time ? std::exp(value) : value);
     }
   };
   if (spec_.pool == LinearSpec::Pool::PerWorkload) {
@@ -140,7 +172,7 @@ double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>
   } else {
     evaluate(rows);
   }
-  return median_relative_error(predicted, measured);
+  return held;
 }
 
 }  // namespace volperf::model

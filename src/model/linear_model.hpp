@@ -34,12 +34,19 @@ class LinearModel : public Model {
   double predict_ms(const Device& device, const Workload& workload) const override;
   std::vector<std::string> kept_features() const override { return kept_; }
   double train_r2() const override { return train_r2_; }
+  std::vector<double> inner_log_errors() const override { return inner_errors_; }
 
   // Fits exactly these features (no selection); used by fit() and by the ablation table.
   void fit_features(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features);
-  // Inner cross-validated median relative error of a feature set on these rows.
+  // Inner cross-validated predictions of a feature set on these rows (the rows that are held out in
+  // some fold, in order), and their median relative error.
+  struct Held {
+    std::vector<double> predicted, measured;
+  };
+  Held cv_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
+                      const std::vector<std::string>& features, const FitContext& context) const;
   double cv_score(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features,
-                  Scheme scheme) const;
+                  const FitContext& context) const;
 
  private:
   struct Part {
@@ -57,6 +64,7 @@ class LinearModel : public Model {
   std::vector<std::string> kept_;
   std::map<std::string, Part> parts_;  // "" for pooled fits, workload key for per-workload fits
   double train_r2_ = missing;
+  std::vector<double> inner_errors_;
 };
 
 // "source\x1fname": how models key a workload independently of dataset indices.

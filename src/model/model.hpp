@@ -6,7 +6,10 @@
 // its form cannot (a per-workload model asked about an unseen workload). Feature sets are chosen
 // inside fit() by cross-validation on the training rows only, using the scheme the caller names, so
 // an outer cross-validation never selects on its test fold.
+#include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -15,13 +18,41 @@
 namespace volperf::model {
 
 enum class Scheme {
-  Logo,  // leave one GPU (device) out: the unseen-GPU question
-  Lovo,  // leave one volume (workload) out: the unseen-input question
+  Logo,      // leave one GPU (device) out: the unseen-GPU question
+  Lovo,      // leave one volume (workload) out: the unseen-input question
+  Transfer,  // devices of one type predicted from another (CPU to GPU): each fold holds out the
+             // target-type timings of one workload, so the workload is known on source devices only
 };
 std::string to_string(Scheme scheme);
 
+// What one whole-dataset computation costs once instead of once per fold (e.g. nearest-gpu's
+// neighbour order of all devices): shared by the folds of one cross-validation, thread-safe.
+class FoldMemo {
+ public:
+  template <class T>
+  std::shared_ptr<const T> get(const std::string& key, const std::function<std::shared_ptr<const T>()>& make) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& slot = items_[key];
+    if (!slot) slot = make();
+    return std::static_pointer_cast<const T>(slot);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const void>> items_;
+};
+
 struct FitContext {
+  FitContext() = default;
+  FitContext(Scheme scheme) : selection(scheme) {}  // NOLINT: a scheme is a context (fit(data, rows, {scheme}))
   Scheme selection = Scheme::Logo;  // the inner cross-validation that chooses features
+  // Transfer: the device types trained from and predicted (Device::device_type).
+  std::string from_type = "cpu", to_type = "gpu";
+  // Every inner fold refitted from scratch instead of the shortcuts (rank updates, cached designs):
+  // slow, for the tests that check the shortcuts give the same answers.
+  bool exact_refits = false;
+  bool intervals = true;  // keep the inner errors intervals are made of (the ablation needs none)
+  std::shared_ptr<FoldMemo> memo;  // set by cross_validate; null when fitting outside one
 };
 
 class Model {
@@ -39,6 +70,10 @@ class Model {
   virtual std::vector<std::string> kept_features() const = 0;
   // R^2 on the training rows, in the space the model is fitted in (ms, or log ms for log models).
   virtual double train_r2() const = 0;
+  // log(measured / predicted) of the held-out predictions of the inner cross-validation that chose
+  // the fitted configuration, on the training rows only: what the intervals of the outer predictions
+  // are made of. Empty when the model keeps none; cross_validate then runs a plain inner one.
+  virtual std::vector<double> inner_log_errors() const { return {}; }
 };
 
 struct ModelInfo {

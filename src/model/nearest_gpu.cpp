@@ -12,16 +12,24 @@
 
 #include "model/linear_model.hpp"
 #include "model/model_impl.hpp"
+#include "model/nearest_gpu.hpp"
 #include "model/ols.hpp"
 #include "model/selection.hpp"
 
 namespace volperf::model {
-namespace {
+namespace nearest {
 
 const std::vector<std::string> similarity = {"log_bw", "log_cores_clock"};
 const std::vector<std::string> correction_pool = {"log_bw",           "log_mbw",         "log_cores_clock",
                                                   "log_cores",        "log_clock",       "log_flops",
                                                   "log_bw*log_size", "log_cores_clock*log_size"};
+
+}  // namespace nearest
+
+namespace {
+
+using nearest::correction_pool;
+using nearest::similarity;
 
 struct Training {
   std::map<std::string, Device> devices;                     // by key
@@ -52,17 +60,25 @@ double distance(const Device& a, const Device& b) {
   return sum;
 }
 
+}  // namespace
+
+// A different vendor is only a last resort: it costs more than any spec difference.
+double nearest::neighbour_score(const Device& a, const Device& b) {
+  return distance(a, b) + (b.vendor == a.vendor ? 0.0 : 1e6);
+}
+
+namespace {
+
 // The training device most like `target` among those that ran `workload` (any workload when empty),
 // preferring its vendor and skipping the excluded keys; nullptr when there is none.
-const Device* nearest(const Training& t, const Device& target, const std::string& workload,
-                      std::initializer_list<std::string_view> excluded) {
+const Device* nearest_device(const Training& t, const Device& target, const std::string& workload,
+                             std::initializer_list<std::string_view> excluded) {
   const Device* best = nullptr;
   double best_score = std::numeric_limits<double>::infinity();
   for (const auto& [key, d] : t.devices) {
     if (std::find(excluded.begin(), excluded.end(), key) != excluded.end()) continue;
     if (!workload.empty() && !t.log_time.at(key).count(workload)) continue;
-    // A different vendor is only a last resort: it costs more than any spec difference.
-    const double score = distance(target, d) + (d.vendor == target.vendor ? 0.0 : 1e6);
+    const double score = nearest::neighbour_score(target, d);
     if (score < best_score) best_score = score, best = &d;
   }
   return best;
@@ -84,7 +100,7 @@ Eigen::VectorXd fit_correction(const Training& t, const std::vector<std::string>
   std::vector<double> ys;
   for (const auto& [key, b] : t.devices) {
     if (key == exclude) continue;
-    const Device* a = nearest(t, b, "", {exclude, key});
+    const Device* a = nearest_device(t, b, "", {exclude, key});
     if (!a) continue;
     for (const auto& [w, y] : t.log_time.at(key)) {
       const auto it = t.log_time.at(a->key).find(w);
@@ -119,13 +135,40 @@ class NearestGpu : public Model {
   }
   bool handles(Scheme scheme) const override { return scheme == Scheme::Logo; }
 
-  void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext&) override {
+  void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext& context) override {
     train_ = collect(data, rows);
-    correction_ = forward_select({}, correction_pool, [&](const std::vector<std::string>& c) { return score(c); }, 3)
+    inner_errors_.clear();
+    if (context.exact_refits) {  // every inner fold refitted with fresh neighbour searches: O(n^4)
+      correction_ = forward_select({}, correction_pool, [&](const std::vector<std::string>& c) { return score(c); }, 3)
+                        .features;
+      theta_ = fit_correction(train_, correction_, "");
+      train_r2_ = in_sample_r2();
+      if (context.intervals) {
+        const auto held = exact_held(correction_);
+        inner_errors_ = log_errors(held.predicted, held.measured);
+      }
+      return;
+    }
+    const auto make = [&] { return nearest::make_shared_part(data); };
+    const auto shared = context.memo ? context.memo->get<nearest::Shared>("nearest-gpu", make) : make();
+    const nearest::Table table = nearest::make_table(data, rows);
+    auto indices = [](const std::vector<std::string>& c) {
+      std::vector<int> out;
+      for (const auto& f : c)
+        out.push_back(int(std::find(correction_pool.begin(), correction_pool.end(), f) - correction_pool.begin()));
+      return out;
+    };
+    correction_ = forward_select({}, correction_pool,
+                                 [&](const std::vector<std::string>& c) {
+                                   const auto held = nearest::fast_score(table, *shared, indices(c));
+                                   return median_relative_error(held.predicted, held.measured);
+                                 },
+                                 3)
                       .features;
-    theta_ = fit_correction(train_, correction_, "");
-    train_r2_ = in_sample_r2();
+    const auto held = nearest::fast_score(table, *shared, indices(correction_), &theta_, &train_r2_);
+    if (context.intervals) inner_errors_ = log_errors(held.predicted, held.measured);
   }
+  std::vector<double> inner_log_errors() const override { return inner_errors_; }
 
   double predict_ms(const Device& device, const Workload& workload) const override {
     return predict(train_, device, workload, theta_, "");
@@ -143,7 +186,7 @@ class NearestGpu : public Model {
   double predict(const Training& t, const Device& device, const Workload& workload, const Eigen::VectorXd& theta,
                  const std::string& exclude) const {
     const std::string w = workload_key(workload);
-    const Device* anchor = nearest(t, device, w, {exclude});
+    const Device* anchor = nearest_device(t, device, w, {exclude});
     if (!anchor) return missing;
     double value = t.log_time.at(anchor->key).at(w);
     if (theta.size()) value += delta(correction_, device, *anchor, workload).dot(theta);
@@ -151,17 +194,21 @@ class NearestGpu : public Model {
   }
 
   // Leave-one-GPU-out inside the training set, the correction refitted without the held-out GPU.
-  double score(const std::vector<std::string>& correction) {
+  nearest::Held exact_held(const std::vector<std::string>& correction) {
     correction_ = correction;
-    std::vector<double> predicted, measured;
+    nearest::Held held;
     for (const auto& [key, d] : train_.devices) {
       const Eigen::VectorXd theta = fit_correction(train_, correction, key);
       for (const auto& [w, y] : train_.log_time.at(key)) {
-        predicted.push_back(predict(train_, d, train_.workloads.at(w), theta, key));
-        measured.push_back(std::exp(y));
+        held.predicted.push_back(predict(train_, d, train_.workloads.at(w), theta, key));
+        held.measured.push_back(std::exp(y));
       }
     }
-    return median_relative_error(predicted, measured);
+    return held;
+  }
+  double score(const std::vector<std::string>& correction) {
+    const auto held = exact_held(correction);
+    return median_relative_error(held.predicted, held.measured);
   }
 
   double in_sample_r2() const {
@@ -181,6 +228,7 @@ class NearestGpu : public Model {
   std::vector<std::string> correction_;
   Eigen::VectorXd theta_;
   double train_r2_ = missing;
+  std::vector<double> inner_errors_;
 };
 
 }  // namespace

@@ -51,8 +51,11 @@ OlsFit fit_ols(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, std::vector<s
 Eigen::VectorXd loo_predictions(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const OlsOptions& options = {});
 
 // Leave-one-group-out predictions: each row predicted by the fit without all rows of its group
-// (groups: one id per row, any integers). NaN where no prediction exists.
+// (groups: one id per row; a negative id is never left out and gets NaN). NaN where no prediction exists.
 Eigen::VectorXd group_loo_predictions(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
                                       const std::vector<int>& groups, const OlsOptions& options = {});
+// The same by refitting without each group from scratch: the reference the shortcut is tested against.
+Eigen::VectorXd group_refit_predictions(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
+                                        const std::vector<int>& groups, const OlsOptions& options = {});
 
 }  // namespace volperf::model

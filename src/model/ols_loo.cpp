@@ -1,5 +1,6 @@
 // Leave-one-out and leave-one-group-out without refitting, from the thin Q factor of one fit.
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -98,6 +99,18 @@ VectorXd loo_predictions(const MatrixXd& x, const VectorXd& y, const OlsOptions&
   return predictions;
 }
 
+VectorXd group_refit_predictions(const MatrixXd& x, const VectorXd& y, const std::vector<int>& groups,
+                                 const OlsOptions& o) {
+  if (Index(groups.size()) != x.rows()) throw std::invalid_argument("one group id per row is required");
+  if (!x.allFinite() || !y.allFinite()) throw std::invalid_argument("the data contain NaN or Inf");
+  std::map<int, std::vector<Index>> members;
+  for (Index i = 0; i < x.rows(); ++i) members[groups[i]].push_back(i);
+  VectorXd predictions = VectorXd::Constant(x.rows(), nan);
+  for (const auto& [id, rows] : members)
+    if (id >= 0) refit_and_predict(x, y, o, rows, predictions);
+  return predictions;
+}
+
 VectorXd group_loo_predictions(const MatrixXd& x, const VectorXd& y, const std::vector<int>& groups,
                                const OlsOptions& o) {
   if (Index(groups.size()) != x.rows()) throw std::invalid_argument("one group id per row is required");
@@ -108,50 +121,75 @@ VectorXd group_loo_predictions(const MatrixXd& x, const VectorXd& y, const std::
   for (Index i = 0; i < x.rows(); ++i) members[groups[i]].push_back(i);
 
   VectorXd predictions(x.rows());
+  std::vector<Index> rows;
+  std::vector<std::pair<int, int>> in_group;  // absorbed group -> rows of it in G (a group has few)
+  MatrixXd u, binv_u, sums;
+  std::vector<Index> slot;  // each row's entry in in_group
+  VectorXd e, binv_e;
   for (const auto& [id, all_rows] : members) {
+    if (id < 0) {  // never left out
+      for (Index i : all_rows) predictions[i] = nan;
+      continue;
+    }
     // Block identity: held-out residuals = (I - H_GG)^-1 e_G with H_GG = P + U U^T, U the rows of Q and
     // P the absorbed-group averaging (J / n_g on the rows of one absorbed group). B = I - P inverts
     // block by block (Sherman-Morrison: I + J / (n_g - m_g)), and Woodbury leaves an r x r solve.
-    std::vector<Index> rows;
-    std::map<int, int> in_group;  // absorbed group -> rows of it in G
+    rows.clear();
+    in_group.clear();
     for (Index i : all_rows) {
       if (p.absorbing && p.group_rows[p.group[i]] == 1) {
         predictions[i] = nan;  // nothing else estimates this row's absorbed effect
         continue;
       }
       rows.push_back(i);
-      if (p.absorbing) ++in_group[p.group[i]];
+      if (!p.absorbing) continue;
+      auto it = std::find_if(in_group.begin(), in_group.end(), [&](const auto& g) { return g.first == p.group[i]; });
+      if (it == in_group.end()) in_group.push_back({p.group[i], 1});
+      else ++it->second;
     }
     if (rows.empty()) continue;
-    bool whole_group_out = false;
-    for (const auto& [g, m] : in_group) whole_group_out = whole_group_out || m == p.group_rows[g];
     const Index m = Index(rows.size());
-    MatrixXd u(m, r);
-    VectorXd e(m);
-    for (Index k = 0; k < m; ++k) u.row(k) = f.q1.row(rows[k]), e[k] = f.residual[rows[k]];
+    if (!p.absorbing && m == 1) {  // one row: the scalar leave-one-out identity e / (1 - h)
+      const Index i = rows[0];
+      const double h = f.q1.row(i).squaredNorm();
+      if (1.0 - h > pinned) predictions[i] = y[i] - f.residual[i] / (1.0 - h);
+      else refit_and_predict(x, y, o, all_rows, predictions);
+      continue;
+    }
+    bool whole_group_out = false;
+    for (const auto& [g, count] : in_group) whole_group_out = whole_group_out || count == p.group_rows[g];
+    u.resize(m, r);
+    e.resize(m);
+    for (Index k = 0; k < m; ++k) u.row(k) = f.q1.row(rows[std::size_t(k)]), e[k] = f.residual[rows[std::size_t(k)]];
     // B^-1 applied to the rows of a matrix, block by absorbed group.
-    auto b_inverse = [&](MatrixXd v) {
-      if (!p.absorbing) return v;
-      std::map<int, Eigen::RowVectorXd> sums;
+    slot.resize(std::size_t(m));
+    if (p.absorbing)
       for (Index k = 0; k < m; ++k) {
-        auto [it, fresh] = sums.try_emplace(p.group[rows[k]], Eigen::RowVectorXd::Zero(v.cols()));
-        it->second += v.row(k);
+        const int g = p.group[rows[std::size_t(k)]];
+        slot[std::size_t(k)] = Index(
+            std::find_if(in_group.begin(), in_group.end(), [&](const auto& x) { return x.first == g; }) - in_group.begin());
       }
+    auto b_inverse = [&](const MatrixXd& v, MatrixXd& out) {
+      out = v;
+      if (!p.absorbing) return;
+      sums.setZero(Index(in_group.size()), v.cols());
+      for (Index k = 0; k < m; ++k) sums.row(slot[std::size_t(k)]) += v.row(k);
       for (Index k = 0; k < m; ++k) {
-        const int g = p.group[rows[k]];
-        v.row(k) += sums[g] / double(p.group_rows[g] - in_group[g]);
+        const auto& [g, count] = in_group[std::size_t(slot[std::size_t(k)])];
+        out.row(k) += sums.row(slot[std::size_t(k)]) / double(p.group_rows[g] - count);
       }
-      return v;
     };
     bool solved = false;
     if (!whole_group_out) {
-      const MatrixXd binv_u = b_inverse(u);
-      const VectorXd binv_e = b_inverse(MatrixXd(e)).col(0);
+      b_inverse(u, binv_u);
+      MatrixXd binv_e_m;
+      b_inverse(MatrixXd(e), binv_e_m);
+      binv_e = binv_e_m.col(0);
       const MatrixXd small = MatrixXd::Identity(r, r) - u.transpose() * binv_u;
       const Eigen::LLT<MatrixXd> llt(small);
       if (llt.info() == Eigen::Success && (r == 0 || llt.rcond() > pinned)) {
         const VectorXd held_out = binv_e + binv_u * llt.solve(u.transpose() * binv_e);
-        for (Index k = 0; k < m; ++k) predictions[rows[k]] = y[rows[k]] - held_out[k];
+        for (Index k = 0; k < m; ++k) predictions[rows[std::size_t(k)]] = y[rows[std::size_t(k)]] - held_out[k];
         solved = true;
       }
     }

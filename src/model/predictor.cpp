@@ -5,18 +5,9 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/stats.hpp"
+
 namespace volperf::model {
-namespace {
-
-// Linear interpolation between order statistics (type 7, the default of R and NumPy).
-double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return missing;
-  const double h = q * double(sorted.size() - 1);
-  const std::size_t lo = std::size_t(std::floor(h)), hi = std::min(sorted.size() - 1, lo + 1);
-  return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
-}
-
-}  // namespace
 
 Predictor Predictor::train(const std::string& name, const Dataset& data, Scheme scheme) {
   Predictor p;
@@ -44,8 +35,8 @@ Interval Predictor::interval(double predicted_ms, double coverage) const {
   i.coverage = coverage;
   if (!(predicted_ms > 0) || log_errors_.empty()) return i;
   const double tail = (1 - coverage) / 2;
-  i.low_ms = predicted_ms * std::exp(quantile(log_errors_, tail));
-  i.high_ms = predicted_ms * std::exp(quantile(log_errors_, 1 - tail));
+  i.low_ms = predicted_ms * std::exp(stats::quantile(log_errors_, tail));
+  i.high_ms = predicted_ms * std::exp(stats::quantile(log_errors_, 1 - tail));
   return i;
 }
 

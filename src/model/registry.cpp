@@ -10,7 +10,9 @@ namespace volperf::model {
 
 using Pool = LinearSpec::Pool;
 
-std::string to_string(Scheme scheme) { return scheme == Scheme::Logo ? "logo" : "lovo"; }
+std::string to_string(Scheme scheme) {
+  return scheme == Scheme::Logo ? "logo" : scheme == Scheme::Lovo ? "lovo" : "transfer";
+}
 
 namespace {
 
@@ -32,6 +34,9 @@ std::vector<LinearSpec> linear_specs() {
                    true, Pool::PerWorkload, {}, device_pool});
   auto pooled = device_pool;
   for (const char* f : {"log_bw*log_size", "log_cores_clock*log_size", "log_clock*log_size"}) pooled.push_back(f);
+  // A GPU's offset from a CPU and its launch overhead (small kernels gain less): constant, so never
+  // chosen, on data of one device type; the CPU-to-GPU transfer's terms otherwise.
+  for (const char* f : {"gpu", "gpu*log_size"}) pooled.push_back(f);
   specs.push_back({"pooled-loglog",
                    "log time = workload effect + shared device terms (time = work x speed), terms by nested CV", true,
                    Pool::AbsorbWorkload, {}, pooled});

@@ -16,8 +16,12 @@ double relative_error(double predicted_ms, double measured_ms);
 // feature set cannot look good by predicting fewer rows.
 double median_relative_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
-// The cross-validation group of a row: its device (Logo) or its workload (Lovo).
-int group_of(const Dataset& data, std::size_t row, Scheme scheme);
+// The cross-validation group of a row: its device (Logo), its workload (Lovo), or for Transfer its
+// workload when the device is of the target type and -1 (never held out, never scored) otherwise.
+int group_of(const Dataset& data, std::size_t row, const FitContext& context);
+
+// log(measured / predicted) of the rows with a positive prediction: an interval's raw material.
+std::vector<double> log_errors(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
 struct Selection {
   std::vector<std::string> features;

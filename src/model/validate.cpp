@@ -14,22 +14,6 @@
 namespace volperf::model {
 namespace {
 
-double r_squared(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs) {
-  double mean = 0, n = 0;
-  for (std::size_t i = 0; i < measured.size(); ++i)
-    if (std::isfinite(predicted[i]) && (!logs || predicted[i] > 0)) mean += logs ? std::log(measured[i]) : measured[i], ++n;
-  if (n < 2) return missing;
-  mean /= n;
-  double rss = 0, tss = 0;
-  for (std::size_t i = 0; i < measured.size(); ++i) {
-    if (!std::isfinite(predicted[i]) || (logs && predicted[i] <= 0)) continue;
-    const double m = logs ? std::log(measured[i]) : measured[i], p = logs ? std::log(predicted[i]) : predicted[i];
-    rss += (p - m) * (p - m);
-    tss += (m - mean) * (m - mean);
-  }
-  return tss > 0 ? 1 - rss / tss : missing;
-}
-
 double median_of_finite(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   return v.empty() ? missing : stats::median(std::move(v));
@@ -37,77 +21,57 @@ double median_of_finite(std::vector<double> v) {
 
 }  // namespace
 
-Validation cross_validate(const ModelFactory& make, const Dataset& data, Scheme scheme) {
+Validation cross_validate(const ModelFactory& make, const Dataset& data, const FitContext& context) {
   Validation v;
   const auto probe = make();
   v.summary.model = probe->name();
-  v.summary.scheme = scheme;
-  v.summary.rows = data.rows.size();
-  v.summary.applicable = probe->handles(scheme);
+  v.summary.scheme = context.selection;
+  v.summary.applicable = probe->handles(context.selection);
 
-  std::map<int, std::vector<std::size_t>> groups;
-  for (std::size_t r = 0; r < data.rows.size(); ++r) groups[group_of(data, r, scheme)].push_back(r);
   const auto start = std::chrono::steady_clock::now();
-  for (const auto& [group, test] : groups) {
-    const std::set<std::size_t> held(test.begin(), test.end());
-    std::vector<std::size_t> train;
-    for (std::size_t r = 0; r < data.rows.size(); ++r)
-      if (!held.count(r)) train.push_back(r);
-    FoldInfo fold;
-    fold.held_out = scheme == Scheme::Logo ? data.devices[std::size_t(group)].name
-                                           : data.workloads[std::size_t(group)].name;
-    const auto fold_start = std::chrono::steady_clock::now();
-    std::vector<double> predicted, measured;
-    if (v.summary.applicable) {
-      auto model = make();
-      model->fit(data, train, {scheme});
-      fold.kept = model->kept_features();
-      fold.train_r2 = model->train_r2();
-      for (std::size_t r : test) {
-        const auto& o = data.rows[r];
-        predicted.push_back(model->predict_ms(data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]));
-        measured.push_back(o.time_ms);
-      }
-    } else {
-      for (std::size_t r : test) predicted.push_back(missing), measured.push_back(data.rows[r].time_ms);
-    }
-    fold.fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fold_start).count();
-    std::vector<double> errors;
-    for (std::size_t k = 0; k < test.size(); ++k) {
-      HeldOutPrediction p{test[k], measured[k], predicted[k], missing};
-      if (std::isfinite(p.predicted_ms)) p.rel_error = relative_error(p.predicted_ms, p.measured_ms);
-      errors.push_back(p.rel_error);
-      v.predictions.push_back(p);
-    }
-    fold.test_r2 = r_squared(predicted, measured, false);
-    fold.median_rel_error = median_of_finite(errors);
-    v.folds.push_back(std::move(fold));
-  }
+  FoldRun run = run_folds(make, data, context, v.summary.applicable, v.summary.model);
   v.summary.fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  v.predictions = std::move(run.predictions);
+  v.folds = std::move(run.folds);
+  v.summary.rows = v.predictions.size();
 
   std::vector<double> errors, predicted, measured;
   std::map<std::string, std::vector<double>> by_vendor;
+  std::size_t inside = 0;
   for (const auto& p : v.predictions) {
     predicted.push_back(p.predicted_ms);
     measured.push_back(p.measured_ms);
+    if (std::isfinite(p.low_ms) && std::isfinite(p.high_ms)) {
+      ++v.summary.with_interval;
+      inside += p.low_ms <= p.measured_ms && p.measured_ms <= p.high_ms;
+    }
     if (!std::isfinite(p.rel_error)) continue;
     errors.push_back(p.rel_error);
     by_vendor[data.devices[std::size_t(data.rows[p.row].device)].vendor].push_back(p.rel_error);
   }
   v.summary.predicted = errors.size();
+  if (v.summary.with_interval) v.summary.coverage_80 = double(inside) / double(v.summary.with_interval);
   if (!errors.empty()) {
     v.summary.median_rel_error = stats::median(errors);
     v.summary.mean_rel_error = std::accumulate(errors.begin(), errors.end(), 0.0) / double(errors.size());
   }
-  v.summary.r2 = r_squared(predicted, measured, false);
-  v.summary.r2_log = r_squared(predicted, measured, true);
+  v.summary.r2 = held_out_r2(predicted, measured, false);
+  v.summary.r2_log = held_out_r2(predicted, measured, true);
   for (auto& [vendor, e] : by_vendor) v.summary.median_by_vendor[vendor] = stats::median(std::move(e));
   return v;
 }
 
-Validation cross_validate(const std::string& model, const Dataset& data, Scheme scheme) {
+Validation cross_validate(const ModelFactory& make, const Dataset& data, Scheme scheme) {
+  return cross_validate(make, data, FitContext{scheme});
+}
+
+Validation cross_validate(const std::string& model, const Dataset& data, const FitContext& context) {
   make_model(model);  // unknown names fail here, before any work
-  return cross_validate([&] { return make_model(model); }, data, scheme);
+  return cross_validate([&] { return make_model(model); }, data, context);
+}
+
+Validation cross_validate(const std::string& model, const Dataset& data, Scheme scheme) {
+  return cross_validate(model, data, FitContext{scheme});
 }
 
 std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
@@ -141,7 +105,9 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
       if (!available) continue;
       LinearSpec spec{"ablation", "", log_time,
                       scheme == Scheme::Lovo ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
-      const auto v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, scheme);
+      FitContext context{scheme};
+      context.intervals = false;  // the ablation reports errors, not intervals
+      const auto v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);
       AblationRow row;
       for (const auto& f : features) row.label += (row.label.empty() ? "" : ", ") + f;
       row.features = features;

@@ -12,9 +12,15 @@
 
 namespace volperf::model {
 
+// The central share of the inner folds' errors an interval holds.
+inline constexpr double interval_coverage = 0.8;
+
 struct HeldOutPrediction {
   std::size_t row = 0;  // index into Dataset::rows
   double measured_ms = 0, predicted_ms = missing, rel_error = missing;  // NaN where the model cannot predict
+  // The 80 % interval: the prediction times the 10th and 90th percentile of log(measured / predicted)
+  // over the inner cross-validation of this fold's training rows (never this row). NaN without one.
+  double low_ms = missing, high_ms = missing;
 };
 
 struct FoldInfo {
@@ -24,6 +30,7 @@ struct FoldInfo {
   double test_r2 = missing;           // R^2 of this fold's predictions (ms), as the thesis scores a volume
   double median_rel_error = missing;
   double fit_ms = 0;
+  std::size_t inner_errors = 0;       // inner held-out errors the fold's interval was made of
 };
 
 struct Summary {
@@ -34,6 +41,9 @@ struct Summary {
   double median_rel_error = missing, mean_rel_error = missing;
   double r2 = missing, r2_log = missing;  // over predicted rows, in ms and in log ms
   double fit_ms = 0;                      // wall time of all fits and predictions of the cross-validation
+  // Share of predicted held-out measurements inside their 80 % interval (NaN when none has one).
+  double coverage_80 = missing;
+  std::size_t with_interval = 0;
   std::map<std::string, double> median_by_vendor;
 };
 
@@ -45,8 +55,24 @@ struct Validation {
 
 using ModelFactory = std::function<std::unique_ptr<Model>()>;
 
+// Folds run on every core (deterministic: each fold's result has its own slot). `context` names the
+// scheme (and for Transfer the device types); rows of other device types take no part in a Transfer.
+// A progress line with an estimate goes to stderr once it runs longer than a second.
+Validation cross_validate(const ModelFactory& make, const Dataset& data, const FitContext& context);
 Validation cross_validate(const ModelFactory& make, const Dataset& data, Scheme scheme);
 Validation cross_validate(const std::string& model, const Dataset& data, Scheme scheme);
+Validation cross_validate(const std::string& model, const Dataset& data, const FitContext& context);
+
+// R^2 of predictions against measurements (rows with a finite prediction), in ms or in log ms.
+double held_out_r2(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs);
+
+// The outer folds alone: held-out predictions with their intervals, and the per-fold figures.
+struct FoldRun {
+  std::vector<HeldOutPrediction> predictions;
+  std::vector<FoldInfo> folds;
+};
+FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,
+                  const std::string& label);
 
 struct AblationRow {
   std::string label;                  // e.g. "bw, cores, log_size"

@@ -16,7 +16,7 @@ namespace volperf::plan {
 namespace {
 
 // Bump when what is stored, or how it is computed outside the model code, changes.
-constexpr int cache_format = 1;
+constexpr int cache_format = 2;
 
 void put(std::string& s, double v) {
   char buf[32];
@@ -28,12 +28,13 @@ void put(std::string& s, const std::string& v) { s += v + '\x1f'; }
 
 }  // namespace
 
-std::string fingerprint(const model::Dataset& data, const std::string& model_name, model::Scheme scheme) {
+std::string fingerprint(const model::Dataset& data, const std::string& model_name, const model::FitContext& context) {
   std::string s;
   put(s, std::to_string(cache_format));
   put(s, std::string(build::version) + " " + build::git_revision);
   put(s, model_name);
-  put(s, model::to_string(scheme));
+  put(s, model::to_string(context.selection));
+  if (context.selection == model::Scheme::Transfer) put(s, context.from_type + ">" + context.to_type);
   for (const auto& d : data.devices) {
     for (const auto* t : {&d.key, &d.name, &d.vendor, &d.architecture, &d.device_type}) put(s, *t);
     for (double v : {d.vendor_bandwidth_gbs, d.measured_bandwidth_gbs, d.stream_processors, d.clock_mhz, d.fp32_gflops})
@@ -53,14 +54,20 @@ std::string fingerprint(const model::Dataset& data, const std::string& model_nam
 
 CrossValidated CvCache::get(const std::string& model_name, const model::Dataset& data, model::Scheme scheme,
                             const std::string& data_kind) {
-  const std::string key = fingerprint(data, model_name, scheme);
+  return get(model_name, data, model::FitContext{scheme}, data_kind);
+}
+
+CrossValidated CvCache::get(const std::string& model_name, const model::Dataset& data,
+                            const model::FitContext& context, const std::string& data_kind) {
+  const model::Scheme scheme = context.selection;
+  const std::string key = fingerprint(data, model_name, context);
   CrossValidated out;
   out.model = model_name;
   out.scheme = scheme;
   if (has_table_) {
     try {
       auto s = db_.prepare(
-          "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms FROM plan_cache "
+          "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms, coverage_80 FROM plan_cache "
           "WHERE fingerprint = ?");
       s.bind_all(key);
       if (s.step()) {
@@ -70,6 +77,7 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
         out.mean_rel_error = s.real_or_null(3).value_or(model::missing);
         out.log_errors = nlohmann::json::parse(s.text(4)).get<std::vector<double>>();
         out.cv_ms = s.real(5);
+        out.coverage_80 = s.real_or_null(6).value_or(model::missing);
         out.from_cache = true;
         return out;
       }
@@ -80,12 +88,13 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
   }
 
   const auto start = std::chrono::steady_clock::now();
-  const model::Validation v = model::cross_validate(model_name, data, scheme);
+  const model::Validation v = model::cross_validate(model_name, data, context);
   out.cv_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.rows = v.summary.rows;
   out.predicted = v.summary.predicted;
   out.median_rel_error = v.summary.median_rel_error;
   out.mean_rel_error = v.summary.mean_rel_error;
+  out.coverage_80 = v.summary.coverage_80;
   for (const auto& p : v.predictions)
     if (p.predicted_ms > 0) out.log_errors.push_back(std::log(p.measured_ms / p.predicted_ms));
   std::sort(out.log_errors.begin(), out.log_errors.end());
@@ -99,10 +108,11 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
       auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
       db_.prepare(
              "INSERT OR REPLACE INTO plan_cache (fingerprint, model, scheme, data_kind, rows, predicted, "
-             "median_rel_error, mean_rel_error, log_errors, cv_ms, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+             "median_rel_error, mean_rel_error, coverage_80, log_errors, cv_ms, created_at) "
+             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
           .bind_all(key, model_name, model::to_string(scheme), data_kind, std::int64_t(out.rows),
                     std::int64_t(out.predicted), optional(out.median_rel_error), optional(out.mean_rel_error),
-                    nlohmann::json(out.log_errors).dump(), out.cv_ms, util::utc_now_iso8601())
+                    optional(out.coverage_80), nlohmann::json(out.log_errors).dump(), out.cv_ms, util::utc_now_iso8601())
           .run();
       tx.commit();
     } catch (const Error& e) {  // busy or read-only: the answer stands, it is just not kept

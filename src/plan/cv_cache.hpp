@@ -17,13 +17,14 @@ struct CrossValidated {
   model::Scheme scheme = model::Scheme::Logo;
   std::size_t rows = 0, predicted = 0;
   double median_rel_error = model::missing, mean_rel_error = model::missing;
+  double coverage_80 = model::missing;  // held-out rows inside their inner-fold 80 % interval
   double cv_ms = 0;                 // wall time of the cross-validation when it was computed
   std::vector<double> log_errors;   // sorted held-out log(measured / predicted), predictions > 0 only
   bool from_cache = false;
 };
 
 // FNV-1a 64 of the cache format, this build, the model, the scheme and the data (hex).
-std::string fingerprint(const model::Dataset& data, const std::string& model, model::Scheme scheme);
+std::string fingerprint(const model::Dataset& data, const std::string& model, const model::FitContext& context);
 
 class CvCache {
  public:
@@ -33,6 +34,8 @@ class CvCache {
   // The cross-validation of `model` on `data` under `scheme`, from the cache or computed (and stored,
   // replacing the previous row of the same model, scheme and data_kind).
   CrossValidated get(const std::string& model, const model::Dataset& data, model::Scheme scheme,
+                     const std::string& data_kind);
+  CrossValidated get(const std::string& model, const model::Dataset& data, const model::FitContext& context,
                      const std::string& data_kind);
 
  private:

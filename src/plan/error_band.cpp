@@ -8,18 +8,11 @@
 namespace volperf::plan {
 namespace {
 
-// Type 7 quantile (linear between order statistics), as model::Predictor uses.
-double quantile(const std::vector<double>& sorted, double q) {
-  const double h = q * double(sorted.size() - 1);
-  const auto lo = std::size_t(std::floor(h)), hi = std::min(sorted.size() - 1, lo + 1);
-  return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
-}
-
 // At most `n` evenly spaced quantiles of a sorted vector (the vector itself when it is short enough).
 std::vector<double> thinned(const std::vector<double>& sorted, std::size_t n) {
   if (sorted.size() <= n) return sorted;
   std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = quantile(sorted, (double(i) + 0.5) / double(n));
+  for (std::size_t i = 0; i < n; ++i) out[i] = stats::quantile(sorted, (double(i) + 0.5) / double(n));
   return out;
 }
 
@@ -36,8 +29,8 @@ model::Interval ErrorBand::interval(double predicted_ms, double coverage) const 
   i.coverage = coverage;
   if (empty() || !(predicted_ms > 0)) return i;
   const double tail = (1 - coverage) / 2;
-  i.low_ms = predicted_ms * std::exp(quantile(log_errors_, tail));
-  i.high_ms = predicted_ms * std::exp(quantile(log_errors_, 1 - tail));
+  i.low_ms = predicted_ms * std::exp(stats::quantile(log_errors_, tail));
+  i.high_ms = predicted_ms * std::exp(stats::quantile(log_errors_, 1 - tail));
   return i;
 }
 

@@ -93,6 +93,8 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   s.band = ErrorBand(best->log_errors);
   ErrorSource e;
   e.kind = "cv";
+  e.transfer = "gpu-to-gpu";
+  e.coverage_80 = best->coverage_80;
   e.model = best->model;
   e.data = "collected ray-caster timings of the measured GPUs";
   e.devices = gpus.devices.size();

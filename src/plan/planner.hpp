@@ -26,6 +26,9 @@ namespace volperf::plan {
 
 inline constexpr double reference_pixels = model::default_collect_pixels;
 inline constexpr int min_model_gpus = 3;  // measured GPUs a model needs before its error means anything
+// high / low of an interval beyond which a time is an order-of-magnitude guess: the ranking holds, the
+// times do not, and meeting a target needs the whole interval within it.
+inline constexpr double wide_interval_ratio = 10;
 
 struct PlanRequest {
   std::string label;  // the volume's name, or "FILE_BYTES-byte volume"
@@ -47,7 +50,9 @@ struct PlanRow {
   std::string source;  // "catalog" or "measured"
   double predicted_ms = model::missing, low_ms = model::missing, high_ms = model::missing;
   double confidence = model::missing;  // P(frame time <= budget) from the error distribution; NaN: none
-  bool meets_target = false;           // predicted within the budget and the volume fits
+  bool meets_target = false;           // predicted within the budget and the volume fits; with a wide
+                                       // interval: the whole interval within the budget
+  bool wide_interval = false;          // the interval spans more than wide_interval_ratio: times are not known
   std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "measured" or "none"
   MemoryCheck memory;
   double vram_gb = model::missing;
@@ -60,10 +65,12 @@ struct PlanRow {
 
 struct ErrorSource {
   std::string kind;         // "cv", "proxy", "size-fit-cv"
+  std::string transfer;     // what the errors measure: "cpu-to-gpu", "gpu-to-gpu", "volume-to-volume"
   std::string description;  // where the errors come from, in words
   std::string model, data;  // model name and data description
   std::size_t devices = 0, timings = 0, errors = 0;
   double median_rel_error = model::missing;
+  double coverage_80 = model::missing;  // the cross-validation's held-out rows inside their 80 % interval
   bool from_cache = false;
   double cv_ms = 0;
 };
@@ -98,6 +105,8 @@ struct PlanResult {
   std::size_t ranked = 0;           // rows after filters, before --top
   std::size_t filtered_out = 0, without_price = 0, without_prediction = 0;
   bool meets_any = false;
+  bool ranking_only = false;        // some interval spans more than wide_interval_ratio
+  double widest_span = model::missing;  // the largest high / low among the rows
   std::optional<PlanRow> cheapest_meeting;  // among all ranked rows, also when --top leaves it out
   std::string message;              // the one-line answer
   std::vector<std::string> warnings;

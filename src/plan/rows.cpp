@@ -40,7 +40,9 @@ void set_time(PlanRow& row, const RowContext& c, double ms_reference, const Erro
   } else {
     row.interval_basis = "none";
   }
-  row.meets_target = budget && row.predicted_ms <= *budget && row.memory.fits;
+  row.wide_interval = row.high_ms > wide_interval_ratio * row.low_ms;
+  // A wide interval cannot say a GPU meets the target unless all of it does.
+  row.meets_target = budget && (row.wide_interval ? row.high_ms : row.predicted_ms) <= *budget && row.memory.fits;
   if (row.price_usd && row.predicted_ms > 0) row.fps_per_dollar = 1000.0 / row.predicted_ms / *row.price_usd;
 }
 
@@ -133,6 +135,18 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
   }
   r.meets_any = meeting > 0;
   r.ranked = kept.size();
+  for (const auto& row : kept) {
+    if (!(row.high_ms > 0 && row.low_ms > 0)) continue;
+    r.ranking_only = r.ranking_only || row.wide_interval;
+    if (!(row.high_ms / row.low_ms <= r.widest_span)) r.widest_span = row.high_ms / row.low_ms;
+  }
+  if (r.ranking_only) {
+    char span[32];
+    std::snprintf(span, sizeof span, "%.0fx", r.widest_span);
+    r.warnings.push_back(std::string("the ") + std::to_string(int(std::round(100 * q.coverage))) +
+                         " % interval spans up to " + span + ": the ranking holds, the times do not; a GPU meets "
+                         "the target only when its whole interval does");
+  }
   if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
   r.rows = std::move(kept);
   char target[64] = "";
@@ -171,8 +185,10 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
     std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
     r.message += "; cheapest: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms);
     if (std::isfinite(c.confidence)) r.message += ", confidence " + std::to_string(int(std::round(100 * c.confidence))) + " %";
+    if (c.wide_interval) r.message += ", " + ms_text(c.low_ms) + " - " + ms_text(c.high_ms);
     r.message += ")";
   }
+  if (r.ranking_only) r.message += "; times uncertain beyond 10x: the ranking holds, the times do not";
 }
 
 }  // namespace volperf::plan

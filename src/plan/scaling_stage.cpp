@@ -8,6 +8,7 @@
 #include "plan/gpu_stage.hpp"
 #include "plan/measured.hpp"
 #include "plan/subset.hpp"
+#include "plan/transfer_errors.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -24,34 +25,64 @@ std::string fixed1(double v) {
   return buf;
 }
 
-// Imported cross-GPU timings (every external source), GPUs only.
-model::Dataset imported_gpus(const store::Database& db) {
-  const auto all = model::load_dataset(db, {.source = std::nullopt, .device_type = "gpu", .image_pixels = std::nullopt});
-  return subset(all, [](const model::Device&, const model::Workload& w) { return w.source != "collected"; });
+// Imported timings (every external source) of the device types the scaling goes between.
+model::Dataset imported(const store::Database& db, bool with_cpus) {
+  const auto all = model::load_dataset(db, {.source = std::nullopt, .device_type = std::nullopt, .image_pixels = std::nullopt});
+  return subset(all, [with_cpus](const model::Device& d, const model::Workload& w) {
+    return w.source != "collected" && (d.device_type == "gpu" || (with_cpus && d.device_type == "cpu"));
+  });
 }
 
-void add_proxy(const store::Database& db, CvCache& cache, GpuStage& s) {
-  const auto external = imported_gpus(db);
-  if (external.devices.size() < std::size_t(min_model_gpus)) {
-    s.warnings.push_back("no proxy error band: no imported cross-GPU timings (e.g. 'volperf import --format aiwc "
-                         "--devices db/external/aiwc/aiwc-devices.csv --timings db/external/aiwc/aiwc-kernel-times.csv')");
+std::size_t count_type(const model::Dataset& data, const std::string& type) {
+  std::size_t n = 0;
+  for (const auto& d : data.devices) n += d.device_type == type;
+  return n;
+}
+
+// The error of the scaling this plan performs, measured on imported timings by the same rule: CPU to
+// GPU when only CPUs were measured (every imported CPU scaled to every imported GPU by bandwidth), GPU
+// to GPU otherwise (the naive bandwidth-ratio model leaving out one GPU at a time).
+void add_proxy(const store::Database& db, CvCache& cache, GpuStage& s, bool from_cpu) {
+  const auto external = imported(db, from_cpu);
+  const std::size_t gpus = count_type(external, "gpu"), cpus = count_type(external, "cpu");
+  const char* import_hint = " (e.g. 'volperf import --format aiwc --devices db/external/aiwc/aiwc-devices.csv "
+                            "--timings db/external/aiwc/aiwc-kernel-times.csv')";
+  if (gpus < std::size_t(min_model_gpus) || (from_cpu && cpus == 0)) {
+    s.warnings.push_back(std::string(from_cpu ? "no CPU-to-GPU error band: no imported timings of both CPUs and GPUs"
+                                              : "no proxy error band: no imported cross-GPU timings") +
+                         import_hint + "; no confidence can be given");
     return;
   }
-  const auto cv = cache.get("naive-ratio", external, model::Scheme::Logo, "external-gpu");
-  s.band = ErrorBand(cv.log_errors);
   ErrorSource e;
   e.kind = "proxy";
-  e.model = "naive-ratio";
-  e.data = "imported cross-GPU timings (not ray casting)";
   e.devices = external.devices.size();
-  e.timings = cv.rows;
-  e.errors = cv.log_errors.size();
-  e.median_rel_error = cv.median_rel_error;
-  e.from_cache = cv.from_cache;
-  e.cv_ms = cv.cv_ms;
-  e.description = "proxy: the naive bandwidth-ratio model's leave-one-GPU-out errors on " +
-                  std::to_string(e.devices) + " imported GPUs (" + std::to_string(e.timings) +
-                  " timings of other kernels), not on ray casting";
+  if (from_cpu) {
+    const TransferErrors t = cpu_to_gpu_errors(external);
+    s.band = ErrorBand(t.log_errors);
+    e.transfer = "cpu-to-gpu";
+    e.model = "bandwidth-ratio";
+    e.data = "imported CPU and GPU timings (not ray casting)";
+    e.timings = e.errors = t.log_errors.size();
+    e.median_rel_error = s.band.median_relative_error();
+    e.coverage_80 = t.coverage_80;
+    e.description = "CPU to GPU: the bandwidth-ratio rule's errors scaling each of " + std::to_string(t.cpus) +
+                    " imported CPUs to each of " + std::to_string(t.gpus) + " imported GPUs (" +
+                    std::to_string(e.errors) + " pairs of other kernels), not on ray casting";
+  } else {
+    const auto cv = cache.get("naive-ratio", external, model::Scheme::Logo, "external-gpu");
+    s.band = ErrorBand(cv.log_errors);
+    e.transfer = "gpu-to-gpu";
+    e.model = "naive-ratio";
+    e.data = "imported cross-GPU timings (not ray casting)";
+    e.timings = cv.rows;
+    e.errors = cv.log_errors.size();
+    e.median_rel_error = cv.median_rel_error;
+    e.coverage_80 = cv.coverage_80;
+    e.from_cache = cv.from_cache;
+    e.cv_ms = cv.cv_ms;
+    e.description = "GPU to GPU: the naive bandwidth-ratio model's leave-one-GPU-out errors on " + std::to_string(gpus) +
+                    " imported GPUs (" + std::to_string(e.timings) + " timings of other kernels), not on ray casting";
+  }
   s.sources.push_back(e);
 }
 
@@ -75,7 +106,7 @@ GpuStage scaling_stage(const store::Database& db, CvCache& cache, const model::D
     throw Error(ErrorKind::Input, db.path() +
                                       ": no measured device has a bandwidth to scale by; run 'volperf collect' "
                                       "with its micro-benchmarks (not --no-bench)");
-  add_proxy(db, cache, s);
+  add_proxy(db, cache, s, !any_gpu);
 
   auto shared = std::make_shared<std::vector<Anchor>>(std::move(anchors));
   s.predict = [shared, any_gpu](const CatalogGpu& gpu) {

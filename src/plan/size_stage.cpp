@@ -77,6 +77,8 @@ SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   if (out.used_fit) {
     const auto cv = cache.get(size_model, data, model::Scheme::Lovo, "raycast-size");
     out.source.kind = "size-fit-cv";
+    out.source.transfer = "volume-to-volume";
+    out.source.coverage_80 = cv.coverage_80;
     out.source.model = size_model;
     out.source.data = "collected ray-caster timings, leave one volume out";
     out.source.devices = data.devices.size();

@@ -20,7 +20,7 @@ td.n{text-align:right}th{background:#f3f3f3}details{margin:.5em 0}figure{margin:
 figcaption{font-size:13px;color:#555;max-width:760px}.note{color:#555;font-size:13px})";
 
 // The thesis model answering this question, for the comparison plots.
-std::string thesis_model(model::Scheme s) { return s == model::Scheme::Logo ? "thesis-unseen-gpu" : "thesis-unseen-volume"; }
+std::string thesis_model(model::Scheme s) { return s == model::Scheme::Lovo ? "thesis-unseen-volume" : "thesis-unseen-gpu"; }
 
 std::vector<const model::Validation*> compared(const Report& r) {
   std::vector<const model::Validation*> out;
@@ -110,12 +110,12 @@ void figure(std::ostringstream& s, const std::string& chart, const std::string& 
 
 void summary_table(std::ostringstream& s, const Report& r) {
   s << "<table><tr><th>model</th><th>median rel. error</th><th>mean rel. error</th><th>R&sup2; (ms)</th>"
-       "<th>R&sup2; (log)</th><th>predicted</th><th>fit + CV ms</th></tr>\n";
+       "<th>R&sup2; (log)</th><th>coverage 80</th><th>predicted</th><th>fit + CV ms</th></tr>\n";
   for (const auto& v : r.validations) {
     const auto& m = v.summary;
     s << "<tr><td>" << escape(m.model) << "</td><td class=n>" << percent(m.median_rel_error) << "</td><td class=n>"
       << percent(m.mean_rel_error) << "</td><td class=n>" << fixed(m.r2, 3) << "</td><td class=n>" << fixed(m.r2_log, 3)
-      << "</td><td class=n>" << m.predicted << "/" << m.rows << "</td><td class=n>" << fixed(m.fit_ms, 0) << "</td></tr>\n";
+      << "</td><td class=n>" << fixed(m.coverage_80, 2) << "</td><td class=n>" << m.predicted << "/" << m.rows << "</td><td class=n>" << fixed(m.fit_ms, 0) << "</td></tr>\n";
   }
   s << "</table>\n";
 }
@@ -141,12 +141,13 @@ void detail_tables(std::ostringstream& s, const Report& r) {
       s << "<tr><td>" << escape(f.held_out) << "</td><td>" << escape(kept) << "</td><td class=n>" << fixed(f.train_r2, 3)
         << "</td><td class=n>" << fixed(f.test_r2, 3) << "</td><td class=n>" << percent(f.median_rel_error) << "</td></tr>\n";
     }
-    s << "</table><table><tr><th>device</th><th>workload</th><th>measured ms</th><th>predicted ms</th><th>rel. error</th></tr>\n";
+    s << "</table><table><tr><th>device</th><th>workload</th><th>measured ms</th><th>predicted ms</th><th>80 % interval ms</th><th>rel. error</th></tr>\n";
     for (const auto& p : v.predictions) {
       const auto& o = d.rows[p.row];
       s << "<tr><td>" << escape(d.devices[std::size_t(o.device)].name) << "</td><td>"
         << escape(d.workloads[std::size_t(o.workload)].name) << "</td><td class=n>" << fixed(p.measured_ms, 4)
-        << "</td><td class=n>" << fixed(p.predicted_ms, 4) << "</td><td class=n>" << percent(p.rel_error) << "</td></tr>\n";
+        << "</td><td class=n>" << fixed(p.predicted_ms, 4) << "</td><td class=n>" << fixed(p.low_ms, 4) << " - "
+        << fixed(p.high_ms, 4) << "</td><td class=n>" << percent(p.rel_error) << "</td></tr>\n";
     }
     s << "</table></details>\n";
   }
@@ -156,12 +157,12 @@ void detail_tables(std::ostringstream& s, const Report& r) {
 
 std::string to_html(const Report& r) {
   std::ostringstream s;
-  s << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(title(r.scheme))
-    << "</title><style>" << style << "</style></head><body>\n<h1>" << escape(title(r.scheme)) << "</h1>\n";
+  s << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(title(r))
+    << "</title><style>" << style << "</style></head><body>\n<h1>" << escape(title(r)) << "</h1>\n";
   s << "<p class=note>" << r.data->devices.size() << " devices, " << r.data->workloads.size() << " workloads, "
     << r.data->rows.size() << " timings from " << escape(r.database) << (r.filter.empty() ? "" : " (" + escape(r.filter) + ")")
     << ". Generated " << escape(r.generated_at) << " by volperf " << escape(r.tool_version) << ".</p>\n<p>"
-    << escape(how_to_read(r.scheme)) << "</p>\n<h2>Summary</h2>\n";
+    << escape(how_to_read(r)) << "</p>\n<h2>Summary</h2>\n";
   summary_table(s, r);
   if (const auto* best = r.best()) s << "<p>Best model: <b>" << escape(best->summary.model) << "</b>.</p>\n";
   figure(s, svg::render(summary_chart(r)), "Bars above 200 % are clipped and labelled with their value.");

@@ -33,12 +33,15 @@ nlohmann::json to_json(const Report& r) {
                        {"workload", d.workloads[std::size_t(o.workload)].name},
                        {"measured_ms", p.measured_ms},
                        {"predicted_ms", json_number(p.predicted_ms)},
+                       {"low_ms", json_number(p.low_ms)},
+                       {"high_ms", json_number(p.high_ms)},
                        {"rel_error", json_number(p.rel_error)}});
     }
     summary.push_back({{"model", s.model},
                        {"median_rel_error", json_number(s.median_rel_error)},
                        {"mean_rel_error", json_number(s.mean_rel_error)},
                        {"r2", json_number(s.r2)},
+                       {"coverage_80", json_number(s.coverage_80)},
                        {"fit_ms", s.fit_ms}});
     nlohmann::json by_vendor = nlohmann::json::object();
     for (const auto& [vendor, e] : s.median_by_vendor) by_vendor[vendor] = json_number(e);
@@ -52,7 +55,8 @@ nlohmann::json to_json(const Report& r) {
     for (const auto& f : v.folds)
       features.push_back({{"model", s.model}, {"held_out", f.held_out}, {"kept_features", f.kept},
                           {"train_r2", json_number(f.train_r2)}, {"test_r2", json_number(f.test_r2)},
-                          {"median_rel_error", json_number(f.median_rel_error)}, {"fit_ms", f.fit_ms}});
+                          {"median_rel_error", json_number(f.median_rel_error)}, {"fit_ms", f.fit_ms},
+                          {"inner_errors", f.inner_errors}});
   }
   nlohmann::json ablation = nlohmann::json::array();
   for (const auto& a : r.ablation)
@@ -60,8 +64,8 @@ nlohmann::json to_json(const Report& r) {
                         {"train_r2", json_number(a.train_r2)}, {"test_r2", json_number(a.test_r2)},
                         {"median_rel_error", json_number(a.median_rel_error)}});
   const auto* best = r.best();
-  return {{"report", model::to_string(r.scheme)},
-          {"title", title(r.scheme)},
+  nlohmann::json out = {{"report", model::to_string(r.scheme)},
+          {"title", title(r)},
           {"database", r.database},
           {"filter", r.filter},
           {"generated_at", r.generated_at},
@@ -74,6 +78,8 @@ nlohmann::json to_json(const Report& r) {
           {"summary_detail", detail},
           {"fold_features", features},
           {"ablation", ablation}};
+  if (r.scheme == model::Scheme::Transfer) out["from"] = r.from_type, out["to"] = r.to_type;
+  return out;
 }
 
 }  // namespace volperf::report

@@ -25,21 +25,21 @@ std::string to_markdown(const Report& r) {
   std::set<std::string> vendors;
   for (const auto& dev : d.devices) vendors.insert(dev.vendor);
   std::ostringstream s;
-  s << "# " << title(r.scheme) << "\n\n";
+  s << "# " << title(r) << "\n\n";
   s << "Data: " << d.devices.size() << " devices (" << join({vendors.begin(), vendors.end()}) << "), "
     << d.workloads.size() << " workloads, " << d.rows.size() << " timings from `" << r.database << "`"
     << (r.filter.empty() ? "" : " (" + r.filter + ")") << ". Generated " << r.generated_at << " by volperf "
-    << r.tool_version << ".\n\n" << how_to_read(r.scheme) << "\n\n";
+    << r.tool_version << ".\n\n" << how_to_read(r) << "\n\n";
 
-  s << "## Summary\n\n| model | median rel. error | mean rel. error | R^2 (ms) | R^2 (log) | predicted | fit + CV ms |";
+  s << "## Summary\n\n| model | median rel. error | mean rel. error | R^2 (ms) | R^2 (log) | coverage 80 | predicted | fit + CV ms |";
   for (const auto& v : vendors) s << " median " << cell(v) << " |";
-  s << "\n|---|---:|---:|---:|---:|---:|---:|";
+  s << "\n|---|---:|---:|---:|---:|---:|---:|---:|";
   for (std::size_t i = 0; i < vendors.size(); ++i) s << "---:|";
   s << "\n";
   for (const auto& v : r.validations) {
     const auto& m = v.summary;
     s << "| " << m.model << " | " << percent(m.median_rel_error) << " | " << percent(m.mean_rel_error) << " | "
-      << fixed(m.r2, 3) << " | " << fixed(m.r2_log, 3) << " | " << m.predicted << "/" << m.rows << " | "
+      << fixed(m.r2, 3) << " | " << fixed(m.r2_log, 3) << " | " << fixed(m.coverage_80, 2) << " | " << m.predicted << "/" << m.rows << " | "
       << fixed(m.fit_ms, 0) << " |";
     for (const auto& vendor : vendors) {
       const auto it = m.median_by_vendor.find(vendor);
@@ -70,14 +70,15 @@ std::string to_markdown(const Report& r) {
         << fixed(a.test_r2, 3) << " | " << percent(a.median_rel_error) << " |\n";
   }
 
-  s << "\n## Held-out predictions\n\n| model | device | workload | measured ms | predicted ms | rel. error |\n"
-       "|---|---|---|---:|---:|---:|\n";
+  s << "\n## Held-out predictions\n\n| model | device | workload | measured ms | predicted ms | 80 % interval ms | "
+       "rel. error |\n|---|---|---|---:|---:|---:|---:|\n";
   for (const auto& v : r.validations)
     for (const auto& p : v.predictions) {
       const auto& o = d.rows[p.row];
       s << "| " << v.summary.model << " | " << cell(d.devices[std::size_t(o.device)].name) << " | "
         << cell(d.workloads[std::size_t(o.workload)].name) << " | " << fixed(p.measured_ms, 4) << " | "
-        << fixed(p.predicted_ms, 4) << " | " << percent(p.rel_error) << " |\n";
+        << fixed(p.predicted_ms, 4) << " | " << fixed(p.low_ms, 4) << " - " << fixed(p.high_ms, 4) << " | "
+        << percent(p.rel_error) << " |\n";
     }
   return s.str();
 }

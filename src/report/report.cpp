@@ -23,16 +23,25 @@ std::string fixed(double value, int decimals) {
   return buf;
 }
 
-std::string title(model::Scheme scheme) {
-  return scheme == model::Scheme::Logo ? "Leave one GPU out: predicting an unseen GPU"
-                                       : "Leave one workload out: predicting an unseen volume or input size";
+std::string title(const Report& r) {
+  if (r.scheme == model::Scheme::Transfer)
+    return "Transfer: predicting " + r.to_type + " devices from timings on " + r.from_type + " devices";
+  return r.scheme == model::Scheme::Logo ? "Leave one GPU out: predicting an unseen GPU"
+                                         : "Leave one workload out: predicting an unseen volume or input size";
 }
 
-std::string how_to_read(model::Scheme scheme) {
-  const std::string held = scheme == model::Scheme::Logo ? "one GPU (device)" : "one workload (volume, or one kernel size)";
+std::string how_to_read(const Report& r) {
+  const std::string held = r.scheme == model::Scheme::Logo   ? "one GPU (device)"
+                           : r.scheme == model::Scheme::Lovo ? "one workload (volume, or one kernel size)"
+                                                             : "the " + r.to_type + " timings of one workload (its " +
+                                                                   r.from_type + " timings stay in training, as a "
+                                                                   "workload measured on " + r.from_type + "s only)";
   return "Each fold holds out " + held +
          ", fits every model on the rest (choosing its features by a cross-validation inside that training "
-         "set only) and predicts the held-out timings. Relative error is |predicted - measured| / measured; "
+         "set only) and predicts the held-out timings. Every prediction carries an 80 % interval made of the "
+         "errors of that inner cross-validation only (its 10th and 90th percentile of measured / predicted); "
+         "'coverage 80' is the share of held-out measurements inside their interval (0.8 when the intervals "
+         "mean what they say). Relative error is |predicted - measured| / measured; "
          "the median is the headline figure, the mean shows the tail. R^2 is over all held-out predictions "
          "in ms (dominated by the slowest workloads) and in log ms (every workload counts alike). "
          "'fit + CV' is the wall time of all fits and predictions of the cross-validation on this machine. "
@@ -56,10 +65,12 @@ const model::Validation* Report::best() const {
   return best;
 }
 
-Report build(const model::Dataset& data, model::Scheme scheme, const std::vector<std::string>& models,
+Report build(const model::Dataset& data, const model::FitContext& context, const std::vector<std::string>& models,
              bool with_ablation) {
+  const model::Scheme scheme = context.selection;
   Report r;
   r.scheme = scheme;
+  if (scheme == model::Scheme::Transfer) r.from_type = context.from_type, r.to_type = context.to_type;
   r.data = &data;
   r.generated_at = util::utc_now_iso8601();
   r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
@@ -69,9 +80,9 @@ Report build(const model::Dataset& data, model::Scheme scheme, const std::vector
       continue;
     }
     log::progress("cross-validating " + name);
-    r.validations.push_back(model::cross_validate(name, data, scheme));
+    r.validations.push_back(model::cross_validate(name, data, context));
   }
-  if (with_ablation) {
+  if (with_ablation && scheme != model::Scheme::Transfer) {
     log::progress("ablation");
     r.ablation = model::ablation(data, scheme);
   }

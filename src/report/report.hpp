@@ -13,6 +13,7 @@ namespace volperf::report {
 
 struct Report {
   model::Scheme scheme = model::Scheme::Logo;
+  std::string from_type, to_type;  // Transfer: the device types trained from and predicted
   std::string database, filter;    // where the data came from
   std::string generated_at, tool_version;
   const model::Dataset* data = nullptr;
@@ -25,7 +26,8 @@ struct Report {
   const model::Validation* find(const std::string& model) const;
 };
 
-Report build(const model::Dataset& data, model::Scheme scheme, const std::vector<std::string>& models,
+// `context` names the scheme (and for Transfer the device types); Transfer has no ablation.
+Report build(const model::Dataset& data, const model::FitContext& context, const std::vector<std::string>& models,
              bool with_ablation);
 
 nlohmann::json to_json(const Report& report);
@@ -33,8 +35,8 @@ std::string to_markdown(const Report& report);
 std::string to_html(const Report& report);
 
 // Titles and the short guide shared by the formats.
-std::string title(model::Scheme scheme);
-std::string how_to_read(model::Scheme scheme);
+std::string title(const Report& report);
+std::string how_to_read(const Report& report);
 std::string percent(double fraction, int decimals = 1);  // "12.3 %", "-" for NaN
 std::string fixed(double value, int decimals);            // "-" for NaN
 

@@ -16,11 +16,14 @@ nlohmann::json validations(const Summary& s, const std::vector<model::Validation
                              {"volume", s.data.workloads[std::size_t(o.workload)].name},
                              {"measured_ms", p.measured_ms},
                              {"predicted_ms", json_number(p.predicted_ms)},
+                             {"low_ms", json_number(p.low_ms)},
+                             {"high_ms", json_number(p.high_ms)},
                              {"rel_error", json_number(p.rel_error)}});
     }
     out.push_back({{"model", v.summary.model},
                    {"median_rel_error", json_number(v.summary.median_rel_error)},
                    {"mean_rel_error", json_number(v.summary.mean_rel_error)},
+                   {"coverage_80", json_number(v.summary.coverage_80)},
                    {"predicted", v.summary.predicted},
                    {"rows", v.summary.rows},
                    {"fit_ms", v.summary.fit_ms},

@@ -21,10 +21,10 @@ const model::Validation* by_name(const std::vector<model::Validation>& list, con
 }  // namespace
 
 TextTable speed_vs_error_table(const Summary& s) {
-  TextTable t{{"model", "GPU held out: median error", "mean", "predicted", "fit + CV ms", "volume held out: median error",
-               "mean", "predicted", "fit + CV ms"},
+  TextTable t{{"model", "GPU held out: median error", "mean", "coverage 80", "predicted", "fit + CV ms",
+               "volume held out: median error", "mean", "coverage 80", "predicted", "fit + CV ms"},
               {},
-              {false, true, true, true, true, true, true, true, true}};
+              {false, true, true, true, true, true, true, true, true, true, true}};
   std::vector<std::string> names;
   for (const auto* list : {&s.logo, &s.lovo})
     for (const auto& v : *list)
@@ -34,11 +34,11 @@ TextTable speed_vs_error_table(const Summary& s) {
     for (const auto* list : {&s.logo, &s.lovo}) {
       const auto* v = by_name(*list, name);
       if (!v) {
-        row.insert(row.end(), {"n/a", "", "", ""});
+        row.insert(row.end(), {"n/a", "", "", "", ""});
         continue;
       }
       const auto& m = v->summary;
-      row.insert(row.end(), {percent(m.median_rel_error), percent(m.mean_rel_error),
+      row.insert(row.end(), {percent(m.median_rel_error), percent(m.mean_rel_error), fixed(m.coverage_80, 2),
                              std::to_string(m.predicted) + "/" + std::to_string(m.rows), fixed(m.fit_ms, 1)});
     }
     t.rows.push_back(row);

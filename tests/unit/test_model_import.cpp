@@ -1,5 +1,6 @@
 // volperf import: error cases leave the database byte-for-byte as it was; the AIWC files import.
 #include <catch2/catch.hpp>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "store/database.hpp"
@@ -85,7 +86,7 @@ TEST_CASE("import keeps sources apart, fingerprints devices by source and replac
                           "AND architecture = 'Pascal' AND price_usd = 599") == 1);
 }
 
-TEST_CASE("the AIWC files import with --format aiwc, skipping the CPUs without spec rows", "[model]") {
+TEST_CASE("the AIWC files import with --format aiwc, skipping devices without spec rows", "[model]") {
   TempDir dir;
   const std::string db = dir.file("v.sqlite");
   const std::string files = " --devices " + aiwc("aiwc-devices.csv") + " --timings " + aiwc("aiwc-kernel-times.csv");
@@ -93,14 +94,25 @@ TEST_CASE("the AIWC files import with --format aiwc, skipping the CPUs without s
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["source"] == "aiwc");
-  CHECK(j["devices_added"] == 11);
-  CHECK(j["timings"] == 11 * 104);
-  CHECK(j["warnings"].size() == 4);  // the four CPUs have no spec rows
-  CHECK_THAT(r.err, Catch::Contains("skipped 104 timings of device 'knl'"));
+  CHECK(j["devices_added"] == 15);  // 11 GPUs and 4 CPUs
+  CHECK(j["timings"] == 15 * 104);
+  CHECK(j["warnings"].empty());
+  {  // the same devices file without its CPU rows: their timings are skipped with one warning each
+    std::string without_cpus, line;
+    std::istringstream in(volperf::test::read_file(aiwc("aiwc-devices.csv")));
+    while (std::getline(in, line))
+      if (line.find(",cpu,") == std::string::npos) without_cpus += line + "\n";
+    volperf::test::write_file(dir.file("gpus.csv"), without_cpus);
+    const auto g = run_volperf("--db " + dir.file("g.sqlite") + " --json import --format aiwc --devices " +
+                               dir.file("gpus.csv") + " --timings " + aiwc("aiwc-kernel-times.csv"));
+    REQUIRE(g.exit_code == 0);
+    CHECK(nlohmann::json::parse(g.out)["warnings"].size() == 4);
+    CHECK_THAT(g.err, Catch::Contains("skipped 104 timings of device 'knl'"));
+  }
   auto handle = volperf::store::Database::open(db, {.create = false, .read_only = true});
   CHECK(handle.scalar_int("SELECT count(DISTINCT workload) FROM external_timing") == 104);
   CHECK(handle.scalar_int("SELECT count(*) FROM external_timing WHERE workload = 'kmeans/invert_mapping/tiny' "
-                          "AND workload_bytes = 5760") == 11);
+                          "AND workload_bytes = 5760") == 15);
 
   const auto plain = run_volperf("--db " + dir.file("p.sqlite") + " import" + files);
   CHECK(plain.exit_code == 3);

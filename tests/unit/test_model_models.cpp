@@ -60,7 +60,9 @@ Dataset aiwc(TempDir& dir) {
   const auto r = run_volperf("--db " + db + " import --format aiwc --devices " + src + "aiwc-devices.csv --timings " + src +
                              "aiwc-kernel-times.csv");
   REQUIRE(r.exit_code == 0);
-  return load_dataset(volperf::store::Database::open(db, {.create = false, .read_only = true}));
+  // The GPUs: these tests are about the unseen-GPU question among GPUs (the CPUs are the transfer's).
+  return load_dataset(volperf::store::Database::open(db, {.create = false, .read_only = true}),
+                      {.source = std::nullopt, .device_type = "gpu", .image_pixels = std::nullopt});
 }
 
 }  // namespace

@@ -35,10 +35,12 @@ TEST_CASE("report logo --format json has exactly the documented fold and summary
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("wrote " + dir.file("out") + "/logo.json"));
   const auto j = nlohmann::json::parse(read_file(dir.file("out/logo.json")));
-  REQUIRE(j["folds"].size() == 2 * 1144);
-  CHECK(keys(j["folds"][0]) == std::set<std::string>{"model", "device", "workload", "measured_ms", "predicted_ms", "rel_error"});
+  REQUIRE(j["folds"].size() == 2 * 15 * 104);  // 11 GPUs and 4 CPUs
+  CHECK(keys(j["folds"][0]) == std::set<std::string>{"model", "device", "workload", "measured_ms", "predicted_ms",
+                                                     "low_ms", "high_ms", "rel_error"});
   REQUIRE(j["summary"].size() == 2);
-  CHECK(keys(j["summary"][0]) == std::set<std::string>{"model", "median_rel_error", "mean_rel_error", "r2", "fit_ms"});
+  CHECK(keys(j["summary"][0]) ==
+        std::set<std::string>{"model", "median_rel_error", "mean_rel_error", "r2", "coverage_80", "fit_ms"});
   CHECK(j["summary"][0]["model"] == "thesis-unseen-gpu");
   // The summary agrees with the folds it summarises.
   std::vector<double> errors;
@@ -47,8 +49,41 @@ TEST_CASE("report logo --format json has exactly the documented fold and summary
   std::sort(errors.begin(), errors.end());
   const double median = 0.5 * (errors[errors.size() / 2 - 1] + errors[errors.size() / 2]);
   CHECK(j["summary"][1]["median_rel_error"].get<double>() == Approx(median));
-  CHECK(j["fold_features"].size() == 2 * 11);
+  CHECK(j["fold_features"].size() == 2 * 15);
   CHECK(j["best_model"] == "thesis-unseen-gpu");  // naive-ratio is a reference, never "best"
+}
+
+TEST_CASE("every scheme's JSON carries the intervals and their coverage; transfer predicts only GPUs", "[model]") {
+  TempDir dir;
+  const std::string db = import_aiwc(dir);
+  for (const char* scheme : {"logo", "lovo", "transfer --from cpu --to gpu"}) {
+    INFO(scheme);
+    const auto r = run_volperf("--db " + db + " report " + scheme + " --format json --model naive-ratio --no-ablation --out " +
+                               dir.file("out"));
+    REQUIRE(r.exit_code == 0);
+    const std::string name = std::string(scheme).substr(0, std::string(scheme).find(' '));
+    const auto j = nlohmann::json::parse(read_file(dir.file("out/" + name + ".json")));
+    CHECK(j["report"] == name);
+    REQUIRE(!j["folds"].empty());
+    std::size_t inside = 0, with = 0;
+    for (const auto& f : j["folds"]) {
+      REQUIRE((f.contains("low_ms") && f.contains("high_ms")));
+      if (!f["low_ms"].is_number() || !f["predicted_ms"].is_number()) continue;
+      ++with;
+      const double lo = f["low_ms"], hi = f["high_ms"], m = f["measured_ms"];
+      CHECK(lo <= hi);
+      inside += lo <= m && m <= hi;
+    }
+    REQUIRE(with > 0);
+    REQUIRE(j["summary"][0]["coverage_80"].is_number());
+    CHECK(j["summary"][0]["coverage_80"].get<double>() == Approx(double(inside) / double(with)));
+  }
+  const auto t = nlohmann::json::parse(read_file(dir.file("out/transfer.json")));
+  CHECK(t["from"] == "cpu");
+  CHECK(t["to"] == "gpu");
+  CHECK(t["folds"].size() == 11u * 104u);  // every GPU timing, each predicted with its kernel's GPU times held out
+  CHECK(run_volperf("--db " + db + " report transfer --from gpu --to gpu --out " + dir.file("out")).exit_code == 2);
+  CHECK(run_volperf("--db " + db + " report transfer --from accelerator --out " + dir.file("out")).exit_code == 3);
 }
 
 TEST_CASE("report lovo writes self-contained HTML and Markdown with the ablation table", "[model]") {

@@ -125,14 +125,18 @@ TEST_CASE("plan adds a labelled proxy band from imported cross-GPU timings", "[p
   CHECK(j["basis"]["validated"] == false);
   REQUIRE(j["basis"]["errors"].size() == 1);
   CHECK(j["basis"]["errors"][0]["kind"] == "proxy");
-  CHECK(j["basis"]["errors"][0]["model"] == "naive-ratio");
-  CHECK(j["basis"]["errors"][0]["devices"] == 11);
+  CHECK(j["basis"]["errors"][0]["model"] == "bandwidth-ratio");
+  // Only a CPU was measured: the band is the CPU-to-GPU transfer's, on the 4 AIWC CPUs and 11 GPUs.
+  CHECK(j["basis"]["errors"][0]["transfer"] == "cpu-to-gpu");
+  CHECK(j["basis"]["errors"][0]["devices"] == 15);
+  CHECK(j["basis"]["errors"][0]["coverage_80"].is_number());
   double ratio_low = 0;
   for (const auto& row : j["rows"]) {
     if (row["source"] != "catalog") continue;
     CHECK(row["interval_basis"] == "proxy");
     const double p = row["predicted_ms"], lo = row["low_ms"], hi = row["high_ms"];
-    CHECK((lo < p && p < hi));
+    // Scaling a CPU by bandwidth predicts GPUs too fast on AIWC: the interval may lie wholly above it.
+    CHECK((lo < hi && p < hi));
     if (ratio_low == 0) ratio_low = lo / p;
     CHECK(lo / p == Approx(ratio_low));  // one error distribution for every GPU
     const double c = row["confidence"];
@@ -140,6 +144,39 @@ TEST_CASE("plan adds a labelled proxy band from imported cross-GPU timings", "[p
   }
   // The point estimate is the same arithmetic with or without the band.
   CHECK(row_named(j, "Test A")["predicted_ms"].get<double>() == Approx(16.0));
+}
+
+TEST_CASE("a CPU-only plan's confidence is what its CPU-to-GPU transfer errors support", "[plan]") {
+  SingleDevice s;
+  // Imported kernels whose GPU times are 8x what the bandwidth ratio from a CPU says (+-5 %): the known
+  // error of the transfer this plan performs.
+  std::string devices = "device,vendor,name,device_type,stream_processors,bandwidth_gbs,boost_clock_mhz,fp32_gflops\n",
+              timings = "device,workload,time_ms\n";
+  const double bws[] = {20, 40, 80, 200, 400, 800, 1600};
+  for (int d = 0; d < 7; ++d) {
+    const bool cpu = d < 3;
+    devices += "x" + std::to_string(d) + ",Intel,X" + std::to_string(d) + "," + (cpu ? "cpu" : "gpu") + ",64," +
+               std::to_string(bws[d]) + ",1000,100\n";
+    for (int w = 0; w < 6; ++w)
+      timings += "x" + std::to_string(d) + ",k/" + std::to_string(w) + "," +
+                 std::to_string((1 + w) * 1000 / bws[d] * (cpu ? 1.0 : 8.0 * (1 + 0.05 * std::sin(d + 3.0 * w)))) + "\n";
+  }
+  test::write_file(s.dir.file("d.csv"), devices);
+  test::write_file(s.dir.file("t.csv"), timings);
+  REQUIRE(run_volperf("--db " + s.db + " import --source known --devices " + s.dir.file("d.csv") + " --timings " +
+                      s.dir.file("t.csv"))
+              .exit_code == 0);
+  // Test A: 16 ms by the bandwidth ratio, so 8 x 16 = 128 ms in truth; a 50 ms budget is not met.
+  const Json j = s.plan("--volume " + s.volume + " --image 512x512 --budget-ms 50 --catalog " + s.catalog);
+  REQUIRE(j["basis"]["errors"].size() == 1);
+  CHECK(j["basis"]["errors"][0]["transfer"] == "cpu-to-gpu");
+  CHECK(j["basis"]["errors"][0]["median_rel_error"].get<double>() == Approx(7.0 / 8).margin(0.01));
+  const Json& a = row_named(j, "Test A");
+  CHECK(a["predicted_ms"].get<double>() == Approx(16.0));
+  CHECK(a["confidence"].get<double>() == 0.0);
+  CHECK(a["low_ms"].get<double>() > 16.0 * 7);  // the interval sits where the GPU really is
+  for (const auto& row : j["rows"])
+    if (row["source"] == "catalog") CHECK(row["confidence"].get<double>() <= (row["predicted_ms"].get<double>() * 7.5 >= 50 ? 0 : 1));
 }
 
 TEST_CASE("plan ranks every catalog GPU and measured device, monotone in predicted time", "[plan]") {

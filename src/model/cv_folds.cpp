@@ -1,0 +1,198 @@
+// The outer folds of a cross-validation, run on every core, each with its 80 % interval from the
+// errors of its own inner cross-validation (the training rows only).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "model/selection.hpp"
+#include "model/validate.hpp"
+
+namespace volperf::model {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Transfer: only the rows of the two device types take part.
+bool takes_part(const Dataset& data, std::size_t row, const FitContext& c) {
+  if (c.selection != Scheme::Transfer) return true;
+  const auto& type = data.devices[std::size_t(data.rows[row].device)].device_type;
+  return type == c.from_type || type == c.to_type;
+}
+
+struct Fold {
+  int group = 0;
+  std::vector<std::size_t> train, test;
+};
+
+std::vector<Fold> make_folds(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext& c) {
+  std::map<int, std::vector<std::size_t>> groups;
+  for (std::size_t r : rows) groups[group_of(data, r, c)].push_back(r);
+  std::vector<Fold> folds;
+  for (const auto& [group, test] : groups) {
+    if (group < 0) continue;  // never held out (Transfer: the source devices)
+    Fold f{group, {}, test};
+    for (std::size_t r : rows)
+      if (group_of(data, r, c) != group) f.train.push_back(r);
+    folds.push_back(std::move(f));
+  }
+  return folds;
+}
+
+// The plain inner cross-validation a model without its own inner errors gets: the same folds on the
+// training rows, the model refitted for each (its own selection included).
+double median_of_finite(std::vector<double> v);
+
+std::vector<double> plain_inner_errors(const ModelFactory& make, const Dataset& data,
+                                       const std::vector<std::size_t>& train, const FitContext& c) {
+  std::vector<double> predicted, measured;
+  for (const Fold& f : make_folds(data, train, c)) {
+    auto m = make();
+    m->fit(data, f.train, c);
+    for (std::size_t r : f.test) {
+      const auto& o = data.rows[r];
+      predicted.push_back(m->predict_ms(data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]));
+      measured.push_back(o.time_ms);
+    }
+  }
+  return log_errors(predicted, measured);
+}
+
+struct FoldResult {
+  FoldInfo info;
+  std::vector<HeldOutPrediction> predictions;
+};
+
+FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fold, const FitContext& c,
+                   bool applicable) {
+  FoldResult out;
+  out.info.held_out = c.selection == Scheme::Logo ? data.devices[std::size_t(fold.group)].name
+                                                   : data.workloads[std::size_t(fold.group)].name;
+  const auto start = Clock::now();
+  std::vector<double> predicted(fold.test.size(), missing), inner;
+  if (applicable) {
+    auto model = make();
+    model->fit(data, fold.train, c);
+    out.info.kept = model->kept_features();
+    out.info.train_r2 = model->train_r2();
+    for (std::size_t k = 0; k < fold.test.size(); ++k) {
+      const auto& o = data.rows[fold.test[k]];
+      predicted[k] = model->predict_ms(data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]);
+    }
+    if (c.intervals) {
+      inner = model->inner_log_errors();
+      if (inner.empty()) inner = plain_inner_errors(make, data, fold.train, c);
+    }
+    std::sort(inner.begin(), inner.end());
+  }
+  out.info.fit_ms = ms_since(start);
+  out.info.inner_errors = inner.size();
+  const double tail = (1 - interval_coverage) / 2;
+  const double lo = stats::quantile(inner, tail), hi = stats::quantile(inner, 1 - tail);
+  std::vector<double> measured, errors;
+  for (std::size_t k = 0; k < fold.test.size(); ++k) {
+    HeldOutPrediction p{fold.test[k], data.rows[fold.test[k]].time_ms, predicted[k], missing, missing, missing};
+    if (std::isfinite(p.predicted_ms)) p.rel_error = relative_error(p.predicted_ms, p.measured_ms);
+    if (p.predicted_ms > 0 && std::isfinite(lo)) p.low_ms = p.predicted_ms * std::exp(lo), p.high_ms = p.predicted_ms * std::exp(hi);
+    measured.push_back(p.measured_ms);
+    errors.push_back(p.rel_error);
+    out.predictions.push_back(p);
+  }
+  out.info.test_r2 = held_out_r2(predicted, measured, false);
+  out.info.median_rel_error = median_of_finite(errors);
+  return out;
+}
+
+double median_of_finite(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  return v.empty() ? missing : stats::median(std::move(v));
+}
+
+std::string duration_text(double seconds) {
+  char buf[32];
+  if (seconds < 90) std::snprintf(buf, sizeof buf, "%.0f s", seconds);
+  else std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60);
+  return buf;
+}
+
+}  // namespace
+
+double held_out_r2(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs) {
+  double mean = 0, n = 0;
+  for (std::size_t i = 0; i < measured.size(); ++i)
+    if (std::isfinite(predicted[i]) && (!logs || predicted[i] > 0)) mean += logs ? std::log(measured[i]) : measured[i], ++n;
+  if (n < 2) return missing;
+  mean /= n;
+  double rss = 0, tss = 0;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    if (!std::isfinite(predicted[i]) || (logs && predicted[i] <= 0)) continue;
+    const double m = logs ? std::log(measured[i]) : measured[i], p = logs ? std::log(predicted[i]) : predicted[i];
+    rss += (p - m) * (p - m);
+    tss += (m - mean) * (m - mean);
+  }
+  return tss > 0 ? 1 - rss / tss : missing;
+}
+
+FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,
+                  const std::string& label) {
+  FitContext c = context;
+  if (!c.memo) c.memo = std::make_shared<FoldMemo>();
+  std::vector<std::size_t> rows;
+  for (std::size_t r = 0; r < data.rows.size(); ++r)
+    if (takes_part(data, r, c)) rows.push_back(r);
+  const std::vector<Fold> folds = make_folds(data, rows, c);
+  std::vector<FoldResult> results(folds.size());
+
+  // Folds are independent: a shared counter hands them out, each result lands in its own slot, so the
+  // answer does not depend on the number of threads or their timing.
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> shown{false};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto start = Clock::now();
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < folds.size();) {
+      try {
+        results[i] = run_one(make, data, folds[i], c, applicable);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = folds.size();
+        return;
+      }
+      const std::size_t finished = ++done;
+      const double elapsed = ms_since(start) / 1000;
+      if (elapsed > 1 && finished < folds.size())
+        shown = true, log::progress(label + ": fold " + std::to_string(finished) + "/" + std::to_string(folds.size()) + ", about " +
+                      duration_text(elapsed / double(finished) * double(folds.size() - finished)) + " left");
+    }
+  };
+  const std::size_t threads =
+      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<std::size_t>(folds.size(), 1));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (shown) log::progress_done();
+  if (failure) std::rethrow_exception(failure);
+
+  FoldRun run;
+  for (auto& r : results) {
+    run.predictions.insert(run.predictions.end(), r.predictions.begin(), r.predictions.end());
+    run.folds.push_back(std::move(r.info));
+  }
+  return run;
+}
+
+}  // namespace volperf::model

@@ -1,0 +1,128 @@
+// The fast cross-validation (rank updates, shared neighbour orders, folds on every core) against brute
+// force (every inner fold refitted from scratch), and the inner-fold intervals: for every model and
+// scheme, every fold's prediction and interval agree to 1e-9 and the features kept are identical;
+// intervals never see the row they are for.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "model/validate.hpp"
+
+using namespace volperf::model;
+
+namespace {
+
+// 10 devices (3 vendors, 3 of them CPUs, some with a measured bandwidth) x 2 kernels x 3 sizes:
+// time = work x speed x vendor effect x a deterministic wobble.
+Dataset small_fleet() {
+  Dataset d;
+  const char* vendors[] = {"NVIDIA", "AMD", "Intel"};
+  for (int i = 0; i < 10; ++i) {
+    Device v;
+    v.key = v.name = "d" + std::to_string(i);
+    v.vendor = vendors[i % 3];
+    v.device_type = i < 3 ? "cpu" : "gpu";
+    v.architecture = i % 2 ? "arch-a" : "arch-b";
+    v.vendor_bandwidth_gbs = i < 3 ? 30.0 + 20 * i : 150.0 * std::pow(1.35, i);
+    if (i % 4 == 1) v.measured_bandwidth_gbs = 0.8 * v.vendor_bandwidth_gbs;
+    v.stream_processors = i < 3 ? 16.0 * (i + 1) : 512.0 * (1 + (i * 7) % 9);
+    v.clock_mhz = 1000.0 + 150 * ((i * 5) % 7);
+    v.fp32_gflops = 2e-3 * v.stream_processors * v.clock_mhz * (1 + 0.3 * std::sin(1.3 * i));  // not collinear
+    d.devices.push_back(v);
+  }
+  for (const char* kernel : {"stream", "gemm"})
+    for (int s = 0; s < 3; ++s) {
+      Workload w;
+      w.name = std::string(kernel) + "/k/" + std::to_string(s);
+      w.family = std::string(kernel) + "/k";
+      w.source = "synthetic";
+      w.bytes = std::ldexp(1.0, 20 + 3 * s);
+      d.workloads.push_back(w);
+    }
+  for (int i = 0; i < 10; ++i)
+    for (int w = 0; w < 6; ++w) {
+      const auto& v = d.devices[std::size_t(i)];
+      const double compute = w >= 3 ? 0.5 : 0.05;
+      const double speed = 1 / v.vendor_bandwidth_gbs + compute / (v.stream_processors * v.clock_mhz * 1e-4);
+      const double wobble = std::exp(0.2 * std::sin(3.1 * i + 1.7 * w));
+      d.rows.push_back({i, w, d.workloads[std::size_t(w)].bytes * 1e-6 * speed * (1 + 0.2 * (i % 3)) * wobble + 0.01});
+    }
+  return d;
+}
+
+bool close(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
+}
+
+}  // namespace
+
+TEST_CASE("fast cross-validation equals brute-force refits for every model and scheme", "[model][cv]") {
+  const Dataset d = small_fleet();
+  int compared = 0;
+  for (const auto& name : model_names())
+    for (Scheme scheme : {Scheme::Logo, Scheme::Lovo, Scheme::Transfer}) {
+      if (!make_model(name)->handles(scheme)) continue;
+      FitContext fast{scheme}, exact{scheme};
+      exact.exact_refits = true;
+      const Validation a = cross_validate(name, d, fast), b = cross_validate(name, d, exact);
+      INFO(name << " " << to_string(scheme));
+      REQUIRE(a.predictions.size() == b.predictions.size());
+      REQUIRE(a.folds.size() == b.folds.size());
+      for (std::size_t i = 0; i < a.folds.size(); ++i) {
+        CHECK(a.folds[i].held_out == b.folds[i].held_out);
+        CHECK(a.folds[i].kept == b.folds[i].kept);
+        CHECK(a.folds[i].inner_errors == b.folds[i].inner_errors);
+      }
+      std::size_t with_interval = 0;
+      for (std::size_t i = 0; i < a.predictions.size(); ++i) {
+        const auto &p = a.predictions[i], &q = b.predictions[i];
+        CHECK(p.row == q.row);
+        CHECK(close(p.predicted_ms, q.predicted_ms));
+        CHECK(close(p.low_ms, q.low_ms));
+        CHECK(close(p.high_ms, q.high_ms));
+        with_interval += std::isfinite(p.low_ms);
+      }
+      CHECK(with_interval > 0);  // the comparison covers intervals, not only NaNs
+      CHECK(a.summary.coverage_80 == b.summary.coverage_80);
+      ++compared;
+    }
+  CHECK(compared >= 10);
+}
+
+TEST_CASE("an interval is made of the inner folds' errors only, never of the row it is for", "[model][cv]") {
+  Dataset d = small_fleet();
+  // Plant one timing 50x off what every other device says: only an interval that had seen this row
+  // could reach it.
+  std::size_t planted = 0;
+  for (std::size_t r = 0; r < d.rows.size(); ++r)
+    if (d.rows[r].device == 6 && d.rows[r].workload == 2) planted = r, d.rows[r].time_ms *= 50;
+  for (const char* name : {"loglog-unseen-gpu", "nearest-gpu", "naive-ratio"}) {
+    const Validation v = cross_validate(name, d, Scheme::Logo);
+    INFO(name);
+    bool found = false;
+    for (const auto& p : v.predictions) {
+      if (p.row != planted) continue;
+      found = true;
+      REQUIRE(std::isfinite(p.high_ms));
+      CHECK(p.measured_ms > p.high_ms);
+    }
+    CHECK(found);
+    std::size_t inside = 0, counted = 0;
+    for (const auto& p : v.predictions)
+      if (std::isfinite(p.low_ms)) ++counted, inside += p.low_ms <= p.measured_ms && p.measured_ms <= p.high_ms;
+    CHECK(v.summary.with_interval == counted);
+    CHECK(v.summary.coverage_80 == Approx(double(inside) / double(counted)));
+    // Every fold's interval came from its training rows: 9 devices' timings at most.
+    for (const auto& f : v.folds) CHECK(f.inner_errors <= 9u * 6u);
+  }
+}
+
+TEST_CASE("the transfer scheme holds out target-type rows of one workload and predicts only them", "[model][cv]") {
+  const Dataset d = small_fleet();
+  FitContext c{Scheme::Transfer};
+  const Validation v = cross_validate("naive-ratio", d, c);
+  CHECK(v.folds.size() == d.workloads.size());
+  CHECK(v.predictions.size() == 7u * 6u);  // the 7 GPUs on each workload
+  for (const auto& p : v.predictions) CHECK(d.devices[std::size_t(d.rows[p.row].device)].device_type == "gpu");
+  CHECK(std::isfinite(v.summary.coverage_80));
+}
