@@ -156,8 +156,15 @@ VectorXd group_loo_predictions(const MatrixXd& x, const VectorXd& y, const std::
       else refit_and_predict(x, y, o, all_rows, predictions);
       continue;
     }
-    bool whole_group_out = false;
-    for (const auto& [g, count] : in_group) whole_group_out = whole_group_out || count == p.group_rows[g];
+    bool whole_group_out = false, all_whole = !in_group.empty();
+    for (const auto& [g, count] : in_group) {
+      whole_group_out = whole_group_out || count == p.group_rows[g];
+      all_whole = all_whole && count == p.group_rows[g];
+    }
+    if (all_whole) {  // every absorbed effect of the group leaves with it: nothing to predict them by
+      for (Index i : all_rows) predictions[i] = nan;
+      continue;
+    }
     u.resize(m, r);
     e.resize(m);
     for (Index k = 0; k < m; ++k) u.row(k) = f.q1.row(rows[std::size_t(k)]), e[k] = f.residual[rows[std::size_t(k)]];
