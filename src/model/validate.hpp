@@ -12,8 +12,10 @@
 
 namespace volperf::model {
 
-// The central share of the inner folds' errors an interval holds.
+// The central share of the inner folds' errors an interval holds, and the fewest inner errors that make
+// one (with fewer, a 10th and 90th percentile are one or two numbers, not a distribution: no interval).
 inline constexpr double interval_coverage = 0.8;
+inline constexpr std::size_t min_interval_errors = 5;
 
 struct HeldOutPrediction {
   std::size_t row = 0;  // index into Dataset::rows

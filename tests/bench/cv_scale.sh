@@ -11,7 +11,7 @@
 # Prints one line per (data, scheme, model): per binary the seconds of each round (">T": no finish).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
-counts=${1:-"25 50 100 200 400"}
+counts=${1-"25 50 100 200 400"}
 limit=${2:-120}
 shift 2 || true
 bins=()
