@@ -72,7 +72,9 @@ add_dependencies(volperf_tests volperf)
 
 enable_testing()
 include(Catch)
-catch_discover_tests(volperf_tests PROPERTIES TIMEOUT 600)
+# --warn NoTests: a CTest entry whose name matches no test case (a name that discovery split at ';' or read
+# as an option) fails instead of passing without running anything.
+catch_discover_tests(volperf_tests EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 # The read-only database tests need a user that file modes bind (root ignores them; CI runs as root): they
 # run the binary as 'nobody' through setpriv, and exit 77 where no such user is available, which CTest
 # reports as skipped, never as passed. Their tag is hidden, so discovery above does not register them.

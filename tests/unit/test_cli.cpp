@@ -23,7 +23,7 @@ TEST_CASE("no subcommand and an unknown option are usage errors", "[cli]") {
   CHECK_THAT(r.err, Catch::StartsWith("volperf: error:"));
 }
 
-TEST_CASE("--help lists subcommands and exit codes", "[cli]") {
+TEST_CASE("the global help lists subcommands and exit codes", "[cli]") {
   const auto r = run_volperf("--help");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("devices") && Catch::Contains("db") && Catch::Contains("Exit codes"));

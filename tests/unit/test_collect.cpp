@@ -158,7 +158,7 @@ TEST_CASE("timing in rounds: every configuration gets a slice per round, anchors
   CHECK(test::run_volperf(quick_args(one, volumes, 5, 0) + " --rounds 0").exit_code == 2);
 }
 
-TEST_CASE("SIGINT stops after the configuration; --resume completes the run", "[collect][crash]") {
+TEST_CASE("SIGINT stops after the configuration, --resume completes the run", "[collect][crash]") {
   test::TempDir dir;
   const auto volumes = write_volumes(dir);
   const auto db = dir.file("i.sqlite");
@@ -217,7 +217,7 @@ TEST_CASE("SIGKILL at random points leaves a sound database that --resume comple
   CHECK(count(db, "SELECT count(*) FROM sample") == count(db, "SELECT sum(n) FROM config_result"));
 }
 
-TEST_CASE("a second collector on the same device is refused; the database stays sound", "[collect]") {
+TEST_CASE("a second collector on the same device is refused, the database stays sound", "[collect]") {
   test::TempDir dir;
   const auto volumes = write_volumes(dir);
   const auto db = dir.file("two.sqlite");

@@ -51,7 +51,7 @@ TEST_CASE("frame features: a sphere's footprint lies between its projected disc 
   }
 }
 
-TEST_CASE("frame features: depth grows and footprint shrinks with distance; zoom in, the image fills", "[frame]") {
+TEST_CASE("frame features: depth grows and footprint shrinks with distance, zoom in, the image fills", "[frame]") {
   const auto vol = volume::generate("sphere", {48, 48, 48}, 0);
   const scene::BrickGrid grid = scene::build_brick_grid(vol, 8);
   FeatureProbe probe(vol, grid, 32);

@@ -93,7 +93,7 @@ TEST_CASE("every table is merged or listed as not merged with a reason, run-owne
   for (const auto& [table, n] : merged) CHECK(tables(target).count(table));
 }
 
-TEST_CASE("a volperf frame run merges with every frame, feature and model; merging twice changes nothing", "[merge][frame]") {
+TEST_CASE("a volperf frame run merges with every frame, feature and model, merging twice changes nothing", "[merge][frame]") {
   test::TempDir dir;
   const auto vol = volume::write_volume_set(volume::generate("phantom", {24, 24, 16}, 3), dir.path().string(), "phantom").nhdr;
   const auto source = dir.file("frames.sqlite"), empty = dir.file("empty.sqlite"), busy = dir.file("busy.sqlite");

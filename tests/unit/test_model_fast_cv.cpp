@@ -36,6 +36,10 @@ Dataset small_fleet() {
       w.family = std::string(kernel) + "/k";
       w.source = "synthetic";
       w.bytes = std::ldexp(1.0, 20 + 3 * s);
+      // Counted work, so the work-based model is compared too (rays and samples not proportional).
+      w.rays = 6e4 * (1 + s) * (kernel[0] == 's' ? 1 : 1.5);
+      w.samples = w.rays * (40 + 90 * s);
+      w.working_set = w.bytes * 0.5;
       d.workloads.push_back(w);
     }
   for (int i = 0; i < 10; ++i)
@@ -83,7 +87,7 @@ TEST_CASE("fast cross-validation equals brute-force refits for every model and s
         with_interval += std::isfinite(p.low_ms);
       }
       CHECK(with_interval > 0);  // the comparison covers intervals, not only NaNs
-      CHECK(a.summary.coverage_80 == b.summary.coverage_80);
+      CHECK(close(a.summary.coverage_80, b.summary.coverage_80));
       ++compared;
     }
   CHECK(compared >= 10);

@@ -81,7 +81,7 @@ TEST_CASE("thesis unseen-volume model predicts a negative time for a small volum
   for (const auto& device : d.devices) CHECK(better->predict_ms(device, d.workloads[0]) > 0);
 }
 
-TEST_CASE("thesis unseen-GPU model predicts a negative time for a much faster GPU; log-time cannot", "[model]") {
+TEST_CASE("thesis unseen-GPU model predicts a negative time for a much faster GPU, which log-time cannot", "[model]") {
   const Dataset d = memory_bound_volumes();
   const auto train = rows_where(d, [](const Observation& o) { return o.device < 5; });
   const Device fast = gpu("fast", "NVIDIA", 3000, 4000, 1200);

@@ -53,7 +53,7 @@ TEST_CASE("report logo --format json has exactly the documented fold and summary
   CHECK(j["best_model"] == "thesis-unseen-gpu");  // naive-ratio is a reference, never "best"
 }
 
-TEST_CASE("every scheme's JSON carries the intervals and their coverage; transfer predicts only GPUs", "[model]") {
+TEST_CASE("every scheme's JSON carries the intervals and their coverage, transfer predicts only GPUs", "[model]") {
   TempDir dir;
   const std::string db = import_aiwc(dir);
   for (const char* scheme : {"logo", "lovo", "transfer --from cpu --to gpu"}) {

@@ -154,7 +154,7 @@ TEST_CASE("report summary: thesis figures, per-GPU errors, speed vs. error and p
     if (m["device"] == "pocl-cpu" && m["volume"] == "fuel") CHECK(m["mean_ms"].get<double>() == Approx(40.0));
 }
 
-TEST_CASE("report summary with one device says GPU-out validation is impossible; no timings is exit 3", "[plan]") {
+TEST_CASE("report summary with one device says GPU-out validation is impossible, no timings is exit 3", "[plan]") {
   test::TempDir dir;
   const std::string db = collection(dir, true);
   const auto r = run_volperf("--db " + db + " report summary --format md --out " + dir.file("out"));

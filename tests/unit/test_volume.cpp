@@ -184,7 +184,7 @@ TEST_CASE("float data is mapped to uint16 over its range and NaN/Inf are refused
                     dir.file("i.raw") + ": float data holds -Inf at voxel (1, 0, 0)");
 }
 
-TEST_CASE("fill counts voxels strictly above the threshold; partial edge bricks count", "[volume]") {
+TEST_CASE("fill counts voxels strictly above the threshold, partial edge bricks count", "[volume]") {
   Volume v;
   v.dims = {20, 17, 3};  // bricks of 16: a 2 x 2 x 1 grid, three of them partial
   v.data8.assign(v.voxel_count(), 0);

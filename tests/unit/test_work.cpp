@@ -145,7 +145,7 @@ TEST_CASE("work: the brick grid's ranges are each brick's voxels with one voxel 
   CHECK(voxels == v.voxel_count());
 }
 
-TEST_CASE("volumes inspect --work reports the estimate; its options without --work are a usage error", "[work]") {
+TEST_CASE("volumes inspect --work reports the estimate, its options without --work are a usage error", "[work]") {
   test::TempDir dir;
   REQUIRE(test::run_volperf("volumes generate --kind sphere --dims 32 32 32 --out " + dir.path().string() + " --name s").exit_code == 0);
   const std::string file = dir.file("s.nhdr");

@@ -95,7 +95,7 @@ TEST_CASE("work-rates: rates are non-negative, so no time is negative, and missi
   CHECK(model::numeric_feature("log_working_set", data.devices[0], data.workloads[0]) == Approx(std::log(2e5)));
 }
 
-TEST_CASE("work: counted work is stored per configuration and read per volume; an old database keeps its rows", "[work]") {
+TEST_CASE("work: counted work is stored per configuration and read per volume, an old database keeps its rows", "[work]") {
   test::TempDir dir;
   const std::string path = dir.file("old.sqlite");
   {
