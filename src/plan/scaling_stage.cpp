@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "plan/gpu_stage.hpp"
 #include "plan/measured.hpp"
+#include "plan/size_stage.hpp"
 #include "plan/subset.hpp"
 #include "plan/transfer_errors.hpp"
 
@@ -67,7 +68,10 @@ void add_proxy(const store::Database& db, CvCache& cache, GpuStage& s, bool from
     e.coverage_80 = t.coverage_80;
     e.description = "CPU to GPU: the bandwidth-ratio rule's errors scaling each of " + std::to_string(t.cpus) +
                     " imported CPUs to each of " + std::to_string(t.gpus) + " imported GPUs (" +
-                    std::to_string(e.errors) + " pairs of other kernels), not on ray casting";
+                    std::to_string(e.errors) + " pairs of other kernels), not on ray casting; widened x" +
+                    format_factor(t.widening) + " about their median so that leaving one CPU out covers 80 % (raw: " +
+                    (std::isfinite(t.coverage_80_unwidened) ? std::to_string(int(std::lround(100 * t.coverage_80_unwidened))) : "-") + " %; coverage_80 is that check "
+                    "with the widening chosen without the CPU checked)";
   } else {
     const auto cv = cache.get("naive-ratio", external, model::Scheme::Logo, "external-gpu");
     s.band = ErrorBand(cv.log_errors);

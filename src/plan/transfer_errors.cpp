@@ -9,6 +9,48 @@
 
 namespace volperf::plan {
 
+namespace {
+
+using ErrorsByCpu = std::map<int, std::vector<double>>;
+
+std::vector<double> pooled(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus) {
+  std::vector<double> out;
+  for (int c : cpus) out.insert(out.end(), by_cpu.at(c).begin(), by_cpu.at(c).end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The 80 % interval of sorted errors widened by `k` about their median.
+std::pair<double, double> widened_interval(const std::vector<double>& sorted, double k) {
+  const double median = stats::quantile(sorted, 0.5);
+  return {median + k * (stats::quantile(sorted, 0.1) - median), median + k * (stats::quantile(sorted, 0.9) - median)};
+}
+
+// Share of the pairs of each CPU in `cpus` inside the interval of the other CPUs' errors widened by `k`.
+double held_out_coverage(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus, double k) {
+  std::size_t inside = 0, checked = 0;
+  for (int c : cpus) {
+    std::vector<int> others;
+    for (int d : cpus)
+      if (d != c) others.push_back(d);
+    if (others.empty()) continue;
+    const auto [lo, hi] = widened_interval(pooled(by_cpu, others), k);
+    for (double e : by_cpu.at(c)) ++checked, inside += lo <= e && e <= hi;
+  }
+  return checked ? double(inside) / double(checked) : model::missing;
+}
+
+// The smallest factor (steps of 5 %, at most max_transfer_widening) whose leave-one-CPU-out coverage among
+// `cpus` reaches 80 %; 1 where fewer than two CPUs leave nothing to check.
+double choose_widening(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus) {
+  if (cpus.size() < 2) return 1;
+  for (double k = 1; k <= max_transfer_widening; k *= 1.05)
+    if (held_out_coverage(by_cpu, cpus, k) >= 0.8) return k;
+  return max_transfer_widening;
+}
+
+}  // namespace
+
 TransferErrors cpu_to_gpu_errors(const model::Dataset& data) {
   TransferErrors out;
   std::map<int, std::vector<std::pair<int, double>>> by_workload;  // workload -> (device, ms)
@@ -29,19 +71,26 @@ TransferErrors cpu_to_gpu_errors(const model::Dataset& data) {
     }
   out.cpus = std::size_t(std::count(cpu.begin(), cpu.end(), 1));
   out.gpus = std::size_t(std::count(gpu.begin(), gpu.end(), 1));
+  for (const auto& [c, errors] : by_cpu) out.log_errors.insert(out.log_errors.end(), errors.begin(), errors.end());
+  std::vector<int> all;
+  for (const auto& [c, errors] : by_cpu) all.push_back(c);
+  out.coverage_80_unwidened = held_out_coverage(by_cpu, all, 1);
+  out.widening = choose_widening(by_cpu, all);
+  // Nested: the CPU checked takes no part in choosing the factor it is checked with.
   std::size_t inside = 0, checked = 0;
-  for (const auto& [c, errors] : by_cpu) {
-    out.log_errors.insert(out.log_errors.end(), errors.begin(), errors.end());
-    std::vector<double> others;
-    for (const auto& [d, e] : by_cpu)
-      if (d != c) others.insert(others.end(), e.begin(), e.end());
+  for (int c : all) {
+    std::vector<int> others;
+    for (int d : all)
+      if (d != c) others.push_back(d);
     if (others.empty()) continue;
-    std::sort(others.begin(), others.end());
-    const double lo = stats::quantile(others, 0.1), hi = stats::quantile(others, 0.9);
-    for (double e : errors) ++checked, inside += lo <= e && e <= hi;
+    const double k = choose_widening(by_cpu, others);
+    const auto [lo, hi] = widened_interval(pooled(by_cpu, others), k);
+    for (double e : by_cpu.at(c)) ++checked, inside += lo <= e && e <= hi;
   }
-  std::sort(out.log_errors.begin(), out.log_errors.end());
   if (checked) out.coverage_80 = double(inside) / double(checked);
+  std::sort(out.log_errors.begin(), out.log_errors.end());
+  const double median = stats::quantile(out.log_errors, 0.5);
+  for (double& e : out.log_errors) e = median + out.widening * (e - median);
   return out;
 }
 

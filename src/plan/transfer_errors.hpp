@@ -9,11 +9,20 @@
 
 namespace volperf::plan {
 
+//
+// The pooled errors are widened about their median by the smallest factor that makes that leave-one-CPU-out
+// check cover 80 % (an unseen CPU is unlike the imported ones: on AIWC the Xeon Phi is), so the plan's
+// interval and confidence are calibrated for the CPU it was actually measured on. The coverage reported is
+// nested: each CPU is checked with a factor chosen on the other CPUs alone, never on itself.
 struct TransferErrors {
-  std::vector<double> log_errors;  // log(measured / predicted) of every (CPU, GPU, kernel) pair
+  std::vector<double> log_errors;  // log(measured / predicted) of every (CPU, GPU, kernel) pair, widened
   std::size_t cpus = 0, gpus = 0;
-  double coverage_80 = model::missing;  // pairs of each CPU inside the interval of the others' errors
+  double widening = 1;                      // the factor applied to the pooled errors about their median
+  double coverage_80_unwidened = model::missing;  // leave-one-CPU-out coverage of the raw errors
+  double coverage_80 = model::missing;      // the same check with the widening chosen without the checked CPU
 };
+
+inline constexpr double max_transfer_widening = 20;
 
 TransferErrors cpu_to_gpu_errors(const model::Dataset& imported);
 
