@@ -135,25 +135,8 @@ SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Wo
 
   if (out.used_fit) {
     const auto cv = cache.get(size_model, data, model::Scheme::Lovo, "raycast-size");
-    out.source.kind = "size-fit-cv";
-    out.source.transfer = "volume-to-volume";
-    out.source.coverage_80 = cv.coverage_80;
-    out.source.model = size_model;
-    out.source.data = "collected ray-caster timings, leave one volume out";
-    out.source.devices = data.devices.size();
-    out.source.timings = cv.rows;
-    out.source.errors = cv.log_errors.size();
-    out.source.median_rel_error = cv.median_rel_error;
-    out.source.from_cache = cv.from_cache;
-    out.source.cv_ms = cv.cv_ms;
-    out.source.description = "size fit (" + std::string(size_model) + ", form " + fit->kept_features().front() +
-                             ") held out one collected volume at a time: " + std::to_string(cv.log_errors.size()) +
-                             " errors";
-    if (cv.log_errors.size() >= 3)
-      out.band = ErrorBand(cv.log_errors);
-    else
-      out.warnings.push_back("the size fit's error is not validated: only " + std::to_string(cv.log_errors.size()) +
-                             " held-out volume prediction(s); collect more volumes");
+    set_volume_error(out, cv, size_model, "size fit", "form " + fit->kept_features().front(),
+                     "collected ray-caster timings, leave one volume out", data.devices.size());
     out.summary = std::string(size_model) + " size fit, form " + fit->kept_features().front();
   }
   if (rule_devices) {
@@ -164,6 +147,28 @@ SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   }
   if (out.summary.empty()) out.summary = "measured: the requested volume was collected";
   return out;
+}
+
+void set_volume_error(SizeStage& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
+                      const std::string& form, const std::string& data, std::size_t devices) {
+  out.source.kind = out.interval_kind;
+  out.source.transfer = "volume-to-volume";
+  out.source.coverage_80 = cv.coverage_80;
+  out.source.model = model_name;
+  out.source.data = data;
+  out.source.devices = devices;
+  out.source.timings = cv.rows;
+  out.source.errors = cv.log_errors.size();
+  out.source.median_rel_error = cv.median_rel_error;
+  out.source.from_cache = cv.from_cache;
+  out.source.cv_ms = cv.cv_ms;
+  out.source.description = fit + " (" + model_name + ", " + form + ") held out one collected volume at a time: " +
+                           std::to_string(cv.log_errors.size()) + " errors";
+  if (cv.log_errors.size() >= 3)
+    out.band = ErrorBand(cv.log_errors);
+  else
+    out.warnings.push_back("the " + fit + "'s error is not validated: only " + std::to_string(cv.log_errors.size()) +
+                           " held-out volume prediction(s); collect more volumes");
 }
 
 }  // namespace volperf::plan

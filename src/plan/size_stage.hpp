@@ -57,4 +57,9 @@ struct SizeStage {
 // grow with the volume's edge, t = t0 x (voxels / voxels0)^(1/3) (file bytes where voxels are unknown).
 SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known);
 
+// The volume step's error source and band from its leave-one-volume-out cross-validation `cv` (the size or
+// the work fit): `fit` names it in the description and warnings ("size fit", "work fit"), `form` its terms.
+void set_volume_error(SizeStage& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
+                      const std::string& form, const std::string& data, std::size_t devices);
+
 }  // namespace volperf::plan

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "core/stats.hpp"
@@ -26,15 +27,21 @@ std::pair<double, double> widened_interval(const std::vector<double>& sorted, do
   return {median + k * (stats::quantile(sorted, 0.1) - median), median + k * (stats::quantile(sorted, 0.9) - median)};
 }
 
-// Share of the pairs of each CPU in `cpus` inside the interval of the other CPUs' errors widened by `k`.
-double held_out_coverage(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus, double k) {
+std::vector<int> without(const std::vector<int>& cpus, int c) {
+  std::vector<int> out;
+  for (int d : cpus)
+    if (d != c) out.push_back(d);
+  return out;
+}
+
+// Share of the pairs of each CPU in `cpus` inside the interval of the other CPUs' errors widened by the
+// factor `k_for(that CPU)`.
+double held_out_coverage(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus, const std::function<double(int)>& k_for) {
   std::size_t inside = 0, checked = 0;
   for (int c : cpus) {
-    std::vector<int> others;
-    for (int d : cpus)
-      if (d != c) others.push_back(d);
+    const std::vector<int> others = without(cpus, c);
     if (others.empty()) continue;
-    const auto [lo, hi] = widened_interval(pooled(by_cpu, others), k);
+    const auto [lo, hi] = widened_interval(pooled(by_cpu, others), k_for(c));
     for (double e : by_cpu.at(c)) ++checked, inside += lo <= e && e <= hi;
   }
   return checked ? double(inside) / double(checked) : model::missing;
@@ -45,7 +52,7 @@ double held_out_coverage(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus
 double choose_widening(const ErrorsByCpu& by_cpu, const std::vector<int>& cpus) {
   if (cpus.size() < 2) return 1;
   for (double k = 1; k <= max_transfer_widening; k *= 1.05)
-    if (held_out_coverage(by_cpu, cpus, k) >= 0.8) return k;
+    if (held_out_coverage(by_cpu, cpus, [k](int) { return k; }) >= 0.8) return k;
   return max_transfer_widening;
 }
 
@@ -74,20 +81,10 @@ TransferErrors cpu_to_gpu_errors(const model::Dataset& data) {
   for (const auto& [c, errors] : by_cpu) out.log_errors.insert(out.log_errors.end(), errors.begin(), errors.end());
   std::vector<int> all;
   for (const auto& [c, errors] : by_cpu) all.push_back(c);
-  out.coverage_80_unwidened = held_out_coverage(by_cpu, all, 1);
+  out.coverage_80_unwidened = held_out_coverage(by_cpu, all, [](int) { return 1.0; });
   out.widening = choose_widening(by_cpu, all);
   // Nested: the CPU checked takes no part in choosing the factor it is checked with.
-  std::size_t inside = 0, checked = 0;
-  for (int c : all) {
-    std::vector<int> others;
-    for (int d : all)
-      if (d != c) others.push_back(d);
-    if (others.empty()) continue;
-    const double k = choose_widening(by_cpu, others);
-    const auto [lo, hi] = widened_interval(pooled(by_cpu, others), k);
-    for (double e : by_cpu.at(c)) ++checked, inside += lo <= e && e <= hi;
-  }
-  if (checked) out.coverage_80 = double(inside) / double(checked);
+  out.coverage_80 = held_out_coverage(by_cpu, all, [&](int c) { return choose_widening(by_cpu, without(all, c)); });
   std::sort(out.log_errors.begin(), out.log_errors.end());
   const double median = stats::quantile(out.log_errors, 0.5);
   for (double& e : out.log_errors) e = median + out.widening * (e - median);

@@ -46,22 +46,8 @@ SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   if (!out.used_fit) return out;
 
   const auto cv = cache.get(work_model, data, model::Scheme::Lovo, "raycast-work");
-  out.source.kind = out.interval_kind;
-  out.source.model = work_model;
-  out.source.data = "collected ray-caster timings and counted work, leave one volume out";
-  out.source.devices = data.devices.size();
-  out.source.timings = cv.rows;
-  out.source.errors = cv.log_errors.size();
-  out.source.median_rel_error = cv.median_rel_error;
-  out.source.from_cache = cv.from_cache;
-  out.source.cv_ms = cv.cv_ms;
-  out.source.description = "work fit (" + std::string(work_model) + ": " + terms +
-                           ") held out one collected volume at a time: " + std::to_string(cv.log_errors.size()) + " errors";
-  if (cv.log_errors.size() >= 3)
-    out.band = ErrorBand(cv.log_errors);
-  else
-    out.warnings.push_back("the work fit's error is not validated: only " + std::to_string(cv.log_errors.size()) +
-                           " held-out volume prediction(s); collect more volumes");
+  set_volume_error(out, cv, work_model, "work fit", terms,
+                   "collected ray-caster timings and counted work, leave one volume out", data.devices.size());
   out.summary = std::string(work_model) + " work fit (" + terms + ") on the file's estimated work at the requested image";
   return out;
 }

@@ -41,11 +41,11 @@ void write_file(const std::string& path, const std::string& content) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-CommandResult run_volperf(const std::string& args, const std::string& env) {
+CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix) {
   TempDir tmp;
   const std::string out = tmp.file("stdout"), err = tmp.file("stderr");
-  const std::string cmd = env + (env.empty() ? "" : " ") + "NO_COLOR=1 " + VOLPERF_BINARY + " " + args + " >" +
-                          out + " 2>" + err + " </dev/null";
+  const std::string cmd = prefix + (prefix.empty() ? "" : " ") + "env NO_COLOR=1 " + VOLPERF_BINARY + " " + args + " >" +
+                          out + " 2>" + err + " " + redirect + " </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -53,5 +53,7 @@ CommandResult run_volperf(const std::string& args, const std::string& env) {
   r.err = read_file(err);
   return r;
 }
+
+CommandResult run_volperf(const std::string& args, const std::string& env) { return run_volperf_shell(args, "", env); }
 
 }  // namespace volperf::test

@@ -25,6 +25,10 @@ struct CommandResult {
 
 // Runs the built volperf binary with the given arguments (a shell-quoted string) and optional env prefix.
 CommandResult run_volperf(const std::string& args, const std::string& env = "");
+// The same through /bin/sh with redirections the test chooses: `prefix` goes before the binary (environment
+// assignments, or e.g. "setpriv ... env" for another user), `redirect` after the arguments (e.g. ">/dev/full");
+// stdout is captured only when `redirect` does not redirect it.
+CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix = "");
 
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& content);

@@ -12,7 +12,7 @@
 #include <set>
 
 #include "plan_support.hpp"
-#include "shell_support.hpp"
+#include "support.hpp"
 #include "store/database.hpp"
 #include "support.hpp"
 

@@ -5,7 +5,6 @@
 #include <filesystem>
 
 #include "plan_support.hpp"
-#include "shell_support.hpp"
 #include "store/database.hpp"
 #include "support.hpp"
 #include "volume/generate.hpp"
