@@ -163,7 +163,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   const double factor = known < 0 ? size_extrapolation(request.bytes, min_bytes, max_bytes) : 1;
   if (factor > 1)
     r.warnings.push_back("volume size " + format_size(request.bytes) + " lies outside the collected " +
-                         format_size(min_bytes) + " to " + format_size(max_bytes) + ": the size step extrapolates by x" +
+                         format_size(min_bytes) + " to " + format_size(max_bytes) + ": the volume step extrapolates by x" +
                          format_factor(factor) + " and the intervals are widened by x" + format_factor(std::cbrt(factor)) +
                          " each side (collect a volume of about this size)");
 

@@ -81,11 +81,10 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
     row.model = model;
     row.detail = p.detail;
     row.extrapolation = p.extrapolation;
-    // The work step predicts from the file's estimated work, not its size: no size extrapolation to widen by.
-    if (!c.size.from_work)
-      for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
-    set_time(row, c, p.ms, band, basis,
-             c.size.from_work ? 1 : size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes));
+    // Beyond the collected sizes the interval is widened on the work step too: its error was measured on
+    // volumes of the collected sizes only.
+    for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
+    set_time(row, c, p.ms, band, basis, size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes));
     rows.push_back(std::move(row));
   }
   return rows;
@@ -108,9 +107,9 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
     }
     row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : c.size.model;
     row.detail = t.how;
-    if (t.fitted && !c.size.from_work) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
+    if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
     set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? c.size.interval_kind : "measured",
-             t.fitted && !c.size.from_work ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
+             t.fitted ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
     const double pixels = double(c.request.width) * c.request.height;
     if (t.measured && pixels == c.collected_pixels) row.interval_basis = "measured";
     if (t.measured && pixels != c.collected_pixels) {
