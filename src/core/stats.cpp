@@ -59,4 +59,17 @@ std::vector<bool> outliers(const std::vector<double>& v, double k) {
   return flags;
 }
 
+double r_squared(const std::vector<double>& measured, const std::vector<double>& predicted) {
+  if (measured.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0;
+  for (double v : measured) mean += v;
+  mean /= double(measured.size());
+  double ss_res = 0, ss_tot = 0;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    ss_res += (measured[i] - predicted[i]) * (measured[i] - predicted[i]);
+    ss_tot += (measured[i] - mean) * (measured[i] - mean);
+  }
+  return ss_tot > 0 ? 1.0 - ss_res / ss_tot : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace volperf::stats

@@ -19,6 +19,9 @@ double median(std::vector<double> values);
 double quantile(const std::vector<double>& sorted, double q);
 double mad(const std::vector<double>& values, double median);
 Summary summarize(const std::vector<double>& values);
+// 1 - RSS / TSS of `predicted` against `measured` (TSS about the measured mean, two passes); NaN for no
+// values or no spread. Every module's R^2 (models' training fit, held-out scores, frame prediction).
+double r_squared(const std::vector<double>& measured, const std::vector<double>& predicted);
 // Outlier flags: |x - median| > k * 1.4826 * MAD (1.4826 makes MAD estimate sigma for normal data).
 std::vector<bool> outliers(const std::vector<double>& values, double k = 3.5);
 

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/stats.hpp"
+
 namespace volperf::frame {
 
 std::vector<FramePrediction> predict_sequence(const FramePredictor& model, const FeatureRanges& ranges,
@@ -32,7 +34,7 @@ Scores score(const std::vector<FrameRecord>& frames, const std::vector<double>& 
     s.floored += floor_ms > 0 && predicted[i] <= floor_ms;
     s.max_rel_error = std::max(s.max_rel_error, std::abs(predicted[i] - measured[i]) / measured[i]);
   }
-  s.r2 = r_squared(measured, predicted);
+  s.r2 = stats::r_squared(measured, predicted);
   s.median_rel_error = median_relative_error(measured, predicted);
   return s;
 }

@@ -132,7 +132,7 @@ FramePredictor FramePredictor::fit(const ModelSpec& spec, const std::vector<Fram
     measured.push_back(r.ms);
     predicted.push_back(p.predict_ms(r.features));
   }
-  p.train_r2_ = r_squared(measured, predicted);
+  p.train_r2_ = stats::r_squared(measured, predicted);
   return p;
 }
 
@@ -142,19 +142,6 @@ double FramePredictor::base_ms(const FeatureVector& f) const {
   for (Eigen::Index j = 0; j < k; ++j) x[j] = spec_.terms[std::size_t(j)].value(f);
   const double v = fit_.predict(x);
   return spec_.form == Form::Log ? std::exp(v) : v;
-}
-
-double r_squared(const std::vector<double>& m, const std::vector<double>& p) {
-  if (m.empty()) return NAN;
-  double mean = 0;
-  for (double v : m) mean += v;
-  mean /= double(m.size());
-  double ss_res = 0, ss_tot = 0;
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    ss_res += (m[i] - p[i]) * (m[i] - p[i]);
-    ss_tot += (m[i] - mean) * (m[i] - mean);
-  }
-  return ss_tot > 0 ? 1.0 - ss_res / ss_tot : NAN;
 }
 
 double median_relative_error(const std::vector<double>& m, const std::vector<double>& p) {
@@ -192,7 +179,7 @@ double loo_r2(const ModelSpec& spec, const std::vector<FrameRecord>& train) {
     measured.push_back(train[i].ms);
     predicted.push_back(v);
   }
-  const double r2 = r_squared(measured, predicted);
+  const double r2 = stats::r_squared(measured, predicted);
   return std::isfinite(r2) ? r2 : -INFINITY;
 }
 

@@ -62,7 +62,6 @@ class FramePredictor {
 };
 
 // R^2 = 1 - SS_res / SS_tot on the values given (milliseconds here); median of |p - m| / m.
-double r_squared(const std::vector<double>& measured, const std::vector<double>& predicted);
 double median_relative_error(const std::vector<double>& measured, const std::vector<double>& predicted);
 
 // Leave-one-out R^2 (milliseconds, floor applied) of a spec on the training frames: from the hat matrix for

@@ -10,6 +10,7 @@
 #include "model/linear_model.hpp"
 #include "model/model_impl.hpp"
 #include "model/ols.hpp"
+#include "core/stats.hpp"
 #include "model/selection.hpp"
 
 namespace volperf::model {
@@ -136,7 +137,7 @@ class LatencyThroughput : public Model {
         fitted.push_back(predict_from(pointers(points, ""), p.bytes, form_));
         measured.push_back(p.ms);
       }
-    return r_squared(fitted, measured);
+    return stats::r_squared(measured, fitted);
   }
 
   std::map<std::string, std::vector<Point>> cells_;

@@ -20,17 +20,6 @@ double median_relative_error(const std::vector<double>& predicted, const std::ve
   return stats::median(std::move(errors));
 }
 
-double r_squared(const std::vector<double>& fitted, const std::vector<double>& measured) {
-  double rss = 0, sum = 0, sum2 = 0;
-  const double n = double(measured.size());
-  for (std::size_t i = 0; i < measured.size(); ++i) {
-    rss += (fitted[i] - measured[i]) * (fitted[i] - measured[i]);
-    sum += measured[i], sum2 += measured[i] * measured[i];
-  }
-  const double tss = sum2 - sum * sum / std::max(n, 1.0);
-  return tss > 0 ? 1 - rss / tss : std::numeric_limits<double>::quiet_NaN();
-}
-
 std::vector<double> log_errors(const std::vector<double>& predicted, const std::vector<double>& measured) {
   std::vector<double> out;
   for (std::size_t i = 0; i < predicted.size(); ++i)

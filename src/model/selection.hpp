@@ -16,9 +16,6 @@ double relative_error(double predicted_ms, double measured_ms);
 // feature set cannot look good by predicting fewer rows.
 double median_relative_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
-// 1 - RSS / TSS of fitted against measured values (the models' train_r2); NaN with no spread or no rows.
-double r_squared(const std::vector<double>& fitted, const std::vector<double>& measured);
-
 // The cross-validation group of a row: its device (Logo), its workload (Lovo), or for Transfer its
 // workload when the device is of the target type and -1 (never held out, never scored) otherwise.
 int group_of(const Dataset& data, std::size_t row, const FitContext& context);

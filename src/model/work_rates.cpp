@@ -17,6 +17,7 @@
 
 #include "model/model_impl.hpp"
 #include "model/nnls.hpp"
+#include "core/stats.hpp"
 #include "model/selection.hpp"
 
 namespace volperf::model {
@@ -158,7 +159,7 @@ class WorkRates : public Model {
         fitted.push_back(predict_rates(rates_.at(key), terms_, p.rays, p.samples, p.working_set));
         measured.push_back(p.ms);
       }
-    return r_squared(fitted, measured);
+    return stats::r_squared(measured, fitted);
   }
 
   std::map<std::string, std::vector<Point>> cells_;  // by device key

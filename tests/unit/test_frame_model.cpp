@@ -8,6 +8,7 @@
 
 #include <Eigen/QR>
 
+#include "core/stats.hpp"
 #include "frame/evaluate.hpp"
 #include "model/nnls.hpp"
 #include "frame/sequence.hpp"
@@ -105,11 +106,12 @@ TEST_CASE("frame model: cross-validated selection finds the term the times depen
 }
 
 TEST_CASE("frame model: R^2 and relative error are computed on the values given", "[frame]") {
-  CHECK(r_squared({1, 2, 3}, {1, 2, 3}) == 1.0);
-  CHECK(r_squared({1, 2, 3}, {2, 2, 2}) == Approx(0.0));
-  CHECK(r_squared({1, 2, 3}, {3, 2, 1}) == Approx(-3.0));
+  CHECK(stats::r_squared({1, 2, 3}, {1, 2, 3}) == 1.0);
+  CHECK(stats::r_squared({1, 2, 3}, {2, 2, 2}) == Approx(0.0));
+  CHECK(stats::r_squared({1, 2, 3}, {3, 2, 1}) == Approx(-3.0));
   CHECK(median_relative_error({1, 2, 4}, {1.1, 2, 2}) == Approx(0.1));
-  CHECK(std::isnan(r_squared({2, 2}, {1, 3})));
+  CHECK(std::isnan(stats::r_squared({2, 2}, {1, 3})));
+  CHECK(std::isnan(stats::r_squared({}, {})));
 }
 
 TEST_CASE("frame correction: applies to small changes only, from the last frames' residuals", "[frame]") {
