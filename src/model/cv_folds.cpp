@@ -130,19 +130,13 @@ std::string duration_text(double seconds) {
 }  // namespace
 
 double held_out_r2(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs) {
-  double mean = 0, n = 0;
-  for (std::size_t i = 0; i < measured.size(); ++i)
-    if (std::isfinite(predicted[i]) && (!logs || predicted[i] > 0)) mean += logs ? std::log(measured[i]) : measured[i], ++n;
-  if (n < 2) return missing;
-  mean /= n;
-  double rss = 0, tss = 0;
+  std::vector<double> m, p;  // the rows with a prediction (a positive one in log space)
   for (std::size_t i = 0; i < measured.size(); ++i) {
     if (!std::isfinite(predicted[i]) || (logs && predicted[i] <= 0)) continue;
-    const double m = logs ? std::log(measured[i]) : measured[i], p = logs ? std::log(predicted[i]) : predicted[i];
-    rss += (p - m) * (p - m);
-    tss += (m - mean) * (m - mean);
+    m.push_back(logs ? std::log(measured[i]) : measured[i]);
+    p.push_back(logs ? std::log(predicted[i]) : predicted[i]);
   }
-  return tss > 0 ? 1 - rss / tss : missing;
+  return m.size() < 2 ? missing : stats::r_squared(m, p);
 }
 
 FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 
+#include "core/stats.hpp"
 #include "model/linear_model.hpp"
 #include "model/model_impl.hpp"
 #include "model/nearest_gpu.hpp"
@@ -212,16 +213,15 @@ class NearestGpu : public Model {
   }
 
   double in_sample_r2() const {
-    double rss = 0, sum = 0, sum2 = 0, n = 0;
+    std::vector<double> measured, fitted;  // log ms
     for (const auto& [key, times] : train_.log_time)
       for (const auto& [w, y] : times) {
         const double p = predict(train_, train_.devices.at(key), train_.workloads.at(w), theta_, key);
         if (!std::isfinite(p)) continue;
-        rss += (std::log(p) - y) * (std::log(p) - y);
-        sum += y, sum2 += y * y, ++n;
+        measured.push_back(y);
+        fitted.push_back(std::log(p));
       }
-    const double tss = sum2 - sum * sum / std::max(n, 1.0);
-    return tss > 0 ? 1 - rss / tss : missing;
+    return stats::r_squared(measured, fitted);
   }
 
   Training train_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/stats.hpp"
 #include "model/features.hpp"
 #include "model/linear_model.hpp"
 #include "model/nearest_gpu.hpp"
@@ -194,17 +195,16 @@ Held fast_score(const Table& t, const Shared& s, const std::vector<int>& corr, E
     }
   }
   if (r2) {
-    double rss = 0, sum = 0, sum2 = 0, m = 0;
+    std::vector<double> measured, fitted;  // log ms, as NearestGpu::in_sample_r2
     for (int b : t.devices)
       for (int w = 0; w < int(t.workloads.size()); ++w) {
         if (!pairs.present(b, w)) continue;
-        const double p = std::exp(pairs.predict(b, w, full)), y = t.log_ms(b, w);
+        const double p = std::exp(pairs.predict(b, w, full));
         if (!std::isfinite(p)) continue;
-        rss += (std::log(p) - y) * (std::log(p) - y);
-        sum += y, sum2 += y * y, ++m;
+        measured.push_back(t.log_ms(b, w));
+        fitted.push_back(std::log(p));
       }
-    const double tss = sum2 - sum * sum / std::max(m, 1.0);
-    *r2 = tss > 0 ? 1 - rss / tss : missing;
+    *r2 = stats::r_squared(measured, fitted);
   }
   return held;
 }
