@@ -41,10 +41,11 @@ void write_file(const std::string& path, const std::string& content) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix) {
+CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix,
+                                const std::string& binary) {
   TempDir tmp;
   const std::string out = tmp.file("stdout"), err = tmp.file("stderr");
-  const std::string cmd = prefix + (prefix.empty() ? "" : " ") + "env NO_COLOR=1 " + VOLPERF_BINARY + " " + args + " >" +
+  const std::string cmd = prefix + (prefix.empty() ? "" : " ") + "env NO_COLOR=1 " + binary + " " + args + " >" +
                           out + " 2>" + err + " " + redirect + " </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;

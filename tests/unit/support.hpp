@@ -28,7 +28,9 @@ CommandResult run_volperf(const std::string& args, const std::string& env = "");
 // The same through /bin/sh with redirections the test chooses: `prefix` goes before the binary (environment
 // assignments, or e.g. "setpriv ... env" for another user), `redirect` after the arguments (e.g. ">/dev/full");
 // stdout is captured only when `redirect` does not redirect it.
-CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix = "");
+// `binary` replaces the built binary (e.g. a copy another user may execute).
+CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix = "",
+                                const std::string& binary = VOLPERF_BINARY);
 
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& content);

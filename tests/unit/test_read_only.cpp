@@ -12,23 +12,43 @@
 #include <set>
 
 #include "plan_support.hpp"
-#include "support.hpp"
 #include "store/database.hpp"
 #include "support.hpp"
 
 using namespace volperf;
-using test::run_volperf_shell;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string as_nobody = "setpriv --reuid=nobody --regid=nogroup --clear-groups";
 
+// A copy of the binary in a folder every user may enter: the checkout may lie in a folder only its owner can
+// (mktemp -d makes 0700 ones), where 'nobody' cannot execute the built binary.
+const std::string& readable_binary() {
+  static test::TempDir dir;
+  static const std::string copy = [] {
+    const std::string path = dir.file("volperf");
+    fs::copy_file(VOLPERF_BINARY, path, fs::copy_options::overwrite_existing);
+    fs::permissions(dir.path(), fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                    fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(path, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+    return path;
+  }();
+  return copy;
+}
+
+// The built binary run with `prefix` (another user), through the readable copy.
+test::CommandResult run_volperf_shell(const std::string& args, const std::string& redirect, const std::string& prefix) {
+  return test::run_volperf_shell(args, redirect, prefix, readable_binary());
+}
+
 // The prefix that runs a command as a user bound by file modes, or exits 77 (skipped) when there is none.
 std::string unprivileged_prefix(const std::string& read_only_dir) {
   const std::string probe = read_only_dir + "/probe";
   const std::string prefix = geteuid() == 0 ? as_nobody : "";
-  const int can_run = std::system((prefix + " " + VOLPERF_BINARY + " --version >/dev/null 2>&1").c_str());
+  // The probe runs the way the tests do (through env), so it cannot pass where they would fail.
+  const int can_run = run_volperf_shell("--version", "", prefix).exit_code;
   const int can_write = std::system((prefix + " sh -c 'echo x >" + probe + "' 2>/dev/null").c_str());
   std::error_code ec;
   fs::remove(probe, ec);
