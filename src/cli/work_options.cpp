@@ -63,6 +63,7 @@ json work_json(const scene::WorkEstimate& e, bool sequence) {
           {"bricks_visited", e.work.bricks_visited},
           {"bricks_skipped", e.work.bricks_skipped},
           {"working_set_bytes", e.work.working_set_bytes},
+          {"voxels_per_pixel", e.work.voxels_per_pixel},
           {"frames", e.frames},
           {"over", sequence ? "collection sequence (mean per frame)" : "one frame"},
           {"estimate_ms", e.estimate_ms},

@@ -98,9 +98,9 @@ FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fo
   }
   out.info.fit_ms = ms_since(start);
   out.info.inner_errors = inner.size();
-  const double tail = (1 - interval_coverage) / 2;
   const bool enough = inner.size() >= min_interval_errors;
-  const double lo = enough ? stats::quantile(inner, tail) : missing, hi = enough ? stats::quantile(inner, 1 - tail) : missing;
+  const auto band = stats::conformal_band(inner, interval_coverage);
+  const double lo = enough ? band.first : missing, hi = enough ? band.second : missing;
   std::vector<double> measured, errors;
   for (std::size_t k = 0; k < fold.test.size(); ++k) {
     HeldOutPrediction p{fold.test[k], data.rows[fold.test[k]].time_ms, predicted[k], missing, missing, missing};

@@ -1,5 +1,6 @@
 #include "model/dataset.hpp"
 
+#include <cmath>
 #include <map>
 
 #include "core/util.hpp"
@@ -93,6 +94,21 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
   std::map<std::int64_t, int> workload_of_volume;
   std::map<std::string, int> name_uses;
   const auto work = store::collected_volume_work(db, filter.image_pixels, default_collect_pixels);
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<FrameWork>> frames;  // (device id, volume id)
+  std::map<std::int64_t, std::pair<std::vector<FrameWork>, double>> workload_frames;  // one run's, and its scale
+  for (const auto& run : store::collected_frame_work(db)) {
+    auto& points = frames[{run.device_id, run.volume_id}];
+    std::vector<FrameWork> work_only;
+    for (const auto& f : run.frames) {
+      points.push_back({f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, f.ms});
+      work_only.push_back(points.back());
+      work_only.back().ms = missing;
+    }
+    if (!workload_frames.count(run.volume_id) && !run.frames.empty()) {
+      const double scale = filter.image_pixels ? *filter.image_pixels / run.frames.front().pixels : 1.0;
+      workload_frames.emplace(run.volume_id, std::pair(std::move(work_only), std::isfinite(scale) ? scale : 1.0));
+    }
+  }
   while (s.step()) {
     const int device = devices.get(s.int64(0));
     if (device < 0) continue;
@@ -112,10 +128,16 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
         w.samples = it->second.samples;
         w.working_set = it->second.working_set_bytes;
       }
+      if (auto f = workload_frames.find(volume_id); f != workload_frames.end()) {
+        w.frames = f->second.first;
+        w.frames_scale = f->second.second;
+      }
       it = workload_of_volume.emplace(volume_id, int(data.workloads.size())).first;
       data.workloads.push_back(std::move(w));
     }
-    data.rows.push_back({device, it->second, s.real(6)});
+    Observation o{device, it->second, s.real(6), {}};
+    if (auto f = frames.find({s.int64(0), volume_id}); f != frames.end()) o.frames = f->second;
+    data.rows.push_back(std::move(o));
   }
 }
 
@@ -141,7 +163,7 @@ void load_external(const store::Database& db, const DatasetFilter& filter, Devic
       it = workload_index.emplace(std::pair(source, name), int(data.workloads.size())).first;
       data.workloads.push_back(std::move(w));
     }
-    data.rows.push_back({device, it->second, s.real(4)});
+    data.rows.push_back({device, it->second, s.real(4), {}});
   }
 }
 

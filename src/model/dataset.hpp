@@ -25,6 +25,14 @@ struct Device {
   double stream_processors = missing, clock_mhz = missing, fp32_gflops = missing;
 };
 
+// One rendered configuration: its work and, in an Observation, its median time on that device.
+struct FrameWork {
+  double rays = missing, samples = missing, bricks_visited = missing, working_set = missing;
+  double voxels_per_pixel = missing;  // core/footprint.hpp
+  double pixels = missing;
+  double ms = missing;
+};
+
 struct Workload {
   std::string name;    // volume name, or the imported workload ("application/kernel/size" for AIWC)
   std::string family;  // workloads expected to scale alike: "volume" for ours, the name up to its last '/'
@@ -35,11 +43,17 @@ struct Workload {
   // The work of rendering it, mean per frame over the collection sequence: counted by the kernel for a
   // collected volume, estimated by the brick-grid pre-pass (scene/work.hpp) for one that was not.
   double rays = missing, samples = missing, working_set = missing;  // working_set in bytes
+  // The same work frame by frame (ms unused): counted in one collect run of a collected volume, estimated
+  // for a requested one; empty where not known. `frames_scale` takes a prediction made at these frames'
+  // image to the pixels the dataset's times are at (1 unless runs of other image sizes were scaled).
+  std::vector<FrameWork> frames;
+  double frames_scale = 1;
 };
 
 struct Observation {
   int device = 0, workload = 0;
   double time_ms = 0;
+  std::vector<FrameWork> frames;  // the collected configurations behind time_ms (empty for external rows)
 };
 
 struct Dataset {

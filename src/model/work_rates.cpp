@@ -1,13 +1,19 @@
 // work-rates: the work-based unseen-volume model. On one device a frame costs a launch, a cost per ray
-// and a cost per sample, and a sample costs more once the bricks the rays touch no longer fit the
-// device's caches:
-//   t = launch + per_ray x rays + per_sample x samples + per_level x samples x log2(working set / 1 KiB)
-//       + per_uncached_sample x samples x [working set > W]
-// with every rate >= 0 (the project's NNLS), so a time is never negative. The work (rays, samples,
-// working set) is the kernel's count for collected volumes and the brick-grid estimate for a volume that
-// was never rendered. Fitted per device on the training volumes only; the terms, and the cache size W
-// (between two training volumes' working sets), are chosen by forward selection scored by nested
-// leave-one-volume-out cross-validation on the training volumes.
+// and a cost per sample, and a sample costs more the less of it neighbouring rays share in the caches:
+//   t = launch + per_ray x rays + per_sample x samples + per_sparse_sample x samples x voxels_per_pixel
+//       + per_brick x bricks_visited (x voxels_per_pixel) + ...
+// with every rate >= 0 (the project's NNLS), so a time is never negative. The work is the kernel's count
+// for collected volumes and the brick-grid estimate for a volume that was never rendered.
+//
+// Where the rows carry their configurations (collected volumes), the rates are fitted on every
+// configuration of the training volumes (each with its own work and sampling density, core/footprint.hpp)
+// and a volume's time is the mean of its frames' predictions: the mean of the work over a sequence hides
+// that one frame's samples cost three times another's (a view whose neighbouring rays read disjoint
+// voxels), which is what the volume-mean fit could not see. Without configurations (older databases,
+// hand-made data) the fit is on each volume's mean work, where a sample costs more once the working set
+// spills a cache level (samples x log2 working set, or samples beyond a cache size W).
+// Fitted per device on the training volumes only; the terms are chosen by forward selection scored by
+// nested leave-one-volume-out cross-validation on the training volumes.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,25 +30,30 @@ namespace volperf::model {
 namespace {
 
 struct Point {
-  std::string workload;
-  double rays, samples, working_set, ms;
+  int workload;  // index in the dataset: the unit the inner folds hold out
+  FrameWork work;
 };
 
 bool has_work(const Workload& w) { return std::isfinite(w.rays) && std::isfinite(w.samples) && w.rays >= 0 && w.samples >= 0; }
 
-// "rays", "samples", "samples*log_ws" (samples x log2 of the working set in KiB, 0 below 1 KiB: a sample
-// costs more the more cache levels its bricks spill over, each level a multiple larger than the last) or
-// "samples_uncached>W" (the samples of scenes whose working set exceeds W bytes). Every term is >= 0.
-double term_value(const std::string& term, double rays, double samples, double working_set) {
-  if (term == "rays") return rays;
-  if (term == "samples") return samples;
+// "rays", "samples", "bricks_visited"; "samples*vpp" and "bricks_visited*vpp" (scaled by the voxels per
+// pixel), "samples*log2(1+vpp)"; "samples*log_ws" (samples x log2 of the working set in KiB, 0 below 1 KiB:
+// a sample costs more the more cache levels its bricks spill over) or "samples_uncached>W" (the samples of
+// scenes whose working set exceeds W bytes). Every term is >= 0; NaN where its work is not known.
+double term_value(const std::string& term, const FrameWork& f) {
+  if (term == "rays") return f.rays;
+  if (term == "samples") return f.samples;
+  if (term == "bricks_visited") return f.bricks_visited;
+  if (term == "samples*vpp") return f.samples * f.voxels_per_pixel;
+  if (term == "samples*log2(1+vpp)") return f.samples * std::log2(1.0 + f.voxels_per_pixel);
+  if (term == "bricks_visited*vpp") return f.bricks_visited * f.voxels_per_pixel;
   if (term == "samples*log_ws")
-    return std::isfinite(working_set) ? samples * std::log2(std::max(working_set, 1024.0) / 1024.0)
-                                      : std::numeric_limits<double>::quiet_NaN();
+    return std::isfinite(f.working_set) ? f.samples * std::log2(std::max(f.working_set, 1024.0) / 1024.0)
+                                        : std::numeric_limits<double>::quiet_NaN();
   const auto gt = term.find('>');
   if (gt == std::string::npos) throw std::invalid_argument("work-rates: unknown term '" + term + "'");
-  if (!std::isfinite(working_set)) return std::numeric_limits<double>::quiet_NaN();
-  return working_set > std::stod(term.substr(gt + 1)) ? samples : 0.0;
+  if (!std::isfinite(f.working_set)) return std::numeric_limits<double>::quiet_NaN();
+  return f.working_set > std::stod(term.substr(gt + 1)) ? f.samples : 0.0;
 }
 
 struct Rates {
@@ -62,10 +73,10 @@ Rates fit_rates(const std::vector<const Point*>& points, const std::vector<std::
     const Point& p = *points[std::size_t(i)];
     a(i, 0) = 1.0;
     for (Eigen::Index j = 1; j < k; ++j) {
-      const double v = term_value(terms[std::size_t(j - 1)], p.rays, p.samples, p.working_set);
+      const double v = term_value(terms[std::size_t(j - 1)], p.work);
       a(i, j) = std::isfinite(v) ? v : 0.0;
     }
-    y[i] = p.ms;
+    y[i] = p.work.ms;
   }
   const NnlsFit fit = fit_nnls(a, y, names);
   r.coefficients = fit.coefficients;
@@ -73,24 +84,39 @@ Rates fit_rates(const std::vector<const Point*>& points, const std::vector<std::
   return r;
 }
 
-double predict_rates(const Rates& r, const std::vector<std::string>& terms, double rays, double samples, double ws) {
+double predict_rates(const Rates& r, const std::vector<std::string>& terms, const FrameWork& f) {
   if (r.coefficients.size() == 0) return missing;
   double t = r.coefficients[0];
   for (std::size_t j = 0; j < terms.size(); ++j) {
-    const double v = term_value(terms[j], rays, samples, ws);
+    const double v = term_value(terms[j], f);
     if (!std::isfinite(v)) return missing;
     t += r.coefficients[Eigen::Index(j + 1)] * v;
   }
   return t;
 }
 
+// A volume's time: the mean of its frames' (or the one mean-work point's) predictions, times `scale`.
+double predict_volume(const Rates& r, const std::vector<std::string>& terms, const std::vector<const Point*>& frames,
+                      double scale = 1) {
+  if (frames.empty()) return missing;
+  double sum = 0;
+  for (const Point* p : frames) sum += predict_rates(r, terms, p->work);
+  return scale * sum / double(frames.size());
+}
+
+FrameWork mean_work(const Workload& w) {
+  FrameWork f;
+  f.rays = w.rays, f.samples = w.samples, f.working_set = w.working_set;
+  return f;
+}
+
 class WorkRates : public Model {
  public:
   std::string name() const override { return "work-rates"; }
   std::string description() const override {
-    return "per device t = launch + per-ray x rays + per-sample x samples (+ per-sample x log2 working set, + per-sample "
-           "beyond a cache size), "
-           "rates >= 0 by NNLS on the counted work of the other volumes; terms by nested leave-one-volume-out CV";
+    return "per device t = launch + per-ray x rays + per-sample x samples (+ per-sample x voxels per pixel, + per-brick, "
+           "+ per-sample x log2 working set), rates >= 0 by NNLS on the counted work of every configuration of the other "
+           "volumes; a volume's time is its frames' mean; terms by nested leave-one-volume-out CV";
   }
   std::vector<std::string> feature_set() const override { return {"rays", "samples", "working_set"}; }
   bool handles(Scheme scheme) const override { return scheme == Scheme::Lovo; }
@@ -98,23 +124,41 @@ class WorkRates : public Model {
   void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext&) override {
     cells_.clear();
     rates_.clear();
+    // Frames only when every training row has them: a mix would fit mean-work points, whose sampling
+    // density is unknown, beside frames.
+    per_frame_ = !rows.empty();
+    for (std::size_t r : rows) per_frame_ = per_frame_ && !data.rows[r].frames.empty();
     std::set<double> sets;
     for (std::size_t r : rows) {
       const auto& o = data.rows[r];
       const Workload& w = data.workloads[std::size_t(o.workload)];
+      auto& points = cells_[data.devices[std::size_t(o.device)].key];
+      if (per_frame_) {
+        for (const auto& f : o.frames)
+          if (std::isfinite(f.rays) && std::isfinite(f.samples) && std::isfinite(f.ms)) points.push_back({o.workload, f});
+        continue;
+      }
       if (!has_work(w)) continue;
-      cells_[data.devices[std::size_t(o.device)].key].push_back({w.name + '\x1f' + w.source, w.rays, w.samples, w.working_set, o.time_ms});
+      FrameWork f = mean_work(w);
+      f.ms = o.time_ms;
+      points.push_back({o.workload, f});
       if (std::isfinite(w.working_set)) sets.insert(w.working_set);
     }
-    // Cache sizes to try: half-way (geometrically) between consecutive training working sets.
-    std::vector<std::string> candidates = {"rays", "samples", "samples*log_ws"};
-    for (auto it = sets.begin(); it != sets.end() && std::next(it) != sets.end(); ++it)
-      candidates.push_back("samples_uncached>" + std::to_string(std::llround(std::sqrt(std::max(1.0, *it) * *std::next(it)))));
+    std::vector<std::string> candidates = {"rays", "samples"};
+    if (per_frame_) {
+      for (const char* t : {"bricks_visited", "samples*vpp", "samples*log2(1+vpp)", "bricks_visited*vpp", "samples*log_ws"})
+        candidates.push_back(t);
+    } else {
+      candidates.push_back("samples*log_ws");
+      // Cache sizes to try: half-way (geometrically) between consecutive training working sets.
+      for (auto it = sets.begin(); it != sets.end() && std::next(it) != sets.end(); ++it)
+        candidates.push_back("samples_uncached>" + std::to_string(std::llround(std::sqrt(std::max(1.0, *it) * *std::next(it)))));
+    }
     const Selection chosen = forward_select({}, candidates, [&](const std::vector<std::string>& t) { return score(t); }, 3);
     terms_ = chosen.features;
     converged_ = true;
     for (const auto& [key, points] : cells_) {
-      rates_[key] = fit_rates(pointers(points, ""), terms_);
+      rates_[key] = fit_rates(pointers(points, -1), terms_);
       converged_ = converged_ && rates_[key].converged;
     }
     train_r2_ = in_sample_r2();
@@ -122,8 +166,17 @@ class WorkRates : public Model {
 
   double predict_ms(const Device& device, const Workload& workload) const override {
     const auto it = rates_.find(device.key);
-    if (it == rates_.end() || !has_work(workload)) return missing;
-    return predict_rates(it->second, terms_, workload.rays, workload.samples, workload.working_set);
+    if (it == rates_.end()) return missing;
+    if (per_frame_) {
+      if (workload.frames.empty()) return missing;
+      std::vector<Point> points;
+      for (const auto& f : workload.frames) points.push_back({-1, f});
+      std::vector<const Point*> ptrs;
+      for (const auto& p : points) ptrs.push_back(&p);
+      return predict_volume(it->second, terms_, ptrs, workload.frames_scale);
+    }
+    if (!has_work(workload)) return missing;
+    return predict_rates(it->second, terms_, mean_work(workload));
   }
   std::vector<std::string> kept_features() const override {
     std::vector<std::string> out = {"launch"};
@@ -134,20 +187,38 @@ class WorkRates : public Model {
   double train_r2() const override { return train_r2_; }
 
  private:
-  static std::vector<const Point*> pointers(const std::vector<Point>& points, const std::string& exclude) {
+  static std::vector<const Point*> pointers(const std::vector<Point>& points, int exclude) {
     std::vector<const Point*> out;
     for (const auto& p : points)
       if (p.workload != exclude) out.push_back(&p);
     return out;
   }
+  static std::vector<const Point*> of_workload(const std::vector<Point>& points, int workload) {
+    std::vector<const Point*> out;
+    for (const auto& p : points)
+      if (p.workload == workload) out.push_back(&p);
+    return out;
+  }
+  static double mean_ms(const std::vector<const Point*>& frames) {
+    double sum = 0;
+    for (const Point* p : frames) sum += p->work.ms;
+    return sum / double(frames.size());
+  }
+  static std::set<int> workloads_of(const std::vector<Point>& points) {
+    std::set<int> out;
+    for (const auto& p : points) out.insert(p.workload);
+    return out;
+  }
 
-  // Leave-one-volume-out inside the training data: each point predicted from its device's other volumes.
+  // Leave-one-volume-out inside the training data: each volume's time on a device predicted from that
+  // device's other volumes, scored at the unit the outer folds are scored at (the volume's mean time).
   double score(const std::vector<std::string>& terms) const {
     std::vector<double> predicted, measured;
     for (const auto& [key, points] : cells_)
-      for (const auto& p : points) {
-        predicted.push_back(predict_rates(fit_rates(pointers(points, p.workload), terms), terms, p.rays, p.samples, p.working_set));
-        measured.push_back(p.ms);
+      for (int w : workloads_of(points)) {
+        const auto frames = of_workload(points, w);
+        predicted.push_back(predict_volume(fit_rates(pointers(points, w), terms), terms, frames));
+        measured.push_back(mean_ms(frames));
       }
     return median_relative_error(predicted, measured);
   }
@@ -155,9 +226,10 @@ class WorkRates : public Model {
   double in_sample_r2() const {
     std::vector<double> fitted, measured;
     for (const auto& [key, points] : cells_)
-      for (const auto& p : points) {
-        fitted.push_back(predict_rates(rates_.at(key), terms_, p.rays, p.samples, p.working_set));
-        measured.push_back(p.ms);
+      for (int w : workloads_of(points)) {
+        const auto frames = of_workload(points, w);
+        fitted.push_back(predict_volume(rates_.at(key), terms_, frames));
+        measured.push_back(mean_ms(frames));
       }
     return stats::r_squared(measured, fitted);
   }
@@ -165,6 +237,7 @@ class WorkRates : public Model {
   std::map<std::string, std::vector<Point>> cells_;  // by device key
   std::map<std::string, Rates> rates_;
   std::vector<std::string> terms_;
+  bool per_frame_ = false;
   bool converged_ = true;
   double train_r2_ = missing;
 };

@@ -26,6 +26,10 @@ void put(std::string& s, double v) {
 
 void put(std::string& s, const std::string& v) { s += v + '\x1f'; }
 
+void put_frame(std::string& s, const model::FrameWork& f) {
+  for (double v : {f.rays, f.samples, f.bricks_visited, f.working_set, f.voxels_per_pixel, f.pixels, f.ms}) put(s, v);
+}
+
 }  // namespace
 
 std::string fingerprint(const model::Dataset& data, const std::string& model_name, const model::FitContext& context) {
@@ -42,12 +46,14 @@ std::string fingerprint(const model::Dataset& data, const std::string& model_nam
   }
   for (const auto& w : data.workloads) {
     for (const auto* t : {&w.name, &w.family, &w.source}) put(s, *t);
-    for (double v : {w.bytes, w.voxels, w.fill, w.rays, w.samples, w.working_set}) put(s, v);
+    for (double v : {w.bytes, w.voxels, w.fill, w.rays, w.samples, w.working_set, w.frames_scale}) put(s, v);
+    for (const auto& f : w.frames) put_frame(s, f);
   }
   for (const auto& o : data.rows) {
     put(s, double(o.device));
     put(s, double(o.workload));
     put(s, o.time_ms);
+    for (const auto& f : o.frames) put_frame(s, f);
   }
   return util::hex64(util::fnv1a64(s));
 }

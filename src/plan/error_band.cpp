@@ -28,9 +28,9 @@ model::Interval ErrorBand::interval(double predicted_ms, double coverage) const 
   model::Interval i;
   i.coverage = coverage;
   if (empty() || !(predicted_ms > 0)) return i;
-  const double tail = (1 - coverage) / 2;
-  i.low_ms = predicted_ms * std::exp(stats::quantile(log_errors_, tail));
-  i.high_ms = predicted_ms * std::exp(stats::quantile(log_errors_, 1 - tail));
+  const auto [lo, hi] = stats::conformal_band(log_errors_, coverage);
+  i.low_ms = predicted_ms * std::exp(lo);
+  i.high_ms = predicted_ms * std::exp(hi);
   return i;
 }
 

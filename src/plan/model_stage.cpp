@@ -120,7 +120,7 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   for (std::size_t d = 0; d < data->devices.size(); ++d) {
     const auto t = times.find(data->devices[d].key);
     if (have.count(int(d)) || t == times.end() || !(t->second.ms > 0)) continue;
-    data->rows.push_back({int(d), w, t->second.ms});
+    data->rows.push_back({int(d), w, t->second.ms, {}});
     s.uses_size_fit = true;
   }
   std::shared_ptr<model::Model> fitted = model::make_model(s.model);

@@ -55,6 +55,8 @@ model::Workload requested_workload(const PlanRequest& req, const model::Dataset&
     w.rays = req.work->work.rays;
     w.samples = req.work->work.samples;
     w.working_set = req.work->work.working_set_bytes;
+    for (const auto& f : req.work->per_frame)
+      w.frames.push_back({f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, model::missing});
   }
   return w;
 }

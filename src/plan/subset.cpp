@@ -16,7 +16,7 @@ model::Dataset subset(const model::Dataset& data,
     if (new_device) out.devices.push_back(d);
     auto [wi, new_workload] = workloads.emplace(o.workload, int(out.workloads.size()));
     if (new_workload) out.workloads.push_back(w);
-    out.rows.push_back({di->second, wi->second, o.time_ms});
+    out.rows.push_back({di->second, wi->second, o.time_ms, o.frames});
   }
   return out;
 }

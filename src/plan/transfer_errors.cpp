@@ -24,7 +24,8 @@ std::vector<double> pooled(const ErrorsByCpu& by_cpu, const std::vector<int>& cp
 // The 80 % interval of sorted errors widened by `k` about their median.
 std::pair<double, double> widened_interval(const std::vector<double>& sorted, double k) {
   const double median = stats::quantile(sorted, 0.5);
-  return {median + k * (stats::quantile(sorted, 0.1) - median), median + k * (stats::quantile(sorted, 0.9) - median)};
+  const auto [lo, hi] = stats::conformal_band(sorted, 0.8);
+  return {median + k * (lo - median), median + k * (hi - median)};
 }
 
 std::vector<int> without(const std::vector<int>& cpus, int c) {

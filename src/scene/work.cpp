@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 
+#include "core/footprint.hpp"
 #include "scene/bricks.hpp"
 #include "scene/downsample.hpp"
 #include "scene/work_probe.hpp"
@@ -54,19 +55,28 @@ WorkEstimate estimate_work(const volume::Volume& source, const std::vector<Rende
       vis = visibility.emplace(key, c.ess ? brick_visibility(*grid, c) : std::vector<std::uint8_t>(grid->count(), 1)).first;
     const ProbeTotals t = probe->trace(c, vis->second, &touched);
     const double per_ray = double(c.width) * c.height / double(t.rays);
-    out.work.rays += double(t.box_hits) * per_ray;
-    out.work.samples += t.samples * per_ray;
+    Work f;
+    f.rays = double(t.box_hits) * per_ray;
+    f.samples = t.samples * per_ray;
     if (c.ess) {
-      out.work.bricks_visited += t.bricks_visited * per_ray;
-      out.work.bricks_skipped += t.bricks_skipped * per_ray;
+      f.bricks_visited = t.bricks_visited * per_ray;
+      f.bricks_skipped = t.bricks_skipped * per_ray;
     }
-    out.work.working_set_bytes += double(working_set_bytes(*grid, touched, voxel_bytes));
+    f.working_set_bytes = double(working_set_bytes(*grid, touched, voxel_bytes));
+    f.voxels_per_pixel = voxels_per_pixel({source.dims[0], source.dims[1], source.dims[2]}, source.spacing, c.fov_y_deg,
+                                          c.distance, c.height, c.downsample);
+    f.pixels = double(c.width) * c.height;
+    out.per_frame.push_back(f);
     ++out.frames;
   }
   if (out.frames) {
     const double n = double(out.frames);
-    out.work.rays /= n, out.work.samples /= n, out.work.bricks_visited /= n, out.work.bricks_skipped /= n;
-    out.work.working_set_bytes /= n;
+    for (const Work& f : out.per_frame) {
+      out.work.rays += f.rays / n, out.work.samples += f.samples / n;
+      out.work.bricks_visited += f.bricks_visited / n, out.work.bricks_skipped += f.bricks_skipped / n;
+      out.work.working_set_bytes += f.working_set_bytes / n;
+      out.work.voxels_per_pixel += f.voxels_per_pixel / n, out.work.pixels += f.pixels / n;
+    }
   }
   out.estimate_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.estimate_cpu_ms = thread_cpu_ms() - cpu_start;

@@ -17,6 +17,8 @@ struct Work {
   double bricks_visited = 0;     // brick-DDA steps, summed over rays (0 without empty-space skipping)
   double bricks_skipped = 0;     // of those, invisible bricks
   double working_set_bytes = 0;  // bytes of the bricks any ray takes samples in
+  double voxels_per_pixel = 0;   // the sampling density (core/footprint.hpp)
+  double pixels = 0;             // the image
 };
 
 // Probe rays along the larger image side. 64 keeps the sample estimate within a few per cent of the kernel's
@@ -25,6 +27,7 @@ inline constexpr int work_probe_resolution = 64;
 
 struct WorkEstimate {
   Work work;                // mean over the frames
+  std::vector<Work> per_frame;  // each frame's, in order (what a model fitted per frame predicts from)
   double estimate_ms = 0;      // wall time of the estimate (brick grid, histograms and the walks)
   double estimate_cpu_ms = 0;  // its CPU time: on a loaded host the part that does not depend on the others' load
   std::size_t frames = 0;

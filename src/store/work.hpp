@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <vector>
 
 #include "store/database.hpp"
 
@@ -18,5 +19,22 @@ struct VolumeWork {  // NaN where no collected configuration of the volume has t
 // parameters is taken at `default_pixels`); the working set is not scaled.
 std::map<std::int64_t, VolumeWork> collected_volume_work(const Database& db, std::optional<double> image_pixels,
                                                          double default_pixels);
+
+// One collected configuration's counted work and its median time, for models fitted per frame.
+struct FrameWork {
+  double rays, samples, bricks_visited, working_set_bytes;  // NaN where the counter was not recorded
+  double voxels_per_pixel;  // core/footprint.hpp, from the configuration and the volume's grid
+  double pixels;            // the configuration's image
+  double ms;                // its median time on the run's device
+};
+
+struct CollectedFrames {
+  std::int64_t device_id, volume_id, run_id;
+  std::vector<FrameWork> frames;  // in sequence order
+};
+
+// Every 'ok' configuration of every 'collect' run (complete or partial) that counted rays and samples,
+// grouped by run and volume, ordered by volume, device, run.
+std::vector<CollectedFrames> collected_frame_work(const Database& db);
 
 }  // namespace volperf::store

@@ -1,4 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <random>
 
 #include "core/stats.hpp"
 
@@ -28,4 +31,39 @@ TEST_CASE("constant samples have no spread and no outliers", "[stats]") {
   CHECK(s.mad == 0);
   CHECK(s.cv == 0);
   for (bool f : stats::outliers({5, 5, 5, 5})) CHECK_FALSE(f);
+}
+
+TEST_CASE("conformal band: the order statistics of past errors, by rank", "[stats]") {
+  std::vector<double> ten, twenty;
+  for (int i = 1; i <= 10; ++i) ten.push_back(i);
+  for (int i = 1; i <= 20; ++i) twenty.push_back(i);
+  CHECK(stats::conformal_band(ten, 0.8) == std::pair(1.0, 10.0));     // ranks floor(1.1) = 1, ceil(9.9) = 10
+  CHECK(stats::conformal_band(twenty, 0.8) == std::pair(2.0, 19.0));  // floor(2.1) = 2, ceil(18.9) = 19
+  CHECK(stats::conformal_band(twenty, 0.5) == std::pair(5.0, 16.0));  // floor(5.25) = 5, ceil(15.75) = 16
+  CHECK(stats::conformal_band({1, 2, 3}, 0.8) == std::pair(1.0, 3.0));  // too few: the extremes
+  const auto none = stats::conformal_band({}, 0.8);
+  CHECK((std::isnan(none.first) && std::isnan(none.second)));
+}
+
+TEST_CASE("conformal band: an 80 % band from 10 errors holds a new error at least 80 % of the time", "[stats]") {
+  // Many trials of 10 past errors and one new one, all from one distribution: the share of new errors
+  // inside the band. Type-7 quantiles at 0.1 and 0.9 cover about 0.65 here, which is what made the
+  // leave-one-volume-out intervals of 11 volumes too narrow.
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> draw(0.0, 0.5);
+  int inside = 0, inside_interpolated = 0;
+  const int trials = 20000;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<double> past(10);
+    for (double& e : past) e = draw(rng);
+    std::sort(past.begin(), past.end());
+    const double next = draw(rng);
+    const auto [lo, hi] = stats::conformal_band(past, 0.8);
+    inside += lo <= next && next <= hi;
+    inside_interpolated += stats::quantile(past, 0.1) <= next && next <= stats::quantile(past, 0.9);
+  }
+  const double coverage = double(inside) / trials, interpolated = double(inside_interpolated) / trials;
+  CHECK(coverage == Approx(9.0 / 11).margin(0.015));  // (rank 10 - rank 1) / (n + 1)
+  CHECK(coverage >= 0.8);
+  CHECK(interpolated < 0.70);
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/footprint.hpp"
 #include "model/dataset.hpp"
 #include "model/features.hpp"
 #include "model/model.hpp"
@@ -131,4 +132,25 @@ TEST_CASE("work: counted work is stored per configuration and read per volume, a
   const auto quarter = model::load_dataset(db, {.source = std::nullopt, .device_type = std::nullopt, .image_pixels = 256.0 * 256});
   CHECK(quarter.workloads[0].samples == Approx(75000 / 4.0));
   CHECK(quarter.workloads[0].working_set == Approx(6144));
+
+  // Each row also carries its configurations (what work-rates fits per frame), with the sampling density
+  // of the configuration's camera over the volume's grid.
+  db.exec("UPDATE configuration SET params = json_object('fov_y_deg', 90, 'distance', 2.0, 'width', 64, 'height', 64)");
+  const auto framed = model::load_dataset(db);
+  REQUIRE(framed.rows.size() == 2);
+  for (const auto& o : framed.rows) {
+    REQUIRE(o.frames.size() == 2);
+    CHECK(o.frames[0].rays == Approx(1000));
+    CHECK(o.frames[1].samples == Approx(100000));
+    CHECK(o.frames[1].pixels == Approx(4096));
+    CHECK((o.frames[0].ms + o.frames[1].ms) / 2 == Approx(o.time_ms));
+    auto dims = db.prepare("SELECT dim_x, dim_y, dim_z FROM volume WHERE name = ?");
+    dims.bind(1, framed.workloads[std::size_t(o.workload)].name);
+    REQUIRE(dims.step());
+    CHECK(o.frames[0].voxels_per_pixel == Approx(voxels_per_pixel({dims.int64(0), dims.int64(1), dims.int64(2)}, {1, 1, 1}, 90, 2, 64)));
+  }
+  for (const auto& w : framed.workloads) {
+    CHECK(w.frames.size() == 2);
+    CHECK(std::isnan(w.frames[0].ms));
+  }
 }
