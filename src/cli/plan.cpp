@@ -1,9 +1,12 @@
 // volperf plan: which GPUs render this volume at this frame rate, how sure is that, what does it cost.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <utility>
 
 #include "cli/command.hpp"
 #include "cli/plan_output.hpp"
@@ -39,7 +42,7 @@ struct PlanOptions {
   std::optional<int> top;
 };
 
-plan::PlanRequest request_from(const PlanOptions& o) {
+plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Volume>& volume) {
   plan::PlanRequest r;
   if (o.volume.empty() == !o.file_size) fail_usage(o.volume.empty() ? "give --volume FILE or --file-size BYTES"
                                                                     : "--volume and --file-size exclude each other");
@@ -77,15 +80,12 @@ plan::PlanRequest request_from(const PlanOptions& o) {
 
   if (!o.volume.empty()) {
     if (!o.dims.empty() || o.bits) fail_usage("--dims and --bits describe --file-size; a --volume file has its own");
-    const volume::Volume v = volume::load(o.volume);
+    const volume::Volume& v = volume.emplace(volume::load(o.volume));
     r.label = v.name;
     r.shape = {double(v.file_bytes), v.dims, volume::bits_of(v.source_type)};
     r.content_hash = volume::content_hash(v);
     r.fill = volume::compute_stats(v).fill_fraction;
-    // The work of the collector's default sequence (what the collected times average over) at the requested
-    // image: the work model's input for a volume that was never collected.
-    r.work = scene::estimate_work(v, scene::configuration_sequence({.width = r.width, .height = r.height}));
-    return r;
+    return r;  // its work is estimated once the database says at which image (work_image)
   }
   if (!(*o.file_size >= 1 && *o.file_size <= max_file_size) || *o.file_size != std::floor(*o.file_size))
     fail_usage("--file-size must be a whole number of bytes from 1 to 1e18 (1 EB), not " +
@@ -113,6 +113,15 @@ plan::PlanRequest request_from(const PlanOptions& o) {
 
 // Read-write so cross-validations can be cached; a database this user may not write, or in a folder where
 // its journal cannot be created, is read as it is (read-only, nothing created) and the cache is skipped.
+// The image the work is estimated at: the collected pixel count in the requested aspect (the request itself
+// when it has that many pixels).
+std::pair<int, int> work_image(double collected_pixels, int width, int height) {
+  if (!(collected_pixels > 0) || std::abs(double(width) * height - collected_pixels) < 0.5) return {width, height};
+  const double aspect = double(width) / height;
+  const int w = std::max(1, int(std::lround(std::sqrt(collected_pixels * aspect))));
+  return {w, std::max(1, int(std::lround(collected_pixels / w)))};
+}
+
 store::Database open_database(const std::string& path, bool& writable) {
   const std::filesystem::path file(path);
   const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
@@ -123,13 +132,22 @@ store::Database open_database(const std::string& path, bool& writable) {
 }
 
 void run_plan(const Globals& g, const PlanOptions& o, bool image_given) {
-  plan::PlanRequest request = request_from(o);  // usage errors before any file is touched
+  std::optional<volume::Volume> volume;
+  plan::PlanRequest request = request_from(o, volume);  // usage errors before any file is touched
   const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
   bool writable = false;
   auto db = open_database(g.db_path, writable);
   if (!image_given) {  // the collected image: the usual plan then shows measured rows as measured
     const double pixels = model::common_collect_pixels(db), side = std::round(std::sqrt(pixels));
     if (side * side == pixels) request.width = request.height = int(side);
+  }
+  if (volume) {
+    // The work of the collector's default sequence (what the collected times average over): the work model's
+    // input for a volume that was never collected. It is estimated at the collected image, where the model's
+    // rates were fitted: fitted at 512x512 and asked at 256x256 on this machine's PoCL they missed by a median
+    // 79 %, the pixel rule from 512x512 by 16 % (notes, issue 13), so another image goes by the pixel rule.
+    const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
+    request.work = scene::estimate_work(*volume, scene::configuration_sequence({.width = w, .height = h}));
   }
   const plan::PlanResult result = plan::plan(db, writable, catalog, request);
   if (g.json) {

@@ -84,6 +84,8 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   const model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
   const double pixels = double(req.width) * req.height;
+  // The image the work was estimated at (the collected one, so the rates are not asked to extrapolate).
+  const double work_pixels = req.work && req.work->work.pixels > 0 ? std::round(req.work->work.pixels) : pixels;
   SizeStage size;
   if (known >= 0) {
     size = size_stage(cache, collected, request, known);
@@ -91,12 +93,12 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     r.basis.volume_basis_note = "the requested volume was collected";
   } else if (req.work) {
     const auto start = std::chrono::steady_clock::now();
-    size = work_stage(cache, collected, request, pixels / reference_pixels);
+    size = work_stage(cache, collected, request, work_pixels / reference_pixels);
     r.basis.work_model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     r.basis.work_estimate_ms = req.work->estimate_ms;
     r.basis.volume_basis = "work";
     r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(req.work->frames) +
-                                "-frame collection sequence at the requested image, estimated in " +
+                                "-frame collection sequence at " + image_text(work_pixels) + ", estimated in " +
                                 std::to_string(req.work->estimate_ms).substr(0, 5) + " ms) and the work model";
     if (!size.used_fit) {
       size = size_stage(cache, collected, request, known);
@@ -155,11 +157,12 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   }
 
   r.basis.collected_pixels = model::common_collect_pixels(db);
-  // The work path estimated the work at the requested image itself, so its times need no pixel rule.
-  if (pixels != r.basis.collected_pixels && !size.from_work)
+  // The work path estimated the work at the collected image where it could (the request's aspect).
+  const double stage_pixels = size.from_work ? work_pixels : r.basis.collected_pixels;
+  if (pixels != stage_pixels)
     r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +
-                         ": times scaled from the collected " + image_text(r.basis.collected_pixels) +
-                         " by pixel count (x" + format_factor(pixels / r.basis.collected_pixels) +
+                         ": times scaled from the collected " + image_text(stage_pixels) +
+                         " by pixel count (x" + format_factor(pixels / stage_pixels) +
                          "), a rule, not validated");
 
   const double factor = known < 0 ? size_extrapolation(request.bytes, min_bytes, max_bytes) : 1;

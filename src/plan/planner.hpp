@@ -36,7 +36,7 @@ struct PlanRequest {
   VolumeShape shape;
   std::optional<std::string> content_hash;  // --volume: matched against the collected volumes
   double fill = model::missing;
-  // --volume: the file's estimated work per frame, the mean over the collector's sequence at the requested
+  // --volume: the file's estimated work per frame, the mean over the collector's sequence at the collected
   // image; step 1 then uses the work model. Unset (--file-size): the size fit.
   std::optional<scene::WorkEstimate> work;
   int width = 512, height = 512;

@@ -39,7 +39,7 @@ struct DeviceTime {
 struct SizeStage {
   std::string model = size_model;        // what fitted the times (work_stage: the work model)
   std::string interval_kind = "size-fit-cv";
-  bool from_work = false;                // times from the scene's estimated work at the requested image
+  bool from_work = false;                // times from the scene's estimated work (at the collected image)
   std::vector<DeviceTime> times;  // by data.devices index
   ErrorBand band;                 // the size fit's leave-one-volume-out errors (empty when unvalidated)
   ErrorSource source;

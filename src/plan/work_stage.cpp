@@ -25,8 +25,9 @@ SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   std::string terms;
   for (const auto& t : fit->kept_features()) terms += (terms.empty() ? "" : " + ") + t;
   for (std::size_t d = 0; d < data.devices.size(); ++d) {
-    // The model gives the time at the requested image (the work was estimated there); the planner keeps
-    // step-1 times at reference_pixels and scales them by pixel count, so the time is stored divided by it.
+    // The model gives the time at the image the work was estimated at (pixel_ratio x reference_pixels); the
+    // planner keeps step-1 times at reference_pixels and scales them by pixel count, so the time is stored
+    // divided by the ratio.
     const double ms = fit->predict_ms(data.devices[d], request);
     if (!(ms > 0)) continue;
     auto& t = out.times[d];
@@ -48,7 +49,7 @@ SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   const auto cv = cache.get(work_model, data, model::Scheme::Lovo, "raycast-work");
   set_volume_error(out, cv, work_model, "work fit", terms,
                    "collected ray-caster timings and counted work, leave one volume out", data.devices.size());
-  out.summary = std::string(work_model) + " work fit (" + terms + ") on the file's estimated work at the requested image";
+  out.summary = std::string(work_model) + " work fit (" + terms + ") on the file's estimated work";
   return out;
 }
 

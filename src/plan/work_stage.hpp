@@ -11,8 +11,8 @@ namespace volperf::plan {
 
 inline constexpr const char* work_model = "work-rates";
 
-// `request` carries the estimated work (at the requested image); `pixel_ratio` = requested pixels /
-// reference_pixels. Returns a stage without any fitted time (used_fit false) when no collected volume has
+// `request` carries the estimated work (at the collected image where the request has another);
+// `pixel_ratio` = its pixels / reference_pixels. Returns a stage without any fitted time (used_fit false) when no collected volume has
 // counted work (a database collected before schema 9): the caller then falls back to size_stage.
 SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio);
 

@@ -1,0 +1,73 @@
+// plan --volume on a volume that was never collected: the work step estimates the file's work at the
+// collected image (where the rates were fitted) and a request at another image goes by the pixel rule,
+// named in a warning, instead of asking the rates to extrapolate across image sizes.
+#include <catch2/catch.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "plan_support.hpp"
+#include "store/database.hpp"
+#include "support.hpp"
+
+using namespace volperf;
+using test::run_volperf;
+using Json = nlohmann::json;
+
+namespace {
+
+struct CountedWork {
+  test::TempDir dir;
+  std::string db = dir.file("w.sqlite"), catalog = dir.file("catalog.csv"), volume = dir.file("g.nhdr");
+  CountedWork() {
+    {
+      auto d = store::Database::open(db);
+      test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}},
+                              {{"v32", "", 32, 32, 32}, {"v40", "", 40, 40, 40}, {"v48", "", 48, 48, 48}, {"v56", "", 56, 56, 56}},
+                              [](std::size_t, std::size_t v) { return 2.0 + double(v); });
+      // Counted work as the collector stores it, times exactly 0.1 + 1e-6 x samples (the helper's two
+      // configurations are 0.9 and 1.1 times the mean), at the camera the collector uses.
+      d.exec("UPDATE configuration SET params = json_object('fov_y_deg', 90, 'distance', 2.0, 'width', 512, 'height', 512)");
+      d.exec("UPDATE config_result SET rays = 100000, samples_taken = CAST((median_ms - 0.1) * 1e6 AS INTEGER), "
+             "bricks_visited = 1000, bricks_skipped = 10, working_set_bytes = 65536");
+    }
+    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
+    const auto g = run_volperf("volumes generate --kind cloud --dims 36 36 36 --type uint8 --out " + dir.path().string() + " --name g");
+    REQUIRE(g.exit_code == 0);
+  }
+  Json plan(const std::string& image, std::string* err = nullptr) {
+    const auto r = run_volperf("--db " + db + " --json plan --volume " + volume + " --image " + image + " --fps 25 --catalog " + catalog);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    if (err) *err = r.err;
+    return Json::parse(r.out);
+  }
+};
+
+std::map<std::string, double> times(const Json& j) {
+  std::map<std::string, double> out;
+  for (const auto& row : j["rows"]) out[row["gpu"].get<std::string>() + "/" + row["source"].get<std::string>()] = row["predicted_ms"];
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("plan --volume: the work is estimated at the collected image, another image by the pixel rule", "[plan]") {
+  CountedWork w;
+  std::string err_same, err_other;
+  const Json same = w.plan("512x512", &err_same), other = w.plan("256x256", &err_other);
+  for (const Json* j : {&same, &other}) {
+    CHECK((*j)["basis"]["volume_basis"] == "work");
+    CHECK_THAT((*j)["basis"]["volume_basis_note"].get<std::string>(), Catch::Contains("collection sequence at 512x512"));
+  }
+  CHECK_THAT(err_same, !Catch::Contains("by pixel count"));
+  CHECK_THAT(err_other, Catch::Contains("times scaled from the collected 512x512 by pixel count (x0.25"));
+  // One estimate, one fit: the 256x256 answer is the 512x512 one times a quarter, row by row.
+  const auto a = times(same), b = times(other);
+  REQUIRE(!a.empty());
+  REQUIRE(a.size() == b.size());
+  for (const auto& [name, ms] : a) {
+    INFO(name);
+    REQUIRE(b.count(name));
+    CHECK(b.at(name) == Approx(ms / 4).epsilon(1e-9));
+  }
+}
