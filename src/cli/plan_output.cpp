@@ -124,8 +124,10 @@ void print_plan(const plan::PlanResult& r) {
               q.label.find(size) == std::string::npos ? (" (" + size + ")").c_str() : "", q.width, q.height);
   if (q.budget_ms) std::printf(", target %s", q.fps ? (format_fixed(*q.fps, 1) + " fps = " + ms(*q.budget_ms) + " ms").c_str()
                                                      : (ms(*q.budget_ms) + " ms per frame").c_str());
-  std::printf("\nbasis: %s, %s\n", r.basis.method == "model" ? ("model " + r.basis.model).c_str() : "bandwidth scaling",
-              r.basis.note.c_str());
+  const std::string method = r.basis.method == "model"                 ? "model " + r.basis.model
+                             : r.basis.method == "cpu-to-gpu-transfer" ? "CPU-to-GPU transfer by " + r.basis.model
+                                                                       : std::string("bandwidth scaling");
+  std::printf("\nbasis: %s, %s\n", method.c_str(), r.basis.note.c_str());
   std::printf("volume step: %s (%s: %s)\n", r.basis.size_fit.c_str(), r.basis.volume_basis.c_str(),
               r.basis.volume_basis_note.c_str());
   for (const auto& e : r.basis.errors)

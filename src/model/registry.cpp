@@ -40,6 +40,12 @@ std::vector<LinearSpec> linear_specs() {
   specs.push_back({"pooled-loglog",
                    "log time = workload effect + shared device terms (time = work x speed), terms by nested CV", true,
                    Pool::AbsorbWorkload, {}, pooled});
+  // The CPU-to-GPU transfer of a plan reaches catalog GPUs far beyond any imported ones (8 TB/s, vendors
+  // none of them had): bandwidth is the one device figure that bounds a memory-bound kernel on both, so
+  // this form extrapolates as a power law in it instead of in a clock or a vendor term.
+  specs.push_back({"pooled-loglog-bw",
+                   "log time = workload effect + a x log bandwidth + a GPU offset (fixed terms: a power law in bandwidth)",
+                   true, Pool::AbsorbWorkload, {"gpu", "gpu*log_bw", "log_bw"}, {}});
   auto sized = pooled;
   for (const char* f : {"log_size", "log_size*log_size", "log_res", "fill"}) sized.insert(sized.begin(), f);
   specs.push_back({"pooled-loglog-size",

@@ -19,10 +19,14 @@ struct GpuPrediction {
   double ms = model::missing;
   std::string detail;
   std::vector<std::string> extrapolation;
+  // How far the device lies beyond the devices the stage's error was measured on (1: inside), e.g. a
+  // catalog GPU's bandwidth over the largest imported GPU's: the row's interval is widened by its cube
+  // root each side, as the volume step widens beyond the collected sizes.
+  double extrapolation_factor = 1;
 };
 
 struct GpuStage {
-  std::string method;  // "model" or "bandwidth-scaling"
+  std::string method;  // "model", "cpu-to-gpu-transfer" or "bandwidth-scaling"
   std::string model;
   bool validated = false;       // band is the model's own cross-validated error on ray-caster data
   bool uses_size_fit = false;   // some training time of the requested volume came from step 1's fit
@@ -48,6 +52,15 @@ GpuStage scaling_stage(const store::Database& db, CvCache& cache, const model::D
 // and the warnings say why.
 GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKey& times,
                      const model::Workload& request, int known, const std::optional<std::string>& forced);
+
+// No GPU measured, imported timings of two or more CPUs and three or more GPUs: the registry model with the
+// lowest CPU-to-GPU transfer error on them (transfer_candidates), fitted on them plus the measured CPUs'
+// step-1 times of the requested volume; its band is that transfer's held-out errors. Without enough
+// imported data, a measured CPU or a usable candidate, `predict` is empty (warnings say why where there is
+// something to say) and the caller scales by bandwidth.
+GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::Dataset& collected,
+                        const TimesByKey& times, const model::Workload& request);
+const std::vector<std::string>& transfer_candidates();
 
 // Candidates the planner chooses from on the >= 3 GPU path, in registry terms.
 const std::vector<std::string>& model_candidates();

@@ -134,6 +134,11 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
                          " the answer scales by bandwidth instead");
   GpuStage stage;
   if (use_model) stage = model_stage(cache, gpus, times, request, known, req.model);
+  if (!stage.predict && r.basis.measured_gpus == 0) {
+    auto transfer = transfer_stage(db, cache, collected, times, request);
+    if (transfer.predict) stage = std::move(transfer);
+    else stage.warnings.insert(stage.warnings.end(), transfer.warnings.begin(), transfer.warnings.end());
+  }
   if (!stage.predict) {
     auto fallback = scaling_stage(db, cache, collected, times);
     fallback.warnings.insert(fallback.warnings.begin(), stage.warnings.begin(), stage.warnings.end());
@@ -151,7 +156,11 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
                    " measured GPUs at a time";
   } else {
     r.basis.note = "error not validated: " + std::to_string(r.basis.measured_devices) + " measured device(s)";
-    if (r.basis.measured_gpus == 0)
+    if (stage.method == "cpu-to-gpu-transfer")
+      r.warnings.push_back("no GPU was measured: every GPU time is a measured CPU time transferred by " + stage.model +
+                           ", learned from imported CPU and GPU timings of other kernels; its interval is that "
+                           "transfer's held-out error, not one measured on ray casting: collect a GPU to know");
+    else if (r.basis.measured_gpus == 0)
       r.warnings.push_back("no GPU was measured: every GPU time is a CPU timing scaled by bandwidth, an "
                            "order-of-magnitude estimate until GPUs are collected");
   }

@@ -87,7 +87,7 @@ struct ModelScore {  // the >= 3 GPU path: each candidate's leave-one-GPU-out fi
 };
 
 struct PlanBasis {
-  std::string method;  // "model" or "bandwidth-scaling"
+  std::string method;  // "model", "cpu-to-gpu-transfer" or "bandwidth-scaling"
   std::string model;   // the step-2 model (or "bandwidth-scaling")
   std::size_t measured_devices = 0, measured_gpus = 0;
   std::vector<std::string> measured;  // "name (type)"

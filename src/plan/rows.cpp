@@ -66,7 +66,7 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
   for (const auto& w : c.collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
   ErrorBand band = c.stage.band;
   if (c.stage.uses_size_fit && !band.empty()) band = ErrorBand::combine(c.size.band, band);
-  const std::string basis = c.stage.validated ? "cv" : "proxy";
+  const std::string basis = c.stage.validated ? "cv" : c.stage.method == "cpu-to-gpu-transfer" ? "transfer-cv" : "proxy";
   std::string model = c.stage.model;
   if (c.stage.uses_size_fit && c.size.used_fit) model += " + " + c.size.model;
 
@@ -84,7 +84,8 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
     // Beyond the collected sizes the interval is widened on the work step too: its error was measured on
     // volumes of the collected sizes only.
     for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
-    set_time(row, c, p.ms, band, basis, size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes));
+    set_time(row, c, p.ms, band, basis,
+             size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes) * std::max(1.0, p.extrapolation_factor));
     rows.push_back(std::move(row));
   }
   return rows;

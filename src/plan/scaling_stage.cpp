@@ -26,26 +26,12 @@ std::string fixed1(double v) {
   return buf;
 }
 
-// Imported timings (every external source) of the device types the scaling goes between.
-model::Dataset imported(const store::Database& db, bool with_cpus) {
-  const auto all = model::load_dataset(db, {.source = std::nullopt, .device_type = std::nullopt, .image_pixels = std::nullopt});
-  return subset(all, [with_cpus](const model::Device& d, const model::Workload& w) {
-    return w.source != "collected" && (d.device_type == "gpu" || (with_cpus && d.device_type == "cpu"));
-  });
-}
-
-std::size_t count_type(const model::Dataset& data, const std::string& type) {
-  std::size_t n = 0;
-  for (const auto& d : data.devices) n += d.device_type == type;
-  return n;
-}
-
 // The error of the scaling this plan performs, measured on imported timings by the same rule: CPU to
 // GPU when only CPUs were measured (every imported CPU scaled to every imported GPU by bandwidth), GPU
 // to GPU otherwise (the naive bandwidth-ratio model leaving out one GPU at a time).
 void add_proxy(const store::Database& db, CvCache& cache, GpuStage& s, bool from_cpu) {
-  const auto external = imported(db, from_cpu);
-  const std::size_t gpus = count_type(external, "gpu"), cpus = count_type(external, "cpu");
+  const auto external = imported_timings(db, from_cpu);
+  const std::size_t gpus = count_device_type(external, "gpu"), cpus = count_device_type(external, "cpu");
   const char* import_hint = " (e.g. 'volperf import --format aiwc --devices db/external/aiwc/aiwc-devices.csv "
                             "--timings db/external/aiwc/aiwc-kernel-times.csv')";
   if (gpus < std::size_t(min_model_gpus) || (from_cpu && cpus == 0)) {

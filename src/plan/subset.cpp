@@ -21,4 +21,17 @@ model::Dataset subset(const model::Dataset& data,
   return out;
 }
 
+std::size_t count_device_type(const model::Dataset& data, const std::string& type) {
+  std::size_t n = 0;
+  for (const auto& d : data.devices) n += d.device_type == type;
+  return n;
+}
+
+model::Dataset imported_timings(const store::Database& db, bool with_cpus) {
+  const auto all = model::load_dataset(db, {.source = std::nullopt, .device_type = std::nullopt, .image_pixels = std::nullopt});
+  return subset(all, [with_cpus](const model::Device& d, const model::Workload& w) {
+    return w.source != "collected" && (d.device_type == "gpu" || (with_cpus && d.device_type == "cpu"));
+  });
+}
+
 }  // namespace volperf::plan

@@ -1,5 +1,6 @@
 // volperf plan through the real binary on databases holding collected ray-caster results.
 #include <catch2/catch.hpp>
+#include <fstream>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -118,7 +119,7 @@ TEST_CASE("plan's size step: the cube-root rule with one collected size, the reg
   CHECK(row_named(two, "Test A")["predicted_ms"].get<double>() == Approx(cpu * 30 / 300).epsilon(1e-12));
 }
 
-TEST_CASE("plan adds a labelled proxy band from imported cross-GPU timings", "[plan]") {
+TEST_CASE("a CPU-only plan transfers the CPU time by the model the imported CPU-to-GPU timings choose", "[plan]") {
   SingleDevice s;
   const std::string src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
   REQUIRE(run_volperf("--db " + s.db + " import --format aiwc --devices " + src + "aiwc-devices.csv --timings " + src +
@@ -126,13 +127,66 @@ TEST_CASE("plan adds a labelled proxy band from imported cross-GPU timings", "[p
               .exit_code == 0);
   const Json j = s.plan("--volume " + s.volume + " --image 512x512 --fps 30 --catalog " + s.catalog);
   CHECK(j["basis"]["validated"] == false);
+  CHECK(j["basis"]["method"] == "cpu-to-gpu-transfer");
+  REQUIRE(j["basis"]["errors"].size() == 1);
+  const auto& e = j["basis"]["errors"][0];
+  CHECK(e["kind"] == "transfer-cv");
+  // Only a CPU was measured: the band is the CPU-to-GPU transfer's, on the 4 AIWC CPUs and 11 GPUs, of the
+  // candidate with the lowest held-out error.
+  CHECK(e["transfer"] == "cpu-to-gpu");
+  CHECK(e["devices"] == 15);
+  CHECK(e["coverage_80"].is_number());
+  REQUIRE(j["basis"]["candidates"].size() == 2);
+  double best = INFINITY;
+  for (const auto& cand : j["basis"]["candidates"]) best = std::min(best, cand["median_rel_error"].get<double>());
+  CHECK(e["median_rel_error"].get<double>() == Approx(best));
+  CHECK(e["model"] == j["basis"]["model"]);
+  for (const auto& row : j["rows"]) {
+    if (row["source"] != "catalog") continue;
+    CHECK(row["interval_basis"] == "transfer-cv");
+    const double p = row["predicted_ms"], lo = row["low_ms"], hi = row["high_ms"];
+    CHECK((lo < p && p < hi));
+    const double c = row["confidence"];
+    CHECK((c >= 0 && c <= 1));
+    // Beyond the imported GPUs' 208 to 512 GB/s the row says so and its interval is wider.
+    bool outside = false;
+    for (const auto& reason : row["extrapolation"]) outside = outside || reason.get<std::string>().find("outside the imported GPUs") != std::string::npos;
+    if (row["gpu"] == "Test A") CHECK_FALSE(outside);  // 300 GB/s
+    if (row["gpu"] == "Test B") CHECK(outside);        // 600 GB/s
+  }
+  CHECK(row_named(j, "Test B")["high_ms"].get<double>() / row_named(j, "Test B")["low_ms"].get<double>() >
+        row_named(j, "Test A")["high_ms"].get<double>() / row_named(j, "Test A")["low_ms"].get<double>());
+}
+
+TEST_CASE("with one imported CPU the plan scales by bandwidth and labels the proxy band", "[plan]") {
+  SingleDevice s;
+  const std::string src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
+  // AIWC's GPUs and one of its CPUs: too few CPUs to learn a transfer from.
+  std::string devices, timings, line;
+  {
+    std::ifstream in(src + "aiwc-devices.csv");
+    std::getline(in, line);
+    devices = line + "\n";
+    bool cpu_kept = false;
+    while (std::getline(in, line)) {
+      const bool cpu = line.find(",cpu,") != std::string::npos;
+      if (cpu && cpu_kept) continue;
+      cpu_kept = cpu_kept || cpu;
+      devices += line + "\n";
+    }
+  }
+  test::write_file(s.dir.file("devices.csv"), devices);
+  REQUIRE(run_volperf("--db " + s.db + " import --format aiwc --devices " + s.dir.file("devices.csv") + " --timings " + src +
+                      "aiwc-kernel-times.csv")
+              .exit_code == 0);
+  const Json j = s.plan("--volume " + s.volume + " --image 512x512 --fps 30 --catalog " + s.catalog);
+  CHECK(j["basis"]["method"] == "bandwidth-scaling");
   REQUIRE(j["basis"]["errors"].size() == 1);
   CHECK(j["basis"]["errors"][0]["kind"] == "proxy");
   CHECK(j["basis"]["errors"][0]["model"] == "bandwidth-ratio");
-  // Only a CPU was measured: the band is the CPU-to-GPU transfer's, on the 4 AIWC CPUs and 11 GPUs.
   CHECK(j["basis"]["errors"][0]["transfer"] == "cpu-to-gpu");
-  CHECK(j["basis"]["errors"][0]["devices"] == 15);
-  CHECK(j["basis"]["errors"][0]["coverage_80"].is_number());
+  // Its coverage is checked by leaving one CPU out: with one there is nothing to check it on.
+  CHECK(j["basis"]["errors"][0]["coverage_80"].is_null());
   double ratio_low = 0;
   for (const auto& row : j["rows"]) {
     if (row["source"] != "catalog") continue;
@@ -142,44 +196,61 @@ TEST_CASE("plan adds a labelled proxy band from imported cross-GPU timings", "[p
     CHECK((lo < hi && p < hi));
     if (ratio_low == 0) ratio_low = lo / p;
     CHECK(lo / p == Approx(ratio_low));  // one error distribution for every GPU
-    const double c = row["confidence"];
-    CHECK((c >= 0 && c <= 1));
   }
   // The point estimate is the same arithmetic with or without the band.
   CHECK(row_named(j, "Test A")["predicted_ms"].get<double>() == Approx(16.0));
 }
 
 TEST_CASE("a CPU-only plan's confidence is what its CPU-to-GPU transfer errors support", "[plan]") {
-  SingleDevice s;
   // Imported kernels whose GPU times are 8x what the bandwidth ratio from a CPU says (+-5 %): the known
-  // error of the transfer this plan performs.
-  std::string devices = "device,vendor,name,device_type,stream_processors,bandwidth_gbs,boost_clock_mhz,fp32_gflops\n",
-              timings = "device,workload,time_ms\n";
-  const double bws[] = {20, 40, 80, 200, 400, 800, 1600};
-  for (int d = 0; d < 7; ++d) {
-    const bool cpu = d < 3;
-    devices += "x" + std::to_string(d) + ",Intel,X" + std::to_string(d) + "," + (cpu ? "cpu" : "gpu") + ",64," +
-               std::to_string(bws[d]) + ",1000,100\n";
-    for (int w = 0; w < 6; ++w)
-      timings += "x" + std::to_string(d) + ",k/" + std::to_string(w) + "," +
-                 std::to_string((1 + w) * 1000 / bws[d] * (cpu ? 1.0 : 8.0 * (1 + 0.05 * std::sin(d + 3.0 * w)))) + "\n";
+  // error of the bandwidth rule (7/8), which a transfer learnt from them does not have.
+  const auto import_known = [](SingleDevice& s, int cpus) {
+    std::string devices = "device,vendor,name,device_type,stream_processors,bandwidth_gbs,boost_clock_mhz,fp32_gflops\n",
+                timings = "device,workload,time_ms\n";
+    const double bws[] = {20, 40, 80, 200, 400, 800, 1600};
+    for (int d = 3 - cpus; d < 7; ++d) {
+      const bool cpu = d < 3;
+      devices += "x" + std::to_string(d) + ",Intel,X" + std::to_string(d) + "," + (cpu ? "cpu" : "gpu") + ",64," +
+                 std::to_string(bws[d]) + ",1000,100\n";
+      for (int w = 0; w < 6; ++w)
+        timings += "x" + std::to_string(d) + ",k/" + std::to_string(w) + "," +
+                   std::to_string((1 + w) * 1000 / bws[d] * (cpu ? 1.0 : 8.0 * (1 + 0.05 * std::sin(d + 3.0 * w)))) + "\n";
+    }
+    test::write_file(s.dir.file("d.csv"), devices);
+    test::write_file(s.dir.file("t.csv"), timings);
+    REQUIRE(run_volperf("--db " + s.db + " import --source known --devices " + s.dir.file("d.csv") + " --timings " +
+                        s.dir.file("t.csv"))
+                .exit_code == 0);
+  };
+  SECTION("three imported CPUs: the transfer model knows the GPUs are 8x slower than the ratio says") {
+    SingleDevice s;
+    import_known(s, 3);
+    // Test A: 16 ms by the bandwidth ratio, so 8 x 16 = 128 ms in truth; a 50 ms budget is not met.
+    const Json j = s.plan("--volume " + s.volume + " --image 512x512 --budget-ms 50 --catalog " + s.catalog);
+    CHECK(j["basis"]["method"] == "cpu-to-gpu-transfer");
+    CHECK(j["basis"]["model"] == "pooled-loglog-bw");
+    REQUIRE(j["basis"]["errors"].size() == 1);
+    CHECK(j["basis"]["errors"][0]["median_rel_error"].get<double>() < 0.06);
+    const Json& a = row_named(j, "Test A");
+    CHECK(a["predicted_ms"].get<double>() == Approx(128.0).epsilon(0.08));
+    CHECK(a["confidence"].get<double>() == 0.0);
+    CHECK(a["low_ms"].get<double>() > 50);
   }
-  test::write_file(s.dir.file("d.csv"), devices);
-  test::write_file(s.dir.file("t.csv"), timings);
-  REQUIRE(run_volperf("--db " + s.db + " import --source known --devices " + s.dir.file("d.csv") + " --timings " +
-                      s.dir.file("t.csv"))
-              .exit_code == 0);
-  // Test A: 16 ms by the bandwidth ratio, so 8 x 16 = 128 ms in truth; a 50 ms budget is not met.
-  const Json j = s.plan("--volume " + s.volume + " --image 512x512 --budget-ms 50 --catalog " + s.catalog);
-  REQUIRE(j["basis"]["errors"].size() == 1);
-  CHECK(j["basis"]["errors"][0]["transfer"] == "cpu-to-gpu");
-  CHECK(j["basis"]["errors"][0]["median_rel_error"].get<double>() == Approx(7.0 / 8).margin(0.01));
-  const Json& a = row_named(j, "Test A");
-  CHECK(a["predicted_ms"].get<double>() == Approx(16.0));
-  CHECK(a["confidence"].get<double>() == 0.0);
-  CHECK(a["low_ms"].get<double>() > 16.0 * 7);  // the interval sits where the GPU really is
-  for (const auto& row : j["rows"])
-    if (row["source"] == "catalog") CHECK(row["confidence"].get<double>() <= (row["predicted_ms"].get<double>() * 7.5 >= 50 ? 0 : 1));
+  SECTION("one imported CPU: bandwidth scaling, and the band says where the GPU really is") {
+    SingleDevice s;
+    import_known(s, 1);
+    const Json j = s.plan("--volume " + s.volume + " --image 512x512 --budget-ms 50 --catalog " + s.catalog);
+    CHECK(j["basis"]["method"] == "bandwidth-scaling");
+    REQUIRE(j["basis"]["errors"].size() == 1);
+    CHECK(j["basis"]["errors"][0]["transfer"] == "cpu-to-gpu");
+    CHECK(j["basis"]["errors"][0]["median_rel_error"].get<double>() == Approx(7.0 / 8).margin(0.01));
+    const Json& a = row_named(j, "Test A");
+    CHECK(a["predicted_ms"].get<double>() == Approx(16.0));
+    CHECK(a["confidence"].get<double>() == 0.0);
+    CHECK(a["low_ms"].get<double>() > 16.0 * 7);  // the interval sits where the GPU really is
+    for (const auto& row : j["rows"])
+      if (row["source"] == "catalog") CHECK(row["confidence"].get<double>() <= (row["predicted_ms"].get<double>() * 7.5 >= 50 ? 0 : 1));
+  }
 }
 
 TEST_CASE("plan ranks every catalog GPU and measured device, monotone in predicted time", "[plan]") {

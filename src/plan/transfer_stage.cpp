@@ -1,0 +1,127 @@
+// Step 2 when only CPUs were measured: a registry model that learns from imported timings how a kernel's
+// GPU times follow from its CPU times, given the ray caster's CPU time of the requested volume. Chosen,
+// and its interval taken, by the transfer cross-validation of `report transfer --from cpu --to gpu`: each
+// imported workload's GPU timings held out, its CPU timings kept, which is the situation of the plan.
+// On AIWC the power law in bandwidth (pooled-loglog-bw) misses by a median 76 % there, the bandwidth ratio
+// (naive-ratio) by ~800 %.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+#include "plan/gpu_stage.hpp"
+#include "plan/measured.hpp"
+#include "plan/size_stage.hpp"
+#include "plan/subset.hpp"
+
+namespace volperf::plan {
+namespace {
+
+model::FitContext cpu_to_gpu() {
+  model::FitContext c{model::Scheme::Transfer};
+  c.from_type = "cpu", c.to_type = "gpu";
+  return c;
+}
+
+}  // namespace
+
+const std::vector<std::string>& transfer_candidates() {
+  // Forms whose only device figure is bandwidth: the catalog reaches far beyond the imported GPUs (on
+  // AIWC 208-512 GB/s, NVIDIA and AMD of 2013-2017), and a form free to choose clock, core or vendor terms
+  // (pooled-loglog-size, 45 % in report transfer) ranked an Arc B580 above an H100 there. Its in-range
+  // error is no measure of that.
+  static const std::vector<std::string> names = {"pooled-loglog-bw", "naive-ratio"};
+  return names;
+}
+
+GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::Dataset& collected,
+                        const TimesByKey& times, const model::Workload& request) {
+  GpuStage s;
+  s.method = "cpu-to-gpu-transfer";
+  const auto external = imported_timings(db, true);
+  const std::size_t cpus = count_device_type(external, "cpu"), gpus = count_device_type(external, "gpu");
+  if (cpus < 2 || gpus < std::size_t(min_model_gpus)) return s;  // the caller scales by bandwidth
+
+  const model::FitContext context = cpu_to_gpu();
+  std::vector<CrossValidated> cvs;
+  for (const auto& name : transfer_candidates()) {
+    cvs.push_back(cache.get(name, external, context, "external-transfer"));
+    s.candidates.push_back({cvs.back().model, cvs.back().median_rel_error, cvs.back().predicted, cvs.back().rows,
+                            cvs.back().from_cache});
+  }
+  const CrossValidated* best = nullptr;
+  for (const auto& cv : cvs)
+    if (std::isfinite(cv.median_rel_error) && double(cv.predicted) >= 0.9 * double(cv.rows) && !cv.log_errors.empty() &&
+        (!best || cv.median_rel_error < best->median_rel_error))
+      best = &cv;
+  if (!best) {
+    s.warnings.push_back("no model predicts 90 % of the imported GPU timings from CPU timings; scaling by bandwidth instead");
+    return s;
+  }
+
+  // The training data: the imported timings, and each measured CPU with the requested volume's time.
+  auto data = std::make_shared<model::Dataset>(external);
+  const int w = int(data->workloads.size());
+  data->workloads.push_back(request);
+  std::size_t anchors = 0;
+  for (const auto& d : collected.devices) {
+    const auto t = times.find(d.key);
+    if (d.device_type != "cpu" || t == times.end() || !(t->second.ms > 0)) continue;
+    model::Device cpu = d;
+    // OpenCL reports no vendor bandwidth for a CPU; the imported CPUs have their data sheets'. The
+    // measured one stands in (a STREAM triad reaches ~70-90 % of the data sheet on server CPUs).
+    if (!(cpu.vendor_bandwidth_gbs > 0)) cpu.vendor_bandwidth_gbs = cpu.measured_bandwidth_gbs;
+    data->devices.push_back(cpu);
+    data->rows.push_back({int(data->devices.size() - 1), w, t->second.ms, {}});
+    s.uses_size_fit = s.uses_size_fit || t->second.fitted;
+    ++anchors;
+  }
+  if (anchors == 0) return s;
+  std::shared_ptr<model::Model> fitted = model::make_model(best->model);
+  std::vector<std::size_t> all(data->rows.size());
+  std::iota(all.begin(), all.end(), 0);
+  fitted->fit(*data, all, context);
+
+  s.model = best->model;
+  s.validated = false;  // measured on other kernels' transfers, not on ray casting
+  s.band = ErrorBand(best->log_errors);
+  ErrorSource e;
+  e.kind = "transfer-cv";
+  e.transfer = "cpu-to-gpu";
+  e.model = best->model;
+  e.coverage_80 = best->coverage_80;
+  e.data = "imported CPU and GPU timings (not ray casting)";
+  e.devices = external.devices.size();
+  e.timings = best->rows;
+  e.errors = best->log_errors.size();
+  e.median_rel_error = best->median_rel_error;
+  e.from_cache = best->from_cache;
+  e.cv_ms = best->cv_ms;
+  e.description = "CPU to GPU: " + best->model + " trained on " + std::to_string(cpus) + " imported CPUs and " +
+                  std::to_string(gpus) + " GPUs, each imported workload's GPU timings held out in turn (" +
+                  std::to_string(e.errors) + " predictions of other kernels, not of ray casting)";
+  s.sources.push_back(e);
+
+  double lo = INFINITY, hi = 0;
+  for (const auto& d : external.devices)
+    if (d.device_type == "gpu" && d.vendor_bandwidth_gbs > 0)
+      lo = std::min(lo, d.vendor_bandwidth_gbs), hi = std::max(hi, d.vendor_bandwidth_gbs);
+  const std::string name = s.model;
+  s.predict = [fitted, data, w, name, anchors, lo, hi](const CatalogGpu& gpu) {
+    GpuPrediction p;
+    p.ms = fitted->predict_ms(as_device(gpu), data->workloads[std::size_t(w)]);
+    p.detail = name + " from " + std::to_string(anchors) + " measured CPU(s) and the imported CPU-to-GPU timings";
+    p.extrapolation.push_back("transferred from measured CPUs (no GPU measured)");
+    const double bw = gpu.bandwidth_gbs;
+    if (lo <= hi && bw > 0 && (bw < lo || bw > hi)) {
+      p.extrapolation_factor = bw > hi ? bw / hi : lo / bw;
+      p.extrapolation.push_back("bandwidth " + std::to_string(std::lround(bw)) + " GB/s outside the imported GPUs' " +
+                                std::to_string(std::lround(lo)) + " to " + std::to_string(std::lround(hi)) +
+                                " GB/s (interval widened x" + format_factor(std::cbrt(p.extrapolation_factor)) + " each side)");
+    }
+    return p;
+  };
+  return s;
+}
+
+}  // namespace volperf::plan
