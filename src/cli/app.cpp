@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -14,6 +15,13 @@ namespace volperf::cli {
 std::vector<Command>& registry() {
   static std::vector<Command> commands;
   return commands;
+}
+
+const std::vector<std::string>& help_order() {
+  static const std::vector<std::string> order = {"devices", "bench",  "volumes", "render", "collect", "merge",
+                                                 "import",  "report", "plan",    "catalog", "frame",  "fit",
+                                                 "export",  "db",     "bench-loo"};
+  return order;
 }
 
 void print_json(nlohmann::json document) {
@@ -81,6 +89,28 @@ static const char* footer = R"(Exit codes:
 
 Run 'volperf <subcommand> --help' for the options of one subcommand.)";
 
+namespace {
+
+// The registered subcommands in help_order(), each checked to add the subcommand it is registered as.
+void add_commands(CLI::App& app, Globals& g) {
+  auto& commands = registry();
+  const auto& order = help_order();
+  auto place = [&order](const Command& c) {
+    const auto it = std::find(order.begin(), order.end(), c.name);
+    if (it == order.end()) throw Error(ErrorKind::Runtime, "subcommand '" + c.name + "' has no place in cli::help_order()");
+    return it - order.begin();
+  };
+  std::sort(commands.begin(), commands.end(), [&](const Command& a, const Command& b) { return place(a) < place(b); });
+  const CLI::App& built = app;
+  for (auto& c : commands) {
+    c.setup(app, g);
+    if (built.get_subcommands([&c](const CLI::App* s) { return s->get_name() == c.name; }).size() != 1)
+      throw Error(ErrorKind::Runtime, "subcommand '" + c.name + "' was registered but its setup added no such subcommand");
+  }
+}
+
+}  // namespace
+
 int run(int argc, char** argv) {
   output::buffer_stdout();
   CLI::App app{"volperf: measured GPU performance for volume rendering, and the models that plan with it."};
@@ -102,9 +132,12 @@ int run(int argc, char** argv) {
     log::set_level(g.quiet ? log::Level::Quiet : g.verbose ? log::Level::Verbose : log::Level::Normal);
   });
 
-  auto& commands = registry();
-  std::stable_sort(commands.begin(), commands.end(), [](auto& a, auto& b) { return a.order < b.order; });
-  for (auto& c : commands) c.setup(app, g);
+  try {  // a registration mistake leaves no command line to parse
+    add_commands(app, g);
+  } catch (const Error& e) {
+    log::error(e.what());
+    return exit_code(e.kind());
+  }
   add_subcommand_footers(app);
 
   // Help and version text go to stdout too: a write error there is an error like any other.

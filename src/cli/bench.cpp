@@ -117,7 +117,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_bench(g, *o); });
 }
 
-VOLPERF_COMMAND(20, setup);
+VOLPERF_COMMAND("bench", setup);
 
 }  // namespace
 }  // namespace volperf::cli

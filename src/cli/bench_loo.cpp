@@ -129,7 +129,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run(g, *o); });
 }
 
-VOLPERF_COMMAND(200, setup);
+VOLPERF_COMMAND("bench-loo", setup);
 
 }  // namespace
 }  // namespace volperf::cli

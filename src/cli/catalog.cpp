@@ -94,7 +94,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, opts] { run_catalog(g, *opts); });
 }
 
-VOLPERF_COMMAND(50, setup);
+VOLPERF_COMMAND("catalog", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -101,7 +101,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, c, cmd] { run_collect(g, *c, cmd); });
 }
 
-VOLPERF_COMMAND(40, setup);
+VOLPERF_COMMAND("collect", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Subcommands register themselves from their own files (src/cli/<name>.cpp) with
-// VOLPERF_COMMAND(order, setup); cli/app.cpp builds the command line from the registry.
+// VOLPERF_COMMAND(name, setup); cli/app.cpp builds the command line from the registry, in the fixed order
+// of help_order() (static initialisation runs the registrars in link order, which must not show).
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -25,20 +26,24 @@ struct Globals {
 using Setup = std::function<void(CLI::App& parent, Globals& globals)>;
 
 struct Command {
-  int order;  // position in --help
+  std::string name;  // the subcommand its setup adds
   Setup setup;
 };
 
 std::vector<Command>& registry();
+// Every subcommand's name in the order `volperf --help` lists them: the order of the work (what the machine
+// has, measuring it, collecting, the models and the planner, then the tools). A registered command missing
+// here, or a setup that does not add the subcommand it is registered as, stops volperf at start (exit 1).
+const std::vector<std::string>& help_order();
 
 struct Registrar {
-  Registrar(int order, Setup setup) { registry().push_back({order, std::move(setup)}); }
+  Registrar(std::string name, Setup setup) { registry().push_back({std::move(name), std::move(setup)}); }
 };
 
 #define VOLPERF_CONCAT_INNER(a, b) a##b
 #define VOLPERF_CONCAT(a, b) VOLPERF_CONCAT_INNER(a, b)
-#define VOLPERF_COMMAND(order, setup) \
-  static const ::volperf::cli::Registrar VOLPERF_CONCAT(volperf_command_, __LINE__)(order, setup)
+#define VOLPERF_COMMAND(name, setup) \
+  static const ::volperf::cli::Registrar VOLPERF_CONCAT(volperf_command_, __LINE__)(name, setup)
 
 // Prints a JSON document on stdout with the top-level "schema_version" field every --json output has.
 void print_json(nlohmann::json document);

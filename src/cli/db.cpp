@@ -67,7 +67,7 @@ void setup(CLI::App& parent, Globals& g) {
       ->callback([&g] { run_check(g); });
 }
 
-VOLPERF_COMMAND(90, setup);
+VOLPERF_COMMAND("db", setup);
 
 }  // namespace
 }  // namespace volperf::cli

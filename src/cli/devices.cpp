@@ -99,7 +99,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, opts] { run_devices(g, *opts); });
 }
 
-VOLPERF_COMMAND(10, setup);
+VOLPERF_COMMAND("devices", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -140,7 +140,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o, cmd] { run_export(g, *o, cmd->count("--format") > 0); });
 }
 
-VOLPERF_COMMAND(70, setup);
+VOLPERF_COMMAND("export", setup);
 
 }  // namespace
 }  // namespace volperf::cli

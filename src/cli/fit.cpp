@@ -96,7 +96,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_fit(g, *o); });
 }
 
-VOLPERF_COMMAND(50, setup);
+VOLPERF_COMMAND("fit", setup);
 
 }  // namespace
 }  // namespace volperf::cli

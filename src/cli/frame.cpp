@@ -264,7 +264,7 @@ void setup(CLI::App& parent, Globals& g) {
   });
 }
 
-VOLPERF_COMMAND(45, setup);
+VOLPERF_COMMAND("frame", setup);
 
 }  // namespace
 }  // namespace volperf::cli

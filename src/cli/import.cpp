@@ -61,7 +61,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_import(g, *o); });
 }
 
-VOLPERF_COMMAND(40, setup);
+VOLPERF_COMMAND("import", setup);
 
 }  // namespace
 }  // namespace volperf::cli

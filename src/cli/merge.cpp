@@ -34,7 +34,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, sources] { run_merge(g, *sources); });
 }
 
-VOLPERF_COMMAND(60, setup);
+VOLPERF_COMMAND("merge", setup);
 
 }  // namespace
 }  // namespace volperf::cli

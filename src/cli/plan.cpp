@@ -164,7 +164,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0); });
 }
 
-VOLPERF_COMMAND(55, setup);
+VOLPERF_COMMAND("plan", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -253,7 +253,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_render(g, *o); });
 }
 
-VOLPERF_COMMAND(40, setup);
+VOLPERF_COMMAND("render", setup);
 
 }  // namespace
 }  // namespace volperf::cli

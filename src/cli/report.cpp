@@ -175,7 +175,7 @@ void setup(CLI::App& parent, Globals& g) {
   add_summary(report, g);
 }
 
-VOLPERF_COMMAND(60, setup);
+VOLPERF_COMMAND("report", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -301,7 +301,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_subcommand("list", "Volumes in the database with their statistics")->callback([&g] { run_list(g); });
 }
 
-VOLPERF_COMMAND(20, setup);
+VOLPERF_COMMAND("volumes", setup);
 
 }  // namespace
 }  // namespace volperf::cli
