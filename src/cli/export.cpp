@@ -1,9 +1,10 @@
 // volperf export: the database's contents as CSV or JSON for analysis elsewhere.
+#include <charconv>
 #include <cstdio>
 
 #include "cli/command.hpp"
 #include "collect/collector.hpp"
-#include "core/csv_writer.hpp"
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "store/database.hpp"
@@ -57,10 +58,28 @@ const std::map<std::string, std::string>& queries() {
   return q;
 }
 
+// A number as `text` says it (SQLite's 15 significant digits, or printf's) when that reads back as the same
+// double, else the shortest text that does: the CSV then holds exactly what the JSON export holds.
+std::string exact_number(double v, std::string text) {
+  if (csv::parse_double(text) == v) return text;
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
+}
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.15g", v);
-  return buf;
+  return exact_number(v, buf);
+}
+
+// One CSV cell of the current row: NULL is an empty cell, a REAL the exact number, the rest SQLite's text.
+std::string csv_cell(const store::Statement& s, int c) {
+  const int type = sqlite3_column_type(s.handle(), c);  // before any accessor converts the value
+  if (type == SQLITE_NULL) return "";
+  if (type != SQLITE_FLOAT) return s.text(c);
+  const double v = s.real(c);
+  return exact_number(v, s.text(c));
 }
 
 struct ExportOptions {
@@ -100,7 +119,7 @@ void run_export(const Globals& g, ExportOptions o, bool format_given) {
     text = csv::line(header);
     while (s.step()) {
       std::vector<std::string> row;
-      for (int c = 0; c < s.column_count(); ++c) row.push_back(s.is_null(c) ? "" : s.text(c));
+      for (int c = 0; c < s.column_count(); ++c) row.push_back(csv_cell(s, c));
       if (spread) row.push_back(spread_of() ? format_number(*spread_of()) : "");
       text += csv::line(row);
     }

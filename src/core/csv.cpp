@@ -48,6 +48,28 @@ std::string shown(std::string_view value) {
   return "'" + std::string(value.substr(0, limit)) + "...'";
 }
 
+std::string lowered(std::string_view text) {
+  std::string s(text);
+  for (auto& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+// A physical line as the parser gets it under Dialect::comments: without a comment ('#' outside quotes to
+// the end of the line), and as a bare newline when only blanks are left, which libcsv skips. `quoted`
+// carries whether a quoted field is open from one line to the next (doubled quotes toggle it twice).
+std::string without_comment(std::string_view line, bool& quoted) {
+  const bool quoted_at_start = quoted;
+  std::size_t end = 0;
+  for (; end < line.size(); ++end) {
+    if (line[end] == '"') quoted = !quoted;
+    else if (line[end] == '#' && !quoted) break;
+  }
+  const bool newline = !line.empty() && line.back() == '\n';
+  std::string kept(line.substr(0, end == line.size() && newline ? end - 1 : end));
+  if (!quoted_at_start && kept.find_first_not_of(" \t\r") == std::string::npos) kept.clear();
+  return newline || end < line.size() ? kept + "\n" : kept;
+}
+
 }  // namespace
 
 std::optional<double> parse_double(std::string_view text) {
@@ -59,7 +81,7 @@ std::optional<double> parse_double(std::string_view text) {
   return value;
 }
 
-Table Table::read(const std::string& path) {
+Table Table::read(const std::string& path, const Dialect& dialect) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail_input(path, "is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
@@ -67,10 +89,10 @@ Table Table::read(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) fail_input(path, "cannot read the file");
-  return parse(text.str(), path);
+  return parse(text.str(), path, dialect);
 }
 
-Table Table::parse(std::string_view text, const std::string& file, const std::vector<std::string>& required) {
+Table Table::parse(std::string_view text, const std::string& file, const Dialect& dialect) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 byte order mark
   csv_parser parser;
   if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0)
@@ -82,12 +104,16 @@ Table Table::parse(std::string_view text, const std::string& file, const std::ve
 
   Collector c;
   std::size_t pos = 0;
+  bool quoted = false;
   while (pos < text.size()) {
     const std::size_t newline = text.find('\n', pos);
     const std::size_t end = newline == std::string_view::npos ? text.size() : newline + 1;
     ++c.current_line;
-    const std::size_t n = end - pos;
-    if (csv_parse(&parser, text.data() + pos, n, on_field, on_record, &c) != n)
+    std::string_view line = text.substr(pos, end - pos);
+    std::string stripped;
+    if (dialect.comments) line = stripped = without_comment(line, quoted);
+    const std::size_t n = line.size();
+    if (csv_parse(&parser, line.data(), n, on_field, on_record, &c) != n)
       fail_input(file, c.current_line, "malformed CSV (" + std::string(csv_strerror(csv_error(&parser))) +
                                            "): a quote inside an unquoted field or text after a closing quote");
     pos = end;
@@ -95,22 +121,30 @@ Table Table::parse(std::string_view text, const std::string& file, const std::ve
   if (csv_fini(&parser, on_field, on_record, &c) != 0)
     fail_input(file, c.record_line ? c.record_line : c.current_line, "unterminated quoted field");
 
-  if (c.records.empty()) fail_input(file, "empty file: a header row is required");
+  const auto& implicit = dialect.default_header;
+  const bool has_header = implicit.empty() || (!c.records.empty() && !c.records.front().cells.empty() &&
+                                               lowered(c.records.front().cells.front()) == lowered(implicit.front()));
+  if (has_header && c.records.empty()) fail_input(file, "empty file: a header row is required");
   Table t;
   t.file_ = file;
-  t.header_ = std::move(c.records.front().cells);
-  const long header_line = c.records.front().line;
+  t.header_ = has_header ? std::move(c.records.front().cells) : implicit;
+  t.header_line_ = has_header ? c.records.front().line : 0;
   std::set<std::string> seen;
   for (const auto& name : t.header_) {
-    if (name.empty()) fail_input(file, header_line, "the header has an empty column name");
-    if (!seen.insert(name).second) fail_input(file, header_line, "column '" + name + "' appears twice in the header");
+    if (name.empty()) fail_input(file, t.header_line_, "the header has an empty column name");
+    if (!seen.insert(name).second) fail_input(file, t.header_line_, "column '" + name + "' appears twice in the header");
   }
-  for (const auto& column : required) t.require(column);
-  for (std::size_t i = 1; i < c.records.size(); ++i) {
+  for (const auto& column : dialect.required) t.require(column);
+  std::string expected = "the header has " + std::to_string(t.header_.size());
+  if (!has_header) {
+    expected = std::to_string(t.header_.size()) + " are expected (";
+    for (std::size_t i = 0; i < implicit.size(); ++i) expected += (i ? "," : "") + implicit[i];
+    expected += ")";
+  }
+  for (std::size_t i = has_header ? 1 : 0; i < c.records.size(); ++i) {
     Row& row = c.records[i];
     if (row.cells.size() != t.header_.size())
-      fail_input(file, row.line, std::to_string(row.cells.size()) + " fields where the header has " +
-                                     std::to_string(t.header_.size()));
+      fail_input(file, row.line, std::to_string(row.cells.size()) + " fields where " + expected);
     t.rows_.push_back(std::move(row));
   }
   return t;
@@ -126,7 +160,9 @@ std::size_t Table::require(std::string_view column) const {
   if (auto i = find(column)) return *i;
   std::string have;
   for (const auto& h : header_) have += (have.empty() ? "" : ",") + h;
-  fail_input(file_, 1, "missing column '" + std::string(column) + "' (the header has: " + have + ")");
+  const std::string problem = "missing column '" + std::string(column) + "' (the header has: " + have + ")";
+  if (header_line_ == 0) fail_input(file_, problem);
+  fail_input(file_, header_line_, problem);
 }
 
 void Table::fail(const Row& row, std::size_t column, const std::string& problem) const {
@@ -143,11 +179,7 @@ double Table::number(const Row& row, std::size_t column) const {
   const std::string& v = row.cells[column];
   if (v.empty()) fail(row, column, "empty cell where a number is required");
   if (auto d = parse_double(v)) return *d;
-  const auto lower = [&] {
-    std::string s = v;
-    for (auto& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    return s;
-  }();
+  const auto lower = lowered(v);
   if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
     fail(row, column, shown(v) + " is not a finite number");
   fail(row, column, shown(v) + " is not a number");
@@ -174,6 +206,12 @@ std::string quote(std::string_view field) {
     out += ch;
   }
   return out + "\"";
+}
+
+std::string line(const std::vector<std::string>& fields) {
+  std::string out;
+  for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + quote(fields[i]);
+  return out + "\n";
 }
 
 }  // namespace volperf::csv

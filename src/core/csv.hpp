@@ -1,5 +1,6 @@
 #pragma once
-// Strict CSV input shared by every command that reads tables (fit, import, catalog). Parsing is
+// Strict CSV input shared by every command that reads tables (fit, import, catalog, transfer functions),
+// and the quoting every CSV output uses (export, frame --csv). Parsing is
 // libcsv's RFC 4180 strict mode; this layer adds what libcsv leaves to its caller: a header row with
 // unique names, the same field count on every row, the physical line each record starts on, and
 // typed cell access whose errors read "FILE:LINE: column 'c': 'value' is not a number".
@@ -12,6 +13,18 @@
 
 namespace volperf::csv {
 
+// What a reader accepts beyond RFC 4180 with a header row; the defaults are plain strict CSV.
+struct Dialect {
+  // Columns the header must have: checked before the rows, so a missing column is reported as that.
+  std::vector<std::string> required;
+  // '#' outside quotes starts a comment that runs to the end of the line; a line holding nothing but
+  // blanks and a comment is skipped like an empty one.
+  bool comments = false;
+  // Non-empty: the header row is optional. A first record whose first cell is this header's first cell
+  // (ignoring case) is the header; otherwise every record is data and these are the column names.
+  std::vector<std::string> default_header;
+};
+
 struct Row {
   long line = 0;  // 1-based physical line on which the record starts (the header is line 1)
   std::vector<std::string> cells;
@@ -20,13 +33,13 @@ struct Row {
 class Table {
  public:
   // Reads and parses a file; every problem is an ErrorKind::Input naming the file (and line).
-  static Table read(const std::string& path);
-  // Parses text already in memory; `file` names it in messages. Columns in `required` must be in the
-  // header: checked before the rows, so a missing column is reported as that, not as a field count.
-  static Table parse(std::string_view text, const std::string& file, const std::vector<std::string>& required = {});
+  static Table read(const std::string& path, const Dialect& dialect = {});
+  // Parses text already in memory; `file` names it in messages.
+  static Table parse(std::string_view text, const std::string& file, const Dialect& dialect = {});
 
   const std::string& file() const { return file_; }
   const std::vector<std::string>& header() const { return header_; }
+  long header_line() const { return header_line_; }  // 0 when the file has none (Dialect::default_header)
   const std::vector<Row>& rows() const { return rows_; }
   std::size_t size() const { return rows_.size(); }
 
@@ -49,11 +62,16 @@ class Table {
  private:
   std::string file_;
   std::vector<std::string> header_;
+  long header_line_ = 0;
   std::vector<Row> rows_;
 };
 
-// Quotes a field for writing when it holds a comma, quote, CR or LF (RFC 4180), else returns it as is.
+// The one quoting rule of every CSV volperf writes (RFC 4180, so Table reads it back field for field): a
+// field holding a comma, quote, CR or LF, or starting or ending with a space or tab (which the reader
+// trims from unquoted fields), is quoted with its quotes doubled; any other field is written as it is.
 std::string quote(std::string_view field);
+// One record: the fields quoted as above, separated by commas, with a trailing "\n".
+std::string line(const std::vector<std::string>& fields);
 
 // Strict parse of a whole string as a finite double; nullopt for anything else.
 std::optional<double> parse_double(std::string_view text);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/csv_writer.hpp"
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
 #include "core/output.hpp"

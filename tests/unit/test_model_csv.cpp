@@ -76,3 +76,27 @@ TEST_CASE("CSV: quote() round-trips through the reader", "[model]") {
   REQUIRE(t.size() == fields.size());
   for (std::size_t i = 0; i < fields.size(); ++i) CHECK(t.rows()[i].cells[0] == fields[i]);
 }
+
+TEST_CASE("CSV dialect: comments outside quotes, an optional header, lines kept", "[model]") {
+  volperf::csv::Dialect d;
+  d.comments = true;
+  d.default_header = {"x", "y"};
+  const auto plain = Table::parse("# about\n1,2 # first\n\n  # indented\n\"#3\",\"a\nb # kept\"\n", "c.csv", d);
+  CHECK(plain.header() == std::vector<std::string>{"x", "y"});
+  CHECK(plain.header_line() == 0);
+  REQUIRE(plain.size() == 2);
+  CHECK(plain.rows()[0].line == 2);
+  CHECK(plain.rows()[0].cells == std::vector<std::string>{"1", "2"});
+  CHECK(plain.rows()[1].line == 5);
+  CHECK(plain.rows()[1].cells == std::vector<std::string>{"#3", "a\nb # kept"});
+  const auto headed = Table::parse("# c\nX,why\n1,2\n", "h.csv", d);
+  CHECK(headed.header() == std::vector<std::string>{"X", "why"});  // recognised by its first cell, any case
+  CHECK(headed.header_line() == 2);
+  REQUIRE(headed.size() == 1);
+  CHECK(headed.rows()[0].line == 3);
+  CHECK(Table::parse("", "e.csv", d).size() == 0);  // no header needed, so an empty file has no rows
+  CHECK_THROWS_WITH(Table::parse("1,2\n3\n", "f.csv", d), Catch::StartsWith("f.csv:2: 1 fields where 2 are expected (x,y)"));
+  // Without the dialect '#' is data, as before.
+  const auto strict = Table::parse("a\n#1\n", "s.csv");
+  CHECK(strict.rows()[0].cells[0] == "#1");
+}
