@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
-#include "core/util.hpp"
 
 namespace volperf::scene {
 namespace {
@@ -155,41 +153,24 @@ TransferFunction preset(const std::string& name) {
 }
 
 TransferFunction load_transfer_function(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail_input(path, "cannot open transfer-function file");
+  csv::Dialect dialect;
+  dialect.comments = true;
+  dialect.default_header = {"value", "r", "g", "b", "a"};
+  const auto table = csv::Table::read(path, dialect);
+  if (table.header().size() != 5)
+    fail_input(path, table.header_line(),
+               "expected the 5 columns value,r,g,b,a, the header has " + std::to_string(table.header().size()));
   std::vector<ControlPoint> points;
-  std::string line;
-  long number = 0;
-  bool seen_data = false;
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string text = util::trim(line.substr(0, line.find('#')));
-    if (text.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream s(text);
-    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(util::trim(cell));
-    if (!seen_data && util::to_lower(cells.front()) == "value") {
-      seen_data = true;  // header line
-      continue;
-    }
-    seen_data = true;
-    if (cells.size() != 5) fail_input(path, number, "expected 5 fields value,r,g,b,a, found " + std::to_string(cells.size()));
+  for (const auto& row : table.rows()) {
     double f[5];
-    for (int i = 0; i < 5; ++i) {
-      std::size_t used = 0;
-      try {
-        f[i] = std::stod(cells[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[i].size()) fail_input(path, number, "'" + cells[i] + "' is not a number");
-      if (!std::isfinite(f[i]) || f[i] < 0 || f[i] > 1) fail_input(path, number, "'" + cells[i] + "' is outside 0..1");
+    for (std::size_t i = 0; i < 5; ++i) {
+      f[i] = table.number(row, i);
+      if (f[i] < 0 || f[i] > 1) table.fail(row, i, "'" + row.cells[i] + "' is outside 0..1");
     }
     if (!points.empty() && f[0] < points.back().value)
-      fail_input(path, number, "values must not decrease (" + cells[0] + " after " + std::to_string(points.back().value) + ")");
+      table.fail(row, 0, "values must not decrease (" + row.cells[0] + " after " + std::to_string(points.back().value) + ")");
     points.push_back({f[0], f[1], f[2], f[3], f[4]});
   }
-  if (in.bad()) fail_input(path, "read error");
   if (points.size() < 2) fail_input(path, "a transfer function needs at least 2 control points, found " + std::to_string(points.size()));
   std::string stem = path.substr(path.find_last_of('/') + 1);
   return TransferFunction(stem, points);

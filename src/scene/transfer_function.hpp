@@ -53,8 +53,8 @@ std::vector<std::string> preset_names();  // ramp, bone, soft, highlight, opaque
 bool is_preset(const std::string& name);
 TransferFunction preset(const std::string& name);  // throws std::invalid_argument for unknown names
 
-// Reads a transfer-function file (format in README: CSV rows "value,r,g,b,a", '#' comments, an optional
-// header line). Throws Error(Input) naming the file and line on any problem.
+// Reads a transfer-function file through the CSV reader (format in docs/ray-caster.md: rows "value,r,g,b,a",
+// '#' comments, an optional header line). Throws Error(Input) naming the file and line on any problem.
 TransferFunction load_transfer_function(const std::string& path);
 // A preset name or a file path.
 TransferFunction resolve_transfer_function(const std::string& preset_or_file);

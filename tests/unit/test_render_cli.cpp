@@ -95,7 +95,7 @@ TEST_CASE("bad transfer-function files exit 3 naming the file and line", "[rende
   volperf::test::write_file(tf, "value,r,g,b,a\n0,0,0,0,0\n0.5,1,1,1,seven\n");
   auto r = run_volperf("render " + vol + small + " --tf " + tf);
   CHECK(r.exit_code == 3);
-  CHECK_THAT(r.err, Catch::StartsWith("volperf: error: " + tf + ":3: 'seven' is not a number"));
+  CHECK_THAT(r.err, Catch::StartsWith("volperf: error: " + tf + ":3: column 'a': 'seven' is not a number"));
   r = run_volperf("render " + vol + small + " --tf " + dir.file("nothing.csv"));
   CHECK(r.exit_code == 3);
   CHECK_THAT(r.err, Catch::Contains("nothing.csv") && Catch::Contains("cannot open"));

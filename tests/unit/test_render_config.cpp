@@ -124,12 +124,29 @@ TEST_CASE("transfer-function files: CSV control points, errors name file and lin
       CHECK_THAT(e.what(), Catch::StartsWith(path) && Catch::Contains(expected));
     }
   };
-  fails("0,0,0,0,0\n0.5,x,0,0,0\n", ":2: 'x' is not a number");
-  fails("0,0,0,0,0\n1,0,0,0\n", ":2: expected 5 fields");
-  fails("0,0,0,0,0\n1,0,0,0,1.5\n", ":2: '1.5' is outside 0..1");
-  fails("0.5,0,0,0,0\n0.2,0,0,0,1\n", ":2: values must not decrease");
+  fails("0,0,0,0,0\n0.5,x,0,0,0\n", ":2: column 'r': 'x' is not a number");
+  fails("0,0,0,0,0\n1,0,0,0\n", ":2: 4 fields where 5 are expected (value,r,g,b,a)");
+  fails("value,r,g,b,a\n0,0,0,0,0\n1,0,0,0\n", ":3: 4 fields where the header has 5");
+  fails("value,r,g,b\n0,0,0,0\n1,0,0,0\n", ":1: expected the 5 columns value,r,g,b,a, the header has 4");
+  fails("0,0,0,0,0\n1,0,0,0,1.5\n", ":2: column 'a': '1.5' is outside 0..1");
+  fails("0,0,0,0,0\n1,0,0,0,-0.5\n", ":2: column 'a': '-0.5' is outside 0..1");
+  fails("0,0,0,0,0\n1,nan,0,0,1\n", ":2: column 'r': 'nan' is not a finite number");
+  fails("0,0,0,0,0\n1,0.5x,0,0,1\n", ":2: column 'r': '0.5x' is not a number");
+  fails("0,0,0,0,0\n1,0,0,,1\n", ":2: column 'b': empty cell where a number is required");
+  fails("0.5,0,0,0,0\n0.2,0,0,0,1\n", ":2: column 'value': values must not decrease");
+  fails("# comment\n\n0,0,0,0,0\n   # indented comment\n0.5,0,\"x\",0,0\n", ":5: column 'g': 'x' is not a number");
+  fails("0,0,0,0,0\n1,0,0\"x\",0,1\n", ":2: malformed CSV");
+  fails("0,0,0,0,0\n1,0,\"0,0,1\n", ":2: unterminated quoted field");
   fails("0,0,0,0,0\n", "at least 2 control points");
   fails("", "at least 2 control points");
+  fails("# only a comment\n", "at least 2 control points");
+
+  // CRLF line ends, a header in any case after a comment, quoted cells, a '#' inside quotes is no comment.
+  test::write_file(good, "# made on Windows\r\nValue,R,G,B,A\r\n\"0\",0,0,0,0\r\n1,1,1,1,\"1\" # end\r\n");
+  const auto crlf = scene::load_transfer_function(good);
+  REQUIRE(crlf.points().size() == 2);
+  CHECK(crlf.evaluate(0.5).a == Approx(0.5));
+  fails("0,0,0,0,0\n1,\"#1\",0,0,1\n", ":2: column 'r': '#1' is not a number");
   try {
     scene::resolve_transfer_function(dir.file("missing.csv"));
     FAIL("a missing file was accepted");
