@@ -6,6 +6,7 @@
 
 #include "cli/command.hpp"
 #include "cli/numbers.hpp"
+#include "cli/raw_options.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -23,24 +24,11 @@ using nlohmann::json;
 struct RenderOptions {
   std::string volume, device, out, tf = "ramp", mode = "dvr", sampling = "trilinear", image = "512x512";
   std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group;
-  std::vector<std::uint32_t> dims;
-  std::string type, endian;
-  std::vector<double> spacing;
+  RawOptions raw;
   scene::RenderConfig config;
   bool no_ert = false, no_ess = false, compare_reference = false;
   int frames = 20, warmup = 1, packet = -1;
 };
-
-std::optional<volume::RawSpec> raw_spec(const RenderOptions& o) {
-  if (o.dims.empty() && o.type.empty()) return std::nullopt;
-  if (o.dims.size() != 3 || o.type.empty()) fail_usage("a bare raw file needs both --dims X Y Z and --type T");
-  volume::RawSpec spec;
-  spec.dims = {o.dims[0], o.dims[1], o.dims[2]};
-  spec.type = *volume::parse_value_type(o.type);
-  spec.big_endian = o.endian == "big";
-  if (o.spacing.size() == 3) spec.spacing = {o.spacing[0], o.spacing[1], o.spacing[2]};
-  return spec;
-}
 
 // The command line on top of the defaults (the comparison settings).
 scene::RenderConfig build_config(RenderOptions& o) {
@@ -95,7 +83,7 @@ void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& rende
 void run_render(const Globals& g, RenderOptions& o) {
   if (o.frames < 1) fail_usage("--frames must be at least 1");
   scene::RenderConfig config = build_config(o);  // bad options and files fail before any device work
-  const volume::Volume vol = volume::load(o.volume, raw_spec(o));
+  const volume::Volume vol = volume::load(o.volume, raw_spec(o.raw));
   const auto selected = device::select(device::discover(), o.device);
   const device::DeviceInfo& info = selected.front();
   volume::check_fits_device(vol, info, false);
@@ -219,10 +207,7 @@ void setup(CLI::App& parent, Globals& g) {
   auto& c = o->config;
   CLI::App* cmd = parent.add_subcommand("render", "Render a volume with the OpenCL ray caster and time it");
   cmd->add_option("VOLUME", o->volume, "volume file (.dat, .nhdr, .nrrd, or raw with --dims and --type)")->required();
-  cmd->add_option("--dims", o->dims, "bare raw file: size X Y Z")->expected(3);
-  cmd->add_option("--type", o->type, "bare raw file: uint8, uint16 or float")->check(CLI::IsMember({"uint8", "uint16", "float"}));
-  cmd->add_option("--endian", o->endian, "bare raw file: little (default) or big")->check(CLI::IsMember({"little", "big"}));
-  cmd->add_option("--spacing", o->spacing, "bare raw file: voxel spacing X Y Z")->expected(3);
+  add_raw_options(cmd, o->raw);
   cmd->add_option("--mode", o->mode, "dvr, mip, los or iso")->capture_default_str();
   cmd->add_option("--sampling", o->sampling, "trilinear or nearest")->capture_default_str();
   cmd->add_option("--tf", o->tf, "transfer function: a preset (ramp, bone, soft, highlight, opaque) or a CSV file")->capture_default_str();

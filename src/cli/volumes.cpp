@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cli/command.hpp"
+#include "cli/raw_options.hpp"
 #include "cli/work_options.hpp"
 #include "core/error.hpp"
 #include "core/host_memory.hpp"
@@ -19,38 +20,18 @@ namespace {
 using nlohmann::json;
 
 struct ReadOptions {  // how to read files and what statistics to compute, shared by inspect and add
-  std::vector<std::uint32_t> dims;
-  std::string type, endian;
-  std::vector<double> spacing;
+  RawOptions raw;
   double noise_threshold = volume::default_noise_threshold;
   unsigned brick_size = volume::default_brick_size;
 };
 
 void add_read_options(CLI::App* cmd, ReadOptions& o) {
-  cmd->add_option("--dims", o.dims, "bare raw file: size X Y Z (x fastest)")->expected(3);
-  cmd->add_option("--type", o.type, "bare raw file: uint8, uint16 or float")
-      ->check(CLI::IsMember({"uint8", "uint16", "float"}));
-  cmd->add_option("--endian", o.endian, "bare raw file: little (default) or big")
-      ->check(CLI::IsMember({"little", "big"}));
-  cmd->add_option("--spacing", o.spacing, "bare raw file: voxel spacing X Y Z (default 1 1 1)")->expected(3);
+  add_raw_options(cmd, o.raw);
   cmd->add_option("--noise-threshold", o.noise_threshold,
                   "normalised value (0..1) a voxel must exceed to count as filled")
       ->capture_default_str();
   cmd->add_option("--brick-size", o.brick_size, "edge of the empty-space-skipping bricks in voxels")
       ->capture_default_str();
-}
-
-std::optional<volume::RawSpec> raw_spec(const ReadOptions& o) {
-  if (o.dims.empty() && o.type.empty() && o.endian.empty() && o.spacing.empty()) return std::nullopt;
-  if (o.dims.empty() || o.type.empty()) fail_usage("a bare raw file needs both --dims X Y Z and --type T");
-  volume::RawSpec spec;
-  spec.dims = {o.dims[0], o.dims[1], o.dims[2]};
-  spec.type = *volume::parse_value_type(o.type);
-  spec.big_endian = o.endian == "big";
-  if (!o.spacing.empty()) spec.spacing = {o.spacing[0], o.spacing[1], o.spacing[2]};
-  for (double s : spec.spacing)
-    if (!(s > 0)) fail_usage("--spacing values must be positive");
-  return spec;
 }
 
 json histogram_summary(const volume::VolumeStats& s, bool counts) {
@@ -137,7 +118,7 @@ struct InspectOptions {
 };
 
 void run_inspect(const Globals& g, const InspectOptions& o) {
-  const volume::Volume v = volume::load(o.file, raw_spec(o.read));
+  const volume::Volume v = volume::load(o.file, raw_spec(o.read.raw));
   const auto stats = volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size);
   json j = describe(v, stats, volume::content_hash(v), o.counts);
   if (o.work.enabled) j["work"] = work_json(scene::estimate_work(v, work_frames(o.work)), o.work.collect_sequence);
@@ -215,7 +196,7 @@ void run_add(const Globals& g, const AddOptions& o) {
   std::vector<Prepared> ready;
   for (const auto& file : expand(o.paths)) {
     log::progress("reading " + file);
-    volume::Volume v = volume::load(file, raw_spec(o.read));
+    volume::Volume v = volume::load(file, raw_spec(o.read.raw));
     Prepared p{{}, volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size), volume::content_hash(v)};
     std::vector<std::uint8_t>().swap(v.data8);
     std::vector<std::uint16_t>().swap(v.data16);
