@@ -1,7 +1,7 @@
 #pragma once
 // Micro-benchmarks of a device: memory bandwidth (copy, scale, add, triad, read), FP32 multiply-add
 // throughput and kernel launch latency. Every result carries a status; a wrong kernel output is a
-// failed row, never a number. The method is described in README.md ("Micro-benchmarks").
+// failed row, never a number. The method is described in docs/collector.md ("Micro-benchmarks").
 #include <cstdint>
 #include <functional>
 #include <optional>

@@ -56,7 +56,7 @@ struct ProbeResult {
 // Rays along the larger image side. 24 x 24 keeps the samples estimate within 1.4-3 % (median) of the
 // kernel's own count on neghip, hydrogen_atom and bonsai at about 35-80 us per frame; 16 x 16 costs
 // 14-30 us, which keeps prediction under 1 % of a 3 ms PoCL frame (hydrogen_atom at 512 x 512), with
-// test R^2 as good within run-to-run noise (README: frame prediction).
+// test R^2 as good within run-to-run noise (docs/measurements.md, "Dynamic frame prediction").
 inline constexpr int default_probe_resolution = 16;
 
 class FeatureProbe {

@@ -1,5 +1,5 @@
-// The JSON report: folds[] and summary[] carry exactly the fields documented in the README; the other
-// sections (per-fold features, vendors, ablation) sit beside them.
+// The JSON report: folds[] and summary[] carry exactly the fields documented in docs/models.md ("Reading a
+// report"); the other sections (per-fold features, vendors, ablation) sit beside them.
 #include <cmath>
 #include <set>
 

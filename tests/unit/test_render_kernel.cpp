@@ -13,7 +13,7 @@ using scene::Sampling;
 
 namespace {
 
-// Kernel-vs-reference tolerances (RGB in 0..1; see README "Renderer tests"). The kernel works in float,
+// Kernel-vs-reference tolerances (RGB in 0..1; see docs/ray-caster.md, "Renderer tests"). The kernel works in float,
 // reads the transfer function at the nearest of 4096 entries and places samples with float ray
 // parameters; the reference is double precision and exact. Observed on PoCL: rmse <= 3e-5, max <= 3e-4;
 // the bounds leave room for other devices' float rounding. Nearest sampling can pick the other voxel
