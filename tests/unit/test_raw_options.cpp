@@ -24,7 +24,7 @@ std::string usage_error(const volperf::cli::RawOptions& o) {
 
 }  // namespace
 
-TEST_CASE("raw_spec: nothing given is no raw file; spacing must be positive and finite", "[volume]") {
+TEST_CASE("raw_spec: nothing given is no raw file, and a spacing must be positive and finite", "[volume]") {
   using volperf::cli::RawOptions;
   CHECK_FALSE(volperf::cli::raw_spec(RawOptions{}).has_value());
   const auto spec = volperf::cli::raw_spec({{4, 5, 6}, "uint16", "big", {0.5, 1, 2}});
