@@ -83,7 +83,8 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"validated", r.basis.validated},
                           {"note", r.basis.note},
                           {"volume_measured", r.basis.workload_measured},
-                          {"size_fit", r.basis.size_fit},
+                          {"volume_step", r.basis.volume_step},
+                          {"size_fit", r.basis.volume_step},  // the old name of volume_step, kept for scripts
                           {"volume_basis", r.basis.volume_basis},
                           {"volume_basis_note", r.basis.volume_basis_note},
                           {"work_estimate_ms", json_number(r.basis.work_estimate_ms)},
@@ -126,7 +127,7 @@ void print_plan(const plan::PlanResult& r) {
                                                      : (ms(*q.budget_ms) + " ms per frame").c_str());
   std::printf("\nbasis: %s, %s\n", r.basis.method == "model" ? ("model " + r.basis.model).c_str() : "bandwidth scaling",
               r.basis.note.c_str());
-  std::printf("volume step: %s (%s: %s)\n", r.basis.size_fit.c_str(), r.basis.volume_basis.c_str(),
+  std::printf("volume step: %s (%s: %s)\n", r.basis.volume_step.c_str(), r.basis.volume_basis.c_str(),
               r.basis.volume_basis_note.c_str());
   for (const auto& e : r.basis.errors)
     std::printf("errors: %s (median %s, coverage of its 80 %% intervals %s)\n", e.description.c_str(),

@@ -25,7 +25,7 @@ struct GpuStage {
   std::string method;  // "model" or "bandwidth-scaling"
   std::string model;
   bool validated = false;       // band is the model's own cross-validated error on ray-caster data
-  bool uses_size_fit = false;   // some training time of the requested volume came from step 1's fit
+  bool uses_volume_fit = false;   // some training time of the requested volume came from step 1's fit
   ErrorBand band;               // step-2 errors: CV (model) or proxy (scaling); may be empty
   std::vector<ErrorSource> sources;
   std::vector<ModelScore> candidates;

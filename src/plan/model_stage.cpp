@@ -121,7 +121,7 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
     const auto t = times.find(data->devices[d].key);
     if (have.count(int(d)) || t == times.end() || !(t->second.ms > 0)) continue;
     data->rows.push_back({int(d), w, t->second.ms});
-    s.uses_size_fit = true;
+    s.uses_volume_fit = true;
   }
   std::shared_ptr<model::Model> fitted = model::make_model(s.model);
   std::vector<std::size_t> all(data->rows.size());

@@ -82,41 +82,41 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   const model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
   const double pixels = double(req.width) * req.height;
-  SizeStage size;
+  VolumeStep volume;
   if (known >= 0) {
-    size = size_stage(cache, collected, request, known);
+    volume = volume_step_by_size(cache, collected, request, known);
     r.basis.volume_basis = "measured";
     r.basis.volume_basis_note = "the requested volume was collected";
   } else if (req.work) {
     const auto start = std::chrono::steady_clock::now();
-    size = work_stage(cache, collected, request, pixels / reference_pixels);
+    volume = volume_step_by_work(cache, collected, request, pixels / reference_pixels);
     r.basis.work_model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     r.basis.work_estimate_ms = req.work->estimate_ms;
     r.basis.volume_basis = "work";
     r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(req.work->frames) +
                                 "-frame collection sequence at the requested image, estimated in " +
                                 std::to_string(req.work->estimate_ms).substr(0, 5) + " ms) and the work model";
-    if (!size.used_fit) {
-      size = size_stage(cache, collected, request, known);
+    if (!volume.used_fit) {
+      volume = volume_step_by_size(cache, collected, request, known);
       r.basis.volume_basis = "size";
       r.basis.volume_basis_note = "size model: no collected volume has counted work (collected before schema 9); "
                                   "recollect to plan from the scene's work";
       r.warnings.push_back("the database has no counted work: the volume step falls back to the size model");
     }
   } else {
-    size = size_stage(cache, collected, request, known);
+    volume = volume_step_by_size(cache, collected, request, known);
     r.basis.volume_basis = "size";
     r.basis.volume_basis_note = "size model: --file-size gives no scene whose work could be estimated "
                                 "(give --volume FILE for the work model)";
   }
-  r.basis.size_fit = size.summary;
-  if (size.used_fit) r.basis.errors.push_back(size.source);
-  r.warnings.insert(r.warnings.end(), size.warnings.begin(), size.warnings.end());
+  r.basis.volume_step = volume.summary;
+  if (volume.used_fit) r.basis.errors.push_back(volume.source);
+  r.warnings.insert(r.warnings.end(), volume.warnings.begin(), volume.warnings.end());
 
   TimesByKey times;
   for (std::size_t d = 0; d < collected.devices.size(); ++d) {
     const auto& dev = collected.devices[d];
-    times[dev.key] = size.times[d];
+    times[dev.key] = volume.times[d];
     r.basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
     r.basis.measured_gpus += dev.device_type == "gpu";
   }
@@ -154,7 +154,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
 
   r.basis.collected_pixels = model::common_collect_pixels(db);
   // The work path estimated the work at the requested image itself, so its times need no pixel rule.
-  if (pixels != r.basis.collected_pixels && !size.from_work)
+  if (pixels != r.basis.collected_pixels && !volume.from_work)
     r.warnings.push_back("image " + std::to_string(req.width) + "x" + std::to_string(req.height) +
                          ": times scaled from the collected " + image_text(r.basis.collected_pixels) +
                          " by pixel count (x" + format_factor(pixels / r.basis.collected_pixels) +
@@ -167,7 +167,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
                          format_factor(factor) + " and the intervals are widened by x" + format_factor(std::cbrt(factor)) +
                          " each side (collect a volume of about this size)");
 
-  RowContext context{req, r.need, pixels / reference_pixels, collected, size, stage, device_limits(db),
+  RowContext context{req, r.need, pixels / reference_pixels, collected, volume, stage, device_limits(db),
                      r.basis.collected_pixels};
   std::vector<PlanRow> rows = catalog_rows(context, catalog);
   const auto measured = measured_rows(context);

@@ -57,7 +57,7 @@ struct PlanRow {
   bool meets_target = false;           // predicted within the budget and the volume fits; with a wide
                                        // interval: the whole interval within the budget
   bool wide_interval = false;          // the interval spans more than wide_interval_ratio: times are not known
-  std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "measured" or "none"
+  std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "work-fit-cv", "work-fit-cv", "measured" or "none"
   MemoryCheck memory;
   double vram_gb = model::missing;
   std::optional<double> price_usd;
@@ -68,7 +68,7 @@ struct PlanRow {
 };
 
 struct ErrorSource {
-  std::string kind;         // "cv", "proxy", "size-fit-cv"
+  std::string kind;         // "cv", "proxy", "size-fit-cv", "work-fit-cv"
   std::string transfer;     // what the errors measure: "cpu-to-gpu", "gpu-to-gpu", "volume-to-volume"
   std::string description;  // where the errors come from, in words
   std::string model, data;  // model name and data description
@@ -94,7 +94,7 @@ struct PlanBasis {
   bool validated = false;             // the interval is the model's own cross-validated error
   std::string note;                   // e.g. "error not validated: 1 measured device(s)"
   bool workload_measured = false;     // the requested volume itself was collected
-  std::string size_fit;               // how step 1 answered (form, or the cube-root rule)
+  std::string volume_step;            // how step 1, the volume step, answered (its fit and form, or the cube-root rule)
   // What step 1 rested on: "work" (the file's estimated work and the work model), "size" (file size and
   // the size model: --file-size, or no counted work in the database) or "measured".
   std::string volume_basis;

@@ -31,7 +31,7 @@ std::vector<std::string> workload_extrapolation(const RowContext& c, double min_
           " each side)"};
 }
 
-// `size_factor`: how far the size step extrapolated for this row (1: within the collected sizes).
+// `size_factor`: how far the volume step extrapolated for this row (1: within the collected sizes).
 void set_time(PlanRow& row, const RowContext& c, double ms_reference, const ErrorBand& band, const std::string& basis,
               double size_factor = 1) {
   row.predicted_ms = ms_reference * c.pixel_scale;
@@ -65,10 +65,10 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
   double min_bytes = INFINITY, max_bytes = 0;
   for (const auto& w : c.collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
   ErrorBand band = c.stage.band;
-  if (c.stage.uses_size_fit && !band.empty()) band = ErrorBand::combine(c.size.band, band);
+  if (c.stage.uses_volume_fit && !band.empty()) band = ErrorBand::combine(c.volume.band, band);
   const std::string basis = c.stage.validated ? "cv" : "proxy";
   std::string model = c.stage.model;
-  if (c.stage.uses_size_fit && c.size.used_fit) model += " + " + c.size.model;
+  if (c.stage.uses_volume_fit && c.volume.used_fit) model += " + " + c.volume.model;
 
   std::vector<PlanRow> rows;
   for (const auto& gpu : catalog) {
@@ -94,7 +94,7 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
   std::vector<PlanRow> rows;
   for (std::size_t d = 0; d < c.collected.devices.size(); ++d) {
     const auto& dev = c.collected.devices[d];
-    const DeviceTime& t = c.size.times[d];
+    const DeviceTime& t = c.volume.times[d];
     if (!(t.ms > 0)) continue;
     PlanRow row;
     row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
@@ -105,10 +105,10 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
       row.price_usd = limits->second.price_usd;
       row.memory = check_memory(c.need, limits->second.global_mem_bytes, limits->second.max_alloc_bytes);
     }
-    row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : c.size.model;
+    row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : c.volume.model;
     row.detail = t.how;
     if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
-    set_time(row, c, t.ms, t.fitted ? c.size.band : ErrorBand(), t.fitted ? c.size.interval_kind : "measured",
+    set_time(row, c, t.ms, t.fitted ? c.volume.band : ErrorBand(), t.fitted ? c.volume.interval_kind : "measured",
              t.fitted ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
     const double pixels = double(c.request.width) * c.request.height;
     if (t.measured && pixels == c.collected_pixels) row.interval_basis = "measured";

@@ -16,7 +16,7 @@ struct RowContext {
   const MemoryNeed& need;
   double pixel_scale;  // requested pixels / reference_pixels
   const model::Dataset& collected;
-  const SizeStage& size;
+  const VolumeStep& volume;
   const GpuStage& stage;
   std::map<std::string, DeviceLimits> limits;
   double collected_pixels;  // image size of the collected runs: a measured row is "measured" only there

@@ -104,7 +104,7 @@ GpuStage scaling_stage(const store::Database& db, CvCache& cache, const model::D
     if (t == times.end() || !(t->second.ms > 0) || !(bw > 0)) continue;
     anchors.push_back({d.name, d.device_type, t->second.ms, bw, d.measured_bandwidth_gbs > 0});
     any_gpu = any_gpu || d.device_type == "gpu";
-    s.uses_size_fit = s.uses_size_fit || t->second.fitted;
+    s.uses_volume_fit = s.uses_volume_fit || t->second.fitted;
   }
   if (anchors.empty())
     throw Error(ErrorKind::Input, db.path() +

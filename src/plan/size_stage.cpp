@@ -36,7 +36,7 @@ struct Monotone {
   std::string note;  // how the fit's own answer was changed, empty when it was kept
 };
 
-// The fit `g` made non-decreasing in size on one device (see size_stage in the header).
+// The fit `g` made non-decreasing in size on one device (see volume_step_by_size in the header).
 Monotone monotone_in_size(const std::function<double(double)>& g, const std::vector<Known>& points, double bytes) {
   std::map<double, std::pair<double, int>> by_size;  // bytes -> (sum of measured ms, count)
   for (const auto& p : points) by_size[p.bytes].first += p.ms, ++by_size[p.bytes].second;
@@ -82,8 +82,8 @@ std::string format_factor(double factor) {
   return buf;
 }
 
-SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known) {
-  SizeStage out;
+VolumeStep volume_step_by_size(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known) {
+  VolumeStep out;
   out.times.resize(data.devices.size());
   std::vector<std::vector<Known>> per_device(data.devices.size());
   for (const auto& o : data.rows) {
@@ -149,7 +149,7 @@ SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Wo
   return out;
 }
 
-void set_volume_error(SizeStage& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
+void set_volume_error(VolumeStep& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
                       const std::string& form, const std::string& data, std::size_t devices) {
   out.source.kind = out.interval_kind;
   out.source.transfer = "volume-to-volume";

@@ -1,5 +1,7 @@
 #pragma once
-// Step 1 of a plan: the requested volume's time on each measured device, at the reference image size.
+// Step 1 of a plan, the volume step: the requested volume's time on each measured device, at the reference
+// image size, from its measurement or a fit over the other collected volumes (by size here, by work in
+// plan/work_stage.hpp).
 #include <string>
 #include <vector>
 
@@ -12,7 +14,7 @@ namespace volperf::plan {
 
 inline constexpr const char* size_model = "latency-throughput";
 
-// The size step answers at most this far beyond the collected sizes (either way, as a ratio of file
+// The volume step answers at most this far beyond the collected sizes (either way, as a ratio of file
 // sizes); a request further out is refused, since no measured trend reaches it (docs/procurement.md, "How plan decides").
 inline constexpr double max_size_extrapolation = 1000;
 
@@ -36,8 +38,8 @@ struct DeviceTime {
   double min_bytes = model::missing, max_bytes = model::missing;  // the sizes it rests on
 };
 
-struct SizeStage {
-  std::string model = size_model;        // what fitted the times (work_stage: the work model)
+struct VolumeStep {
+  std::string model = size_model;        // what fitted the times (volume_step_by_work: the work model)
   std::string interval_kind = "size-fit-cv";
   bool from_work = false;                // times from the scene's estimated work at the requested image
   std::vector<DeviceTime> times;  // by data.devices index
@@ -55,11 +57,11 @@ struct SizeStage {
 // A device with two or more distinct collected sizes gets the registry's latency-throughput model (its
 // form chosen by nested cross-validation); with one size, the cube-root rule: the samples along a ray
 // grow with the volume's edge, t = t0 x (voxels / voxels0)^(1/3) (file bytes where voxels are unknown).
-SizeStage size_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known);
+VolumeStep volume_step_by_size(CvCache& cache, const model::Dataset& data, const model::Workload& request, int known);
 
 // The volume step's error source and band from its leave-one-volume-out cross-validation `cv` (the size or
 // the work fit): `fit` names it in the description and warnings ("size fit", "work fit"), `form` its terms.
-void set_volume_error(SizeStage& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
+void set_volume_error(VolumeStep& out, const CrossValidated& cv, const std::string& model_name, const std::string& fit,
                       const std::string& form, const std::string& data, std::size_t devices);
 
 }  // namespace volperf::plan

@@ -8,8 +8,8 @@
 
 namespace volperf::plan {
 
-SizeStage work_stage(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio) {
-  SizeStage out;
+VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio) {
+  VolumeStep out;
   out.model = work_model;
   out.interval_kind = "work-fit-cv";
   out.from_work = true;

@@ -91,7 +91,7 @@ TEST_CASE("plan with one measured device scales by measured / vendor bandwidth a
   CHECK_THAT(j["message"].get<std::string>(), Catch::StartsWith("2 of 4 meet 30 fps"));
 }
 
-TEST_CASE("plan's size step: the cube-root rule with one collected size, the registry fit with two", "[plan]") {
+TEST_CASE("plan's volume step by size: the cube-root rule with one collected size, the registry fit with two", "[plan]") {
   SingleDevice s;
   {  // a second database whose device collected only the 32^3 volume
     auto d = store::Database::open(s.dir.file("one.sqlite"));
@@ -113,6 +113,9 @@ TEST_CASE("plan's size step: the cube-root rule with one collected size, the reg
   const Json two = s.plan("--file-size 150000 --image 256x256 --catalog " + s.catalog);
   CHECK(row_named(two, "pocl-cpu")["model"] == "latency-throughput");
   CHECK(two["basis"]["errors"][0]["kind"] == "size-fit-cv");
+  CHECK_THAT(two["basis"]["volume_step"].get<std::string>(), Catch::Contains("latency-throughput"));
+  CHECK(two["basis"]["size_fit"] == two["basis"]["volume_step"]);  // the old name, kept
+  CHECK(two["basis"]["volume_basis"] == "size");
   const double cpu = row_named(two, "pocl-cpu")["predicted_ms"].get<double>();
   CHECK((cpu > 40.0 && cpu < 100.0));  // between the two collected sizes
   CHECK(row_named(two, "Test A")["predicted_ms"].get<double>() == Approx(cpu * 30 / 300).epsilon(1e-12));
@@ -347,7 +350,7 @@ TEST_CASE("plan with three or more measured GPUs uses a registry model and its c
       best = std::min(best, c["median_rel_error"].get<double>());
   REQUIRE(j["basis"]["candidates"].size() == 5);
   const auto& errors = j["basis"]["errors"];
-  REQUIRE(errors.size() == 1);  // the volume was collected: no size step, only the model's CV error
+  REQUIRE(errors.size() == 1);  // the volume was collected: no volume step fit, only the model's CV error
   CHECK(errors[0]["kind"] == "cv");
   CHECK(errors[0]["model"] == chosen);
   CHECK(errors[0]["median_rel_error"].get<double>() == Approx(best));

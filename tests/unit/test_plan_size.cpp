@@ -1,4 +1,4 @@
-// plan's size step and row labels: never faster for a larger volume, how far it extrapolates, what is
+// plan's volume step (its size fit) and row labels: never faster for a larger volume, how far it extrapolates, what is
 // refused, and a measured row that was scaled by pixels says so.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -42,7 +42,7 @@ model::Workload requested(double bytes) {
 
 }  // namespace
 
-TEST_CASE("the size step never predicts a larger volume faster, from 256 kB to 1 PB", "[plan]") {
+TEST_CASE("the volume step's size fit never predicts a larger volume faster, from 256 kB to 1 PB", "[plan]") {
   FallingTimes f;
   auto db = store::Database::open(f.db, {.create = false, .read_only = true});
   const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
@@ -51,7 +51,7 @@ TEST_CASE("the size step never predicts a larger volume faster, from 256 kB to 1
   plan::CvCache cache(db, false);
   std::vector<double> previous(data.devices.size(), 0), at_smallest;
   for (double bytes = 256e3; bytes <= 1.0001e15; bytes *= 2) {
-    const auto stage = plan::size_stage(cache, data, requested(bytes), -1);
+    const auto stage = plan::volume_step_by_size(cache, data, requested(bytes), -1);
     for (std::size_t d = 0; d < data.devices.size(); ++d) {
       const double ms = stage.times[d].ms;
       INFO(data.devices[d].name << " at " << bytes << " bytes: " << ms << " ms, " << stage.times[d].how);
@@ -65,7 +65,7 @@ TEST_CASE("the size step never predicts a larger volume faster, from 256 kB to 1
   // Far beyond the collected sizes the time grows (at least the cube-root rule), it does not stay flat.
   for (std::size_t d = 0; d < data.devices.size(); ++d) CHECK(previous[d] > 100 * at_smallest[d]);
   // Never below a smaller collected volume's measured time (v32: 3 ms on the GPU at 256x256).
-  const auto mid = plan::size_stage(cache, data, requested(100e3), -1);
+  const auto mid = plan::volume_step_by_size(cache, data, requested(100e3), -1);
   for (std::size_t d = 0; d < data.devices.size(); ++d)
     CHECK(mid.times[d].ms >= 4 * (data.devices[d].name == "gpu-a" ? 3.0 : 30.0) * (1 - 1e-9));  // x4: the 512x512 reference
 }
