@@ -97,7 +97,8 @@ void add_commands(CLI::App& app, Globals& g) {
   const auto& order = help_order();
   auto place = [&order](const Command& c) {
     const auto it = std::find(order.begin(), order.end(), c.name);
-    if (it == order.end()) throw Error(ErrorKind::Runtime, "subcommand '" + c.name + "' has no place in cli::help_order()");
+    if (it == order.end())
+      throw Error(ErrorKind::Runtime, "subcommand '" + c.name + "' has no place in cli::help_order()");
     return it - order.begin();
   };
   std::sort(commands.begin(), commands.end(), [&](const Command& a, const Command& b) { return place(a) < place(b); });
@@ -105,7 +106,8 @@ void add_commands(CLI::App& app, Globals& g) {
   for (auto& c : commands) {
     c.setup(app, g);
     if (built.get_subcommands([&c](const CLI::App* s) { return s->get_name() == c.name; }).size() != 1)
-      throw Error(ErrorKind::Runtime, "subcommand '" + c.name + "' was registered but its setup added no such subcommand");
+      throw Error(ErrorKind::Runtime,
+                  "subcommand '" + c.name + "' was registered but its setup added no such subcommand");
   }
 }
 

@@ -127,7 +127,8 @@ CatalogGpu parse_row(const Row& row, long line) {
 }  // namespace
 
 std::vector<CatalogGpu> parse_catalog(std::string_view text, const std::string& file) {
-  const auto table = csv::Table::parse(text, file, csv::Dialect{columns, false, {}});  // header, field counts, quoting, BOM
+  // Header, field counts, quoting, BOM.
+  const auto table = csv::Table::parse(text, file, csv::Dialect{columns, false, {}});
   std::vector<CatalogGpu> gpus;
   std::map<std::string, long> first_line;  // lower-case name -> line
   for (const auto& record : table.rows()) {

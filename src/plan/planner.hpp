@@ -57,7 +57,7 @@ struct PlanRow {
   bool meets_target = false;           // predicted within the budget and the volume fits; with a wide
                                        // interval: the whole interval within the budget
   bool wide_interval = false;          // the interval spans more than wide_interval_ratio: times are not known
-  std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "work-fit-cv", "work-fit-cv", "measured" or "none"
+  std::string interval_basis;          // "cv", "proxy", "size-fit-cv", "work-fit-cv", "measured" or "none"
   MemoryCheck memory;
   double vram_gb = model::missing;
   std::optional<double> price_usd;

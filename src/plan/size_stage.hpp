@@ -15,7 +15,8 @@ namespace volperf::plan {
 inline constexpr const char* size_model = "latency-throughput";
 
 // The volume step answers at most this far beyond the collected sizes (either way, as a ratio of file
-// sizes); a request further out is refused, since no measured trend reaches it (docs/procurement.md, "How plan decides").
+// sizes); a request further out is refused, since no measured trend reaches it (docs/procurement.md,
+// "How plan decides").
 inline constexpr double max_size_extrapolation = 1000;
 
 // How far `bytes` lies outside [min_bytes, max_bytes] as a ratio to the nearer end; 1 inside (or when

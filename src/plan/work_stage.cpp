@@ -8,7 +8,8 @@
 
 namespace volperf::plan {
 
-VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio) {
+VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request,
+                               double pixel_ratio) {
   VolumeStep out;
   out.model = work_model;
   out.interval_kind = "work-fit-cv";

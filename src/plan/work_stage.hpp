@@ -1,8 +1,9 @@
 #pragma once
-// The volume step (step 1 of a plan) from the work of the scene (plan --volume FILE): the file's rays, samples and working set
-// estimated by the brick-grid pre-pass (scene/work.hpp) over the collector's sequence at the requested
-// image size, and each measured device's time from the work model (work-rates) fitted on the collected
-// volumes' counted work. The size fit (volume_step_by_size) remains for --file-size, where there is no scene.
+// The volume step (step 1 of a plan) from the work of the scene (plan --volume FILE): the file's rays,
+// samples and working set estimated by the brick-grid pre-pass (scene/work.hpp) over the collector's
+// sequence at the requested image size, and each measured device's time from the work model (work-rates)
+// fitted on the collected volumes' counted work. The size fit (volume_step_by_size) remains for
+// --file-size, where there is no scene.
 #include "model/dataset.hpp"
 #include "plan/cv_cache.hpp"
 #include "plan/size_stage.hpp"
@@ -14,6 +15,7 @@ inline constexpr const char* work_model = "work-rates";
 // `request` carries the estimated work (at the requested image); `pixel_ratio` = requested pixels /
 // reference_pixels. Returns a volume step without any fitted time (used_fit false) when no collected volume has
 // counted work (a database collected before schema 9): the caller then falls back to volume_step_by_size.
-VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request, double pixel_ratio);
+VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request,
+                               double pixel_ratio);
 
 }  // namespace volperf::plan

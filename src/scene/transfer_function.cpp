@@ -168,7 +168,8 @@ TransferFunction load_transfer_function(const std::string& path) {
       if (f[i] < 0 || f[i] > 1) table.fail(row, i, "'" + row.cells[i] + "' is outside 0..1");
     }
     if (!points.empty() && f[0] < points.back().value)
-      table.fail(row, 0, "values must not decrease (" + row.cells[0] + " after " + std::to_string(points.back().value) + ")");
+      table.fail(row, 0,
+                 "values must not decrease (" + row.cells[0] + " after " + std::to_string(points.back().value) + ")");
     points.push_back({f[0], f[1], f[2], f[3], f[4]});
   }
   if (points.size() < 2) fail_input(path, "a transfer function needs at least 2 control points, found " + std::to_string(points.size()));
