@@ -73,7 +73,7 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
     if (!(cpu.vendor_bandwidth_gbs > 0)) cpu.vendor_bandwidth_gbs = cpu.measured_bandwidth_gbs;
     data->devices.push_back(cpu);
     data->rows.push_back({int(data->devices.size() - 1), w, t->second.ms, {}});
-    s.uses_size_fit = s.uses_size_fit || t->second.fitted;
+    s.uses_volume_fit = s.uses_volume_fit || t->second.fitted;
     ++anchors;
   }
   if (anchors == 0) return s;
