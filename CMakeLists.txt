@@ -45,26 +45,48 @@ add_custom_command(OUTPUT ${VOLPERF_RESOURCES_CPP}
   DEPENDS ${VOLPERF_RESOURCES} ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
   COMMENT "Embedding kernels, schema migrations and the GPU catalog" VERBATIM)
 
-file(GLOB_RECURSE VOLPERF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM VOLPERF_CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
-add_library(volperf_core STATIC ${VOLPERF_CORE_SOURCES} ${VOLPERF_RESOURCES_CPP} ${VOLPERF_GIT_REVISION_CPP})
+# One static library per module, linked along exactly the arrows of the module map (docs/architecture.md).
+# A module's include path holds only its own folder and those of the modules it links (each under
+# build/module_include/<module>/<module>, a link to src/<module>), so `#include "device/x.hpp"` from a module
+# that may not use the device does not compile. PUBLIC where the module's own headers use the other module.
+include(cmake/Modules.cmake)
+volperf_module(core LIBS nlohmann_json::nlohmann_json Threads::Threads ${CSV_LIBRARY}
+               SOURCES ${VOLPERF_GIT_REVISION_CPP})
 add_dependencies(volperf_core volperf_git_revision)
-target_include_directories(volperf_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(volperf_core PUBLIC
+target_include_directories(volperf_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(volperf_core SYSTEM PUBLIC ${CSV_INCLUDE_DIR})
+volperf_module(resources MODULES core SOURCES ${VOLPERF_RESOURCES_CPP})
+volperf_module(device MODULES core PRIVATE_MODULES resources LIBS OpenCL::OpenCL)
+target_compile_definitions(volperf_device PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=110 CL_HPP_ENABLE_EXCEPTIONS
   CL_TARGET_OPENCL_VERSION=300)
-target_link_libraries(volperf_core PUBLIC SQLite::SQLite3 OpenCL::OpenCL Eigen3::Eigen CLI11::CLI11
-  nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG Threads::Threads ${CSV_LIBRARY})
-target_include_directories(volperf_core SYSTEM PUBLIC ${CSV_INCLUDE_DIR})
-target_compile_options(volperf_core PRIVATE -Wall -Wextra -Wno-ignored-attributes)
+volperf_module(volume MODULES core PRIVATE_LIBS ZLIB::ZLIB)
+volperf_module(store MODULES core PRIVATE_MODULES resources LIBS SQLite::SQLite3)
+volperf_module(scene MODULES core volume)
+volperf_module(bench MODULES core device store)
+volperf_module(render MODULES core device volume scene PRIVATE_LIBS PNG::PNG)
+volperf_module(model MODULES core store LIBS Eigen3::Eigen)
+volperf_module(collect MODULES core device volume store scene bench render)
+volperf_module(frame MODULES core volume store scene render model)
+volperf_module(plan MODULES core store scene model PRIVATE_MODULES resources)
+volperf_module(report MODULES core store model plan)
+volperf_module(cli MODULES core resources device volume store scene bench render model collect frame plan report
+               LIBS CLI11::CLI11)
+set(VOLPERF_MODULES core resources device volume store scene bench render model collect frame plan report cli)
 
-# Subcommands register themselves from their own translation units, so the archive is linked whole.
-add_executable(volperf src/main.cpp)
-target_link_libraries(volperf PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,volperf_core>")
+# main only hands off to cli. Subcommands register themselves from their own translation units, so the cli
+# archive is linked whole.
+volperf_module(main WHOLE_MODULES cli EXECUTABLE volperf)
 
 file(GLOB_RECURSE VOLPERF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
 add_executable(volperf_tests ${VOLPERF_TEST_SOURCES})
-target_link_libraries(volperf_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,volperf_core>" Catch2::Catch2)
+# Tests may include every module; src/ first, so headers resolve to their own paths.
+target_include_directories(volperf_tests BEFORE PRIVATE ${CMAKE_SOURCE_DIR}/src)
+set(VOLPERF_MODULE_TARGETS ${VOLPERF_MODULES})
+list(REMOVE_ITEM VOLPERF_MODULE_TARGETS cli)
+list(TRANSFORM VOLPERF_MODULE_TARGETS PREPEND volperf_)
+target_link_libraries(volperf_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,volperf_cli>" ${VOLPERF_MODULE_TARGETS}
+  Catch2::Catch2)
 target_compile_definitions(volperf_tests PRIVATE
   VOLPERF_BINARY="$<TARGET_FILE:volperf>" VOLPERF_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
   VOLPERF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -74,18 +96,38 @@ enable_testing()
 include(Catch)
 # --warn NoTests: a CTest entry whose name matches no test case (a name that discovery split at ';' or read
 # as an option) fails instead of passing without running anything.
-catch_discover_tests(volperf_tests EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
+# Two labels: a test file that runs the volperf binary (run_volperf, VOLPERF_BINARY) holds command-line tests
+# (label cli), every other one unit tests (label unit), so `ctest -L unit` checks the libraries in seconds.
+# Catch2's -# tags each test with its file name ([#test_store]), which selects them.
+set(VOLPERF_CLI_TEST_FILES "")
+set(VOLPERF_UNIT_TEST_SPEC "")
+foreach(source IN LISTS VOLPERF_TEST_SOURCES)
+  get_filename_component(stem ${source} NAME_WE)
+  if(stem MATCHES "^test_")
+    file(STRINGS ${source} runs_binary REGEX "run_volperf|VOLPERF_BINARY")
+    if(runs_binary)
+      list(APPEND VOLPERF_CLI_TEST_FILES "[#${stem}]~[.]")  # hidden tests are registered below
+      string(APPEND VOLPERF_UNIT_TEST_SPEC "~[#${stem}]")
+    endif()
+  endif()
+endforeach()
+list(JOIN VOLPERF_CLI_TEST_FILES "," VOLPERF_CLI_TEST_SPEC)
+catch_discover_tests(volperf_tests TEST_SPEC "-#" "${VOLPERF_UNIT_TEST_SPEC}" EXTRA_ARGS --warn NoTests
+  PROPERTIES TIMEOUT 600 LABELS unit)
+catch_discover_tests(volperf_tests TEST_SPEC "-#" "${VOLPERF_CLI_TEST_SPEC}" EXTRA_ARGS --warn NoTests
+  PROPERTIES TIMEOUT 600 LABELS cli)
 # The read-only database tests need a user that file modes bind (root ignores them; CI runs as root): they
 # run the binary as 'nobody' through setpriv, and exit 77 where no such user is available, which CTest
 # reports as skipped, never as passed. Their tag is hidden, so discovery above does not register them.
 add_test(NAME "read-only databases (unprivileged user)" COMMAND volperf_tests "[readonly]")
-set_tests_properties("read-only databases (unprivileged user)" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties("read-only databases (unprivileged user)" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+  LABELS cli)
 # The same for tests whose precondition a machine may lack: Chromium for the HTML report, a device with image
 # support for the 3D image limit. Each exits 77 without it.
 add_test(NAME "report HTML in headless Chromium" COMMAND volperf_tests "[chromium]")
 add_test(NAME "3D image limit of the device" COMMAND volperf_tests "[image-limit]")
-set_tests_properties("report HTML in headless Chromium" "3D image limit of the device" PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties("report HTML in headless Chromium" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS cli)
+set_tests_properties("3D image limit of the device" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS cli)
 include(cmake/ScriptTests.cmake)
 
 # Installation and the collector kit (`cmake --build build --target package`).

@@ -1,5 +1,6 @@
 // device_measurement rows, the latest figures per device, and the JSON shapes of results.
 #include "bench/bench.hpp"
+#include "store/measurements.hpp"
 
 namespace volperf::bench {
 
@@ -10,15 +11,10 @@ void store_result(const store::Database& db, std::int64_t run_id, std::int64_t d
   auto as_int = [](const std::optional<std::uint64_t>& v) {
     return v ? std::optional<std::int64_t>(std::int64_t(*v)) : std::nullopt;
   };
-  db.prepare(R"(
-    INSERT INTO device_measurement (run_id, device_id, metric, width, unit, status, reason, value, min_value,
-                                    max_value, mad, cv, n, timer, bytes_per_launch, flops_per_launch,
-                                    high_variance, samples)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))")
-      .bind_all(run_id, device_id, r.metric, r.width, r.unit, r.status, reason, r.value, r.min, r.max, r.mad, r.cv,
-                std::int64_t(ok ? r.n : 0), r.timer, as_int(r.bytes_per_launch), as_int(r.flops_per_launch),
-                std::int64_t(r.high_variance() ? 1 : 0), samples)
-      .run();
+  store::insert_measurement(db, run_id, device_id,
+                            {r.metric, r.width, r.unit, r.status, reason, r.value, r.min, r.max, r.mad, r.cv,
+                             std::int64_t(ok ? r.n : 0), r.timer, as_int(r.bytes_per_launch),
+                             as_int(r.flops_per_launch), r.high_variance(), samples});
 }
 
 namespace {
@@ -26,14 +22,9 @@ namespace {
 // The best ok value of the metrics matching `pattern` in the newest run that has one.
 std::optional<MeasuredFigure> latest_figure(const store::Database& db, const std::string& fingerprint,
                                             const std::string& pattern) {
-  auto s = db.prepare(R"(
-    SELECT max(m.value), r.uuid, coalesce(r.finished_at, r.started_at)
-    FROM device_measurement m JOIN device d ON d.device_id = m.device_id JOIN run r ON r.run_id = m.run_id
-    WHERE d.fingerprint = ? AND m.status = 'ok' AND m.metric LIKE ? ESCAPE '\'
-    GROUP BY r.run_id ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)");
-  s.bind_all(fingerprint, pattern);
-  if (!s.step()) return std::nullopt;
-  return MeasuredFigure{s.real(0), s.text(1), s.text(2)};
+  const auto m = store::latest_measurement(db, fingerprint, pattern);
+  if (!m) return std::nullopt;
+  return MeasuredFigure{m->value, m->run_uuid, m->measured_at};
 }
 
 }  // namespace

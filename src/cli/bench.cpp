@@ -1,9 +1,11 @@
 // volperf bench: micro-benchmarks per device, each result stored as soon as it is measured.
 #include "bench/bench.hpp"
 #include "cli/command.hpp"
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "device/discovery.hpp"
+#include "device/session.hpp"
 #include "store/records.hpp"
 
 namespace volperf::cli {
@@ -67,9 +69,10 @@ void run_bench(Globals& g, const BenchCliOptions& o) {
 
   nlohmann::json documents = nlohmann::json::array();
   for (const auto& d : devices) {
-    const std::int64_t device_id = store::upsert_device(db, d);
+    const std::int64_t device_id = collect::upsert_device(db, d);
     store::RunStart start;
     start.kind = "bench";
+    start.kernel_hash = device::kernel_source_hash();
     start.device_id = device_id;
     start.platform = d.platform_name;
     start.driver_version = d.driver_version;

@@ -7,55 +7,11 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "store/database.hpp"
+#include "store/export.hpp"
+#include "store/runs.hpp"
 
 namespace volperf::cli {
 namespace {
-
-// Each export is one query; its column names are the CSV header and the JSON field names.
-const std::map<std::string, std::string>& queries() {
-  static const std::map<std::string, std::string> q = {
-      {"averages", R"(
-        SELECT r.uuid AS run, r.host, r.status AS run_status, r.started_at, d.fingerprint AS device_fingerprint,
-               d.vendor, d.name AS device, v.name AS volume, v.content_hash AS volume_hash, v.dim_x, v.dim_y,
-               v.dim_z, v.bits, v.file_bytes, json_extract(r.parameters, '$.image[0]') AS image_width,
-               json_extract(r.parameters, '$.image[1]') AS image_height, a.mean_ms, a.configs
-        FROM volume_average a JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
-        JOIN volume v ON v.volume_id = a.volume_id ORDER BY r.started_at, d.name, v.name)"},
-      {"configs", R"(
-        SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, cr.status, cr.reason,
-               cr.n, cr.median_ms, cr.min_ms, cr.mad_ms, cr.mean_ms, cr.outliers, cr.samples_taken,
-               cr.rays_terminated, cr.bricks_skipped, c.params
-        FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
-        JOIN volume v ON v.volume_id = cr.volume_id JOIN configuration c USING (configuration_id)
-        ORDER BY r.started_at, v.name, cr.seq)"},
-      {"samples", R"(
-        SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, s.idx, s.ms, s.outlier
-        FROM sample s JOIN config_result cr USING (result_id) JOIN run r USING (run_id)
-        JOIN device d ON d.device_id = r.device_id JOIN volume v ON v.volume_id = cr.volume_id
-        JOIN configuration c USING (configuration_id) ORDER BY r.started_at, v.name, cr.seq, s.idx)"},
-      {"devices", R"(
-        SELECT fingerprint, fingerprint_rule, origin, vendor, name, device_type, architecture, compute_units,
-               stream_processors, stream_processor_rule, max_clock_mhz, global_mem_bytes, max_alloc_bytes,
-               vendor_bandwidth_gbs, vendor_fp32_gflops, vram_gb, price_usd, first_seen
-        FROM device ORDER BY vendor, name)"},
-      {"measurements", R"(
-        SELECT r.uuid AS run, r.started_at, d.fingerprint AS device_fingerprint, d.name AS device, m.metric,
-               m.width, m.unit, m.status, m.reason, m.value, m.min_value, m.max_value, m.mad, m.cv, m.n, m.timer,
-               m.high_variance
-        FROM device_measurement m JOIN run r USING (run_id) JOIN device d ON d.device_id = m.device_id
-        ORDER BY r.started_at, d.name, m.metric, m.width)"},
-      {"runs", R"(
-        SELECT r.uuid AS run, r.kind, d.fingerprint AS device_fingerprint, d.name AS device, r.host, r.os,
-               r.tool_version, r.git_revision, r.kernel_hash, r.build_options, r.platform, r.driver_version,
-               r.seed, r.parameters, r.started_at, r.finished_at, r.status, r.status_reason
-        FROM run r LEFT JOIN device d ON d.device_id = r.device_id ORDER BY r.started_at)"},
-      {"external", R"(
-        SELECT s.name AS source, d.name AS device, d.vendor, t.workload, t.workload_bytes, t.time_ms
-        FROM external_timing t JOIN external_source s USING (source_id) JOIN device d USING (device_id)
-        ORDER BY s.name, d.name, t.workload)"},
-  };
-  return q;
-}
 
 std::string format_number(double v) {
   char buf[32];
@@ -73,9 +29,8 @@ struct ExportOptions {
 // (collect::run_averages), so the export and the collection's own table agree.
 std::map<std::pair<std::string, std::string>, double> average_spreads(const store::Database& db) {
   std::map<std::pair<std::string, std::string>, double> out;
-  auto runs = db.prepare("SELECT run_id, uuid FROM run WHERE kind = 'collect'");
-  while (runs.step())
-    for (const auto& a : collect::run_averages(db, runs.int64(0))) out[{runs.text(1), a.volume_hash}] = a.spread_ms;
+  for (const auto& [run_id, uuid] : store::collect_runs(db))
+    for (const auto& a : collect::run_averages(db, run_id)) out[{uuid, a.volume_hash}] = a.spread_ms;
   return out;
 }
 
@@ -84,7 +39,7 @@ void run_export(const Globals& g, ExportOptions o, bool format_given) {
   if (g.json && format_given && o.format != "json") fail_usage("--json and --format csv exclude each other");
   if (g.json) o.format = "json";
   auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
-  store::Statement s = db.prepare(queries().at(o.what));
+  store::Statement s = store::export_query(db, o.what);
   // averages get one computed column after the query's: spread_ms (null where the run has no such volume).
   const bool spread = o.what == "averages";
   const auto spreads = spread ? average_spreads(db) : std::map<std::pair<std::string, std::string>, double>{};
@@ -133,8 +88,7 @@ void setup(CLI::App& parent, Globals& g) {
   CLI::App* cmd = parent.add_subcommand("export", "Write averages, configurations, samples, devices, measurements, "
                                                   "runs or external timings as CSV or JSON");
   cmd->add_option("--format", o->format, "csv or json (--json: json)")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
-  std::vector<std::string> names;
-  for (const auto& [name, sql] : queries()) names.push_back(name);
+  const std::vector<std::string> names = store::export_names();
   cmd->add_option("--what", o->what, "what to export")->check(CLI::IsMember(names))->capture_default_str();
   cmd->add_option("--out", o->out, "file to write (default stdout)");
   cmd->callback([&g, o, cmd] { run_export(g, *o, cmd->count("--format") > 0); });

@@ -7,12 +7,16 @@
 #include <sstream>
 
 #include "cli/command.hpp"
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "device/discovery.hpp"
+#include "device/session.hpp"
 #include "frame/frame_store.hpp"
 #include "frame/report.hpp"
+#include "render/device_fit.hpp"
 #include "store/records.hpp"
+#include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -142,7 +146,7 @@ void run_frame(const Globals& g, const FrameOptions& o) {
   const volume::Volume vol = volume::load(o.volume);
   const auto selected = device::select(device::discover(), o.device);
   const device::DeviceInfo& info = selected.front();
-  volume::check_fits_device(vol, info, false);
+  render::check_fits_device(vol, info, false);
   device::Session session(info);
   if (!session.profiling()) throw Error(ErrorKind::NoDevice, "device '" + info.name + "' offers no OpenCL profiling timer");
   render::Renderer renderer(session, vol);
@@ -150,7 +154,8 @@ void run_frame(const Globals& g, const FrameOptions& o) {
 
   store::RunStart start;
   start.kind = "frame";
-  start.device_id = store::upsert_device(db, info);
+  start.kernel_hash = device::kernel_source_hash();
+  start.device_id = collect::upsert_device(db, info);
   start.build_options = renderer.build_options(s.base);
   start.platform = info.platform_name;
   start.driver_version = info.driver_version;
@@ -168,14 +173,14 @@ void run_frame(const Globals& g, const FrameOptions& o) {
   try {
     r = frame::run_study(renderer, s);
     log::progress_done();
-    const std::int64_t volume_id = store::upsert_volume(db, vol, volume::compute_stats(vol));
+    const std::int64_t volume_id = collect::upsert_volume(db, vol, volume::compute_stats(vol));
     frame::store_frames(db, run.run_id, volume_id, {"train", frame::SequenceKind::Random, o.seed}, r.train, r.train_predictions);
     frame::store_frames(db, run.run_id, volume_id, {"test", s.test_kind, o.seed + 1}, r.test, r.test_predictions);
     frame::store_model(db, run.run_id, r.model, r.test_scores.r2, r.test_scores.median_rel_error);
     frame::store_model(db, run.run_id, r.thesis, r.thesis_test_scores.r2, r.thesis_test_scores.median_rel_error);
     if (!o.csv.empty()) frame::write_csv(r, o.csv);
     start.parameters["load_average_end"] = load_average();
-    db.prepare("UPDATE run SET parameters = ? WHERE run_id = ?").bind_all(start.parameters.dump(), run.run_id).run();
+    store::set_run_parameters(db, run.run_id, start.parameters);
     store::finish_run(db, run.run_id, "complete");
   } catch (const std::exception& e) {
     log::progress_done();
@@ -199,15 +204,11 @@ void run_frame(const Globals& g, const FrameOptions& o) {
 void refit_frame(const Globals& g, FrameOptions o) {
   frame::StudyOptions s = study_options(o);
   auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
-  store::Statement q = db.prepare(o.refit == "latest"
-                                      ? "SELECT uuid, parameters FROM run WHERE kind = 'frame' AND status = 'complete' "
-                                        "ORDER BY started_at DESC, run_id DESC LIMIT 1"
-                                      : "SELECT uuid, parameters FROM run WHERE kind = 'frame' AND uuid = ?");
-  if (o.refit != "latest") q.bind_all(o.refit);
-  if (!q.step())
+  const auto stored = o.refit == "latest" ? store::latest_complete_frame_run(db) : store::find_frame_run(db, o.refit);
+  if (!stored)
     throw Error(ErrorKind::Input, g.db_path + ": no " + (o.refit == "latest" ? "complete frame run" : "frame run '" + o.refit + "'"));
-  const std::string uuid = q.text(0);
-  nlohmann::json settings = nlohmann::json::parse(q.text(1));
+  const std::string uuid = stored->uuid;
+  nlohmann::json settings = nlohmann::json::parse(stored->parameters);
   frame::StudyResult r;
   r.train = frame::load_frames(db, uuid, "train", s.measure.statistic);
   r.test = frame::load_frames(db, uuid, "test", s.measure.statistic);

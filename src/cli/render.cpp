@@ -10,6 +10,7 @@
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "device/discovery.hpp"
+#include "render/device_fit.hpp"
 #include "scene/downsample.hpp"
 #include "render/reference.hpp"
 #include "render/series.hpp"
@@ -98,7 +99,7 @@ void run_render(const Globals& g, RenderOptions& o) {
   const volume::Volume vol = volume::load(o.volume, raw_spec(o));
   const auto selected = device::select(device::discover(), o.device);
   const device::DeviceInfo& info = selected.front();
-  volume::check_fits_device(vol, info, false);
+  render::check_fits_device(vol, info, false);
   device::Session session(info);
   render::Renderer renderer(session, vol);
   renderer.packet = o.packet;

@@ -4,10 +4,12 @@
 
 #include "cli/command.hpp"
 #include "cli/work_options.hpp"
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/host_memory.hpp"
 #include "core/log.hpp"
 #include "device/discovery.hpp"
+#include "render/device_fit.hpp"
 #include "store/volumes.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
@@ -143,7 +145,7 @@ void run_inspect(const Globals& g, const InspectOptions& o) {
   if (o.work.enabled) j["work"] = work_json(scene::estimate_work(v, work_frames(o.work)), o.work.collect_sequence);
   if (!o.device.empty()) {
     const auto chosen = device::select(device::discover(), o.device).front();
-    volume::check_fits_device(v, chosen);
+    render::check_fits_device(v, chosen);
     j["device"] = {{"selector", chosen.selector()}, {"name", chosen.name}, {"fits", true}};
   }
   if (g.json) return print_json(j);
@@ -230,7 +232,7 @@ void run_add(const Globals& g, const AddOptions& o) {
   for (const auto& p : ready) {
     store::Transaction tx(db);
     const bool existed = store::find_volume(db, p.hash).has_value();
-    const auto id = store::upsert_volume(db, p.meta, p.stats, p.hash);
+    const auto id = collect::upsert_volume(db, p.meta, p.stats, p.hash);
     tx.commit();
     const std::string status = existed ? "updated" : "added";
     added.push_back({{"volume_id", id}, {"status", status}, {"name", p.meta.name}, {"path", p.meta.source_path},

@@ -6,14 +6,19 @@
 #include "bench/bench.hpp"
 #include "collect/device_lock.hpp"
 #include "collect/interrupt.hpp"
+#include "collect/records.hpp"
 #include "collect/run_plan.hpp"
 #include "collect/timing.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "device/session.hpp"
+#include "render/device_fit.hpp"
 #include "render/renderer.hpp"
+#include "render/rounds.hpp"
 #include "store/records.hpp"
+#include "store/results.hpp"
+#include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -35,17 +40,15 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
   if (!session.profiling())
     log::warn(info.name + ": no profiling queue; kernel times fall back to the host clock");
 
-  const std::int64_t device_id = store::upsert_device(db, info);
+  const std::int64_t device_id = collect::upsert_device(db, info);
   if (!plan.run_id)
     start_run(db, plan, device_id);
   else
-    db.prepare("UPDATE run SET status = 'running', status_reason = NULL, finished_at = NULL WHERE run_id = ?")
-        .bind_all(*plan.run_id)
-        .run();
+    store::reopen_run(db, *plan.run_id);
   RunOutcome out{plan.run_uuid, info.name, "running", *plan.run_id, 0,
                  int(plan.volumes.size() * plan.sequence.size()), {}};
 
-  if (plan.bench && !bench_done(db, *plan.run_id)) {
+  if (plan.bench && !store::has_device_measurements(db, *plan.run_id)) {
     log::info(info.name + ": micro-benchmarks");
     bench::BenchOptions bo;
     bo.quick = plan.bench_quick;
@@ -57,14 +60,14 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   int done_here = 0;
-  const int already = stored_configs(db, *plan.run_id);
+  const int already = store::config_result_count(db, *plan.run_id);
   out.configs_done = already;
   for (std::size_t vi = 0; vi < plan.volumes.size() && !interrupted(); ++vi) {
     PlannedVolume& pv = plan.volumes[vi];
-    const auto finished = finished_sequence_numbers(db, *plan.run_id, pv.volume_id);
+    const auto finished = store::stored_sequence_numbers(db, *plan.run_id, pv.volume_id);
     if (finished.size() == plan.sequence.size()) continue;
     const volume::Volume volume = load_planned_volume(pv);
-    volume::check_fits_device(volume, info, false);
+    render::check_fits_device(volume, info, false);
     render::Renderer renderer(session, volume);
     std::vector<std::size_t> pending;
     for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq)
@@ -79,8 +82,7 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
                               std::max(1, o.max_reps / rounds), 1, 1};
     std::vector<ConfigTiming> timings(plan.sequence.size());
-    for (int round = 0; round < rounds && !interrupted(); ++round) {
-      for (std::size_t k = 0; k < pending.size() && !interrupted(); ++k) {
+    render::run_rounds(rounds, pending.size(), {.slice = [&](int round, std::size_t k) {
         const std::size_t seq = pending[k];
         // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
         const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
@@ -95,7 +97,7 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
         ConfigTiming& t = timings[seq];
         warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
         time_slice(renderer, plan.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
-        if (round + 1 < rounds) continue;
+        if (round + 1 < rounds) return;
         finish_timing(renderer, plan.sequence[seq], t);
         store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], t);
         if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
@@ -106,14 +108,15 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
         }
         ++done_here;
         ++out.configs_done;
-      }
+      },
       // Drift probe after each round: the first configuration again, for one slice.
-      if (!interrupted() && rounds > 1) {
+      .after_round = [&](int round) {
+        if (interrupted() || rounds == 1) return;
         const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], slice);
         const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
         if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
-      }
-    }
+      },
+      .stop = [] { return interrupted(); }});
   }
   log::progress_done();
   out.status = out.configs_done == out.configs_total ? "complete" : "partial";
@@ -150,32 +153,27 @@ std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions&
 }
 
 std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare(R"(
-    SELECT d.name, d.fingerprint, v.name, v.content_hash, cr.status, cr.median_ms, cr.mad_ms, cr.n
-    FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
-    JOIN volume v ON v.volume_id = cr.volume_id WHERE cr.run_id = ? ORDER BY v.name, v.content_hash, cr.seq)");
-  s.bind(1, run_id);
   std::vector<VolumeAverage> out;
   std::vector<double> variance_sums;
-  while (s.step()) {
-    if (out.empty() || out.back().volume_hash != s.text(3)) {
+  for (const auto& r : store::run_results(db, run_id)) {
+    if (out.empty() || out.back().volume_hash != r.volume_hash) {
       VolumeAverage a;
-      a.device = s.text(0);
-      a.device_fingerprint = s.text(1);
-      a.volume = s.text(2);
-      a.volume_hash = s.text(3);
+      a.device = r.device;
+      a.device_fingerprint = r.device_fingerprint;
+      a.volume = r.volume;
+      a.volume_hash = r.volume_hash;
       out.push_back(a);
       variance_sums.push_back(0);
     }
     VolumeAverage& a = out.back();
-    if (s.text(4) != "ok") {
+    if (r.status != "ok") {
       ++a.failed_configs;
       continue;
     }
     ++a.configs;
-    a.mean_ms += s.real(5);
+    a.mean_ms += r.median_ms;
     // Standard error of a median ~ 1.2533 sigma / sqrt(n), sigma ~ 1.4826 MAD for normal-like noise.
-    const double se = 1.2533 * 1.4826 * s.real(6) / std::sqrt(double(std::max<std::int64_t>(1, s.int64(7))));
+    const double se = 1.2533 * 1.4826 * r.mad_ms / std::sqrt(double(std::max<std::int64_t>(1, r.n)));
     variance_sums.back() += se * se;
   }
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -184,15 +182,7 @@ std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t 
     a.mean_ms /= a.configs;
     // Drift: the first configuration measured again during the run. Slow changes of the machine's speed
     // move every configuration together, so their relative spread applies to the mean undivided.
-    auto anchors = db.prepare(R"(
-      SELECT cr.median_ms FROM config_result cr JOIN volume v USING (volume_id)
-      WHERE cr.run_id = ?1 AND v.content_hash = ?2 AND cr.seq = 0 AND cr.status = 'ok'
-      UNION ALL
-      SELECT a.median_ms FROM anchor_result a JOIN volume v USING (volume_id)
-      WHERE a.run_id = ?1 AND v.content_hash = ?2)");
-    anchors.bind_all(run_id, a.volume_hash);
-    std::vector<double> medians;
-    while (anchors.step()) medians.push_back(anchors.real(0));
+    const std::vector<double> medians = store::anchor_medians(db, run_id, a.volume_hash);
     if (medians.size() >= 2) {
       const auto s = stats::summarize(medians);
       a.drift_rel = s.cv;

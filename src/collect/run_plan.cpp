@@ -4,10 +4,14 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/util.hpp"
+#include "device/session.hpp"
+#include "render/device_fit.hpp"
 #include "render/renderer.hpp"
 #include "store/records.hpp"
+#include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -76,7 +80,7 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
   std::vector<Checked> checked;
   for (const auto& path : expand_volume_paths(o.volume_paths)) {
     volume::Volume v = volume::load(path);
-    for (const auto& d : selected) volume::check_fits_device(v, d, false);
+    for (const auto& d : selected) render::check_fits_device(v, d, false);
     Checked c{{}, volume::compute_stats(v, o.noise_threshold), volume::content_hash(v)};
     v.data8 = {};
     v.data16 = {};
@@ -88,7 +92,7 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     store::Transaction tx(db);
     for (const auto& c : checked)
       planned.push_back({fs::absolute(c.volume.source_path).string(), c.volume.name, c.hash,
-                         store::upsert_volume(db, c.volume, c.stats, c.hash)});
+                         collect::upsert_volume(db, c.volume, c.stats, c.hash)});
     tx.commit();
   }
   std::vector<RunPlan> plans;
@@ -126,28 +130,22 @@ std::string settings_text(const nlohmann::json& j) {
 
 RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
                     const std::vector<std::string>& settings_given) {
-  auto q = ref == "latest"
-               ? db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
-                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.host = ?
-                               AND r.status IN ('partial', 'running', 'failed')
-                               ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)")
-               : db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
-                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.uuid = ?)");
-  q.bind(1, ref == "latest" ? util::host_name() : ref);
-  if (!q.step())
+  const auto q = ref == "latest" ? store::latest_unfinished_collect_run(db, util::host_name())
+                                 : store::find_collect_run(db, ref);
+  if (!q)
     fail_usage(ref == "latest" ? "no unfinished collection run on this host to resume"
                                : "no collection run " + ref + " in " + db.path());
   RunPlan p;
-  p.run_id = q.int64(0);
-  p.run_uuid = q.text(1);
-  if (q.text(2) == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
+  p.run_id = q->run_id;
+  p.run_uuid = q->uuid;
+  if (q->status == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
   if (!settings_given.empty()) {
     std::string given;
     for (const auto& s : settings_given) given += (given.empty() ? "" : ", ") + s;
     fail_usage("--resume continues run " + p.run_uuid + " with its own settings (" +
-               settings_text(nlohmann::json::parse(q.text(3))) + "); leave out " + given);
+               settings_text(nlohmann::json::parse(q->parameters)) + "); leave out " + given);
   }
-  const std::string fingerprint = q.text(4);
+  const std::string fingerprint = q->device_fingerprint;
   bool found = false;
   for (const auto& d : devices)
     if (d.fingerprint == fingerprint) {
@@ -155,9 +153,9 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
       found = true;
     }
   if (!found)
-    throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q.text(5) + "' (" + fingerprint +
+    throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q->device_name + "' (" + fingerprint +
                                          "), which is not present on this machine");
-  const auto j = nlohmann::json::parse(q.text(3));
+  const auto j = nlohmann::json::parse(q->parameters);
   if (j.value("sequence_version", 0) != scene::sequence_version)
     fail_usage("run " + p.run_uuid + " used configuration sequence version " +
                std::to_string(j.value("sequence_version", 0)) + "; this volperf generates version " +
@@ -183,6 +181,7 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
 void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id) {
   store::RunStart start;
   start.kind = "collect";
+  start.kernel_hash = device::kernel_source_hash();
   start.device_id = device_id;
   start.platform = plan.device.platform_name + " " + plan.device.platform_version;
   start.driver_version = plan.device.driver_version;
@@ -191,28 +190,6 @@ void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id)
   const auto row = store::begin_run(db, start);
   plan.run_id = row.run_id;
   plan.run_uuid = row.uuid;
-}
-
-bool bench_done(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare("SELECT count(*) FROM device_measurement WHERE run_id = ?");
-  s.bind(1, run_id);
-  s.step();
-  return s.int64(0) > 0;
-}
-
-int stored_configs(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare("SELECT count(*) FROM config_result WHERE run_id = ?");
-  s.bind(1, run_id);
-  s.step();
-  return int(s.int64(0));
-}
-
-std::set<int> finished_sequence_numbers(const store::Database& db, std::int64_t run_id, std::int64_t volume_id) {
-  auto s = db.prepare("SELECT seq FROM config_result WHERE run_id = ? AND volume_id = ?");
-  s.bind_all(run_id, volume_id);
-  std::set<int> out;
-  while (s.step()) out.insert(int(s.int64(0)));
-  return out;
 }
 
 volume::Volume load_planned_volume(const PlannedVolume& pv) {

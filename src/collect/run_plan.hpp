@@ -45,9 +45,6 @@ RunPlan resume_plan(const store::Database& db, const std::string& run_ref,
                     const std::vector<device::DeviceInfo>& devices, const std::vector<std::string>& settings_given = {});
 
 void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id);
-bool bench_done(const store::Database& db, std::int64_t run_id);
-int stored_configs(const store::Database& db, std::int64_t run_id);
-std::set<int> finished_sequence_numbers(const store::Database& db, std::int64_t run_id, std::int64_t volume_id);
 // Reads the volume again and checks it is still the data the run started with.
 volume::Volume load_planned_volume(const PlannedVolume& volume);
 

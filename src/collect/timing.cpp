@@ -3,8 +3,8 @@
 #include <chrono>
 
 #include "core/error.hpp"
-#include "core/util.hpp"
 #include "device/opencl.hpp"
+#include "store/results.hpp"
 
 namespace volperf::collect {
 
@@ -85,61 +85,39 @@ ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderC
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
                          const scene::RenderConfig& config, const ConfigTiming& t) {
   store::Transaction tx(db);
-  db.prepare("INSERT INTO configuration (config_hash, params) VALUES (?, ?) ON CONFLICT (config_hash) DO NOTHING")
-      .bind_all(scene::config_hash(config), scene::canonical_json(config))
-      .run();
-  auto id_query = db.prepare("SELECT configuration_id FROM configuration WHERE config_hash = ?");
-  id_query.bind(1, scene::config_hash(config));
-  id_query.step();
-  const std::int64_t config_id = id_query.int64(0);
-
-  std::int64_t outlier_count = 0;
-  for (bool f : t.outliers) outlier_count += f;
-  auto insert = db.prepare(R"(
-    INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
-                               mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
-                               finished_at, rays, bricks_visited, working_set_bytes)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
-  insert.bind_all(run_id, volume_id, config_id, seq, std::string(t.ok ? "ok" : "failed"));
-  insert.bind(6, t.ok ? std::optional<std::string>() : std::optional<std::string>(t.reason));
-  insert.bind(7, std::int64_t(t.ok ? t.samples_ms.size() : 0));
+  store::ConfigResultRow r;
+  r.run_id = run_id;
+  r.volume_id = volume_id;
+  r.configuration_id = store::configuration_id(db, scene::config_hash(config), scene::canonical_json(config));
+  r.seq = seq;
+  r.ok = t.ok;
+  if (!t.ok) r.reason = t.reason;
+  r.n = std::int64_t(t.ok ? t.samples_ms.size() : 0);
   if (t.ok) {
-    insert.bind(8, t.summary.median).bind(9, t.summary.min).bind(10, t.summary.mad).bind(11, t.summary.mean);
-  } else {
-    for (int i = 8; i <= 11; ++i) insert.bind(i, std::nullopt);
+    r.median_ms = t.summary.median;
+    r.min_ms = t.summary.min;
+    r.mad_ms = t.summary.mad;
+    r.mean_ms = t.summary.mean;
   }
-  insert.bind(12, outlier_count);
+  for (bool f : t.outliers) r.outliers += f;
   if (t.counters) {
-    insert.bind(13, std::int64_t(t.counters->samples)).bind(14, std::int64_t(t.counters->rays_terminated_early));
-    insert.bind(15, std::int64_t(t.counters->bricks_skipped));
-  } else {
-    for (int i = 13; i <= 15; ++i) insert.bind(i, std::nullopt);
+    r.samples_taken = std::int64_t(t.counters->samples);
+    r.rays_terminated = std::int64_t(t.counters->rays_terminated_early);
+    r.bricks_skipped = std::int64_t(t.counters->bricks_skipped);
+    r.rays = std::int64_t(t.counters->rays);
+    r.bricks_visited = std::int64_t(t.counters->bricks_visited);
+    if (t.counters->working_set_bytes) r.working_set_bytes = std::int64_t(*t.counters->working_set_bytes);
   }
-  insert.bind(16, util::utc_now_iso8601());
-  if (t.counters) {
-    insert.bind(17, std::int64_t(t.counters->rays)).bind(18, std::int64_t(t.counters->bricks_visited));
-    insert.bind(19, t.counters->working_set_bytes ? std::optional<std::int64_t>(std::int64_t(*t.counters->working_set_bytes))
-                                                  : std::optional<std::int64_t>());
-  } else {
-    for (int i = 17; i <= 19; ++i) insert.bind(i, std::nullopt);
-  }
-  insert.run();
-  const std::int64_t result_id = db.last_insert_id();
-  auto sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");
-  for (std::size_t i = 0; i < t.samples_ms.size(); ++i) {
-    sample.reset();
-    sample.bind_all(result_id, std::int64_t(i), t.samples_ms[i], std::int64_t(t.outliers[i] ? 1 : 0)).run();
-  }
+  r.samples_ms = t.samples_ms;
+  r.sample_outliers = t.outliers;
+  store::insert_config_result(db, r);
   tx.commit();
 }
 
 void store_anchor(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int after_seq,
                   const ConfigTiming& t) {
-  db.prepare(R"(INSERT INTO anchor_result (run_id, volume_id, after_seq, n, median_ms, mad_ms, finished_at)
-                VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING)")
-      .bind_all(run_id, volume_id, after_seq, std::int64_t(t.samples_ms.size()), t.summary.median, t.summary.mad,
-                util::utc_now_iso8601())
-      .run();
+  store::insert_anchor(db, {run_id, volume_id, after_seq, std::int64_t(t.samples_ms.size()), t.summary.median,
+                            t.summary.mad});
 }
 
 }  // namespace volperf::collect

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "core/stats.hpp"
+#include "render/rounds.hpp"
 
 namespace volperf::frame {
 
@@ -17,30 +18,30 @@ FrameRecord probe_frame(render::Renderer& renderer, FeatureProbe& probe, const s
   return r;
 }
 
-// Timings are taken in rounds over all sequences rather than back to back: on a shared machine the load
-// comes in bursts (a compile next door slows every kernel for seconds), and a configuration's median over
-// rounds seconds apart is far less affected by one burst than the median of repeats inside it; measuring
-// the training and test sequences in the same rounds keeps a burst from shifting one against the other.
+// Timings are taken in rounds over all sequences (render/rounds.hpp says why); measuring the training and
+// test sequences in the same rounds keeps a burst of load from shifting one against the other.
 std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& renderer, FeatureProbe& probe,
                                                         const std::vector<std::vector<scene::RenderConfig>>& sequences,
                                                         const MeasureOptions& o) {
   std::vector<std::vector<FrameRecord>> out(sequences.size());
-  int total = 0, done = 0;
-  for (const auto& s : sequences) total += int(s.size()) * o.repeats;
-  for (int round = 0; round < o.repeats; ++round)
-    for (std::size_t q = 0; q < sequences.size(); ++q)
-      for (std::size_t i = 0; i < sequences[q].size(); ++i) {
-        const scene::RenderConfig& c = sequences[q][i];
-        if (round == 0) {
-          out[q].push_back(probe_frame(renderer, probe, c));  // features before the frame is first rendered
-          out[q].back().seq = int(i);
-          for (int w = 0; w < o.warmup; ++w) renderer.render(c);
-        }
-        const render::FrameResult f = renderer.render(c);
-        if (!f.valid) throw Error(ErrorKind::Runtime, "frame " + std::to_string(i) + ": " + f.invalid_reason);
-        out[q][i].kernel_ms.push_back(f.kernel_ms);
-        if (o.progress) o.progress(++done, total);
-      }
+  std::vector<std::pair<std::size_t, std::size_t>> items;  // (sequence, position), every sequence in its own order
+  for (std::size_t q = 0; q < sequences.size(); ++q)
+    for (std::size_t i = 0; i < sequences[q].size(); ++i) items.emplace_back(q, i);
+  const int total = int(items.size()) * o.repeats;
+  int done = 0;
+  render::run_rounds(o.repeats, items.size(), {.slice = [&](int round, std::size_t item) {
+    const auto [q, i] = items[item];
+    const scene::RenderConfig& c = sequences[q][i];
+    if (round == 0) {
+      out[q].push_back(probe_frame(renderer, probe, c));  // features before the frame is first rendered
+      out[q].back().seq = int(i);
+      for (int w = 0; w < o.warmup; ++w) renderer.render(c);
+    }
+    const render::FrameResult f = renderer.render(c);
+    if (!f.valid) throw Error(ErrorKind::Runtime, "frame " + std::to_string(i) + ": " + f.invalid_reason);
+    out[q][i].kernel_ms.push_back(f.kernel_ms);
+    if (o.progress) o.progress(++done, total);
+  }});
   for (std::size_t q = 0; q < sequences.size(); ++q)
     for (std::size_t i = 0; i < sequences[q].size(); ++i) {
       FrameRecord& r = out[q][i];

@@ -6,6 +6,7 @@
 
 #include "core/stats.hpp"
 #include "model/nnls.hpp"
+#include "model/selection.hpp"
 
 namespace volperf::frame {
 
@@ -100,8 +101,8 @@ model::OlsFit fit_nonnegative(const Eigen::MatrixXd& x, const Eigen::VectorXd& y
   f.condition_number = nn.passive.condition_number;
   f.fitted = a * f.coefficients;
   f.residuals = y - f.fitted;
-  const double mean = y.mean(), tss = (y.array() - mean).square().sum();
-  f.r_squared = tss > 0 ? 1.0 - f.residuals.squaredNorm() / tss : NAN;
+  f.r_squared = stats::r_squared(std::vector<double>(y.data(), y.data() + y.size()),
+                                 std::vector<double>(f.fitted.data(), f.fitted.data() + f.fitted.size()));
   f.residual_sd = f.df_residual > 0 ? std::sqrt(f.residuals.squaredNorm() / double(f.df_residual)) : NAN;
   for (const auto& w : nn.passive.warnings) f.warnings.push_back(w);
   if (!nn.converged) f.warnings.push_back("non-negative least squares stopped at its iteration limit before the optimality conditions held");
@@ -186,29 +187,26 @@ double loo_r2(const ModelSpec& spec, const std::vector<FrameRecord>& train) {
 Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, const std::vector<FrameRecord>& train,
                        int max_terms, double min_gain) {
   Selection s;
-  double best = start.terms.empty() ? -INFINITY : loo_r2(start, train);
-  if (!start.terms.empty()) s.path.push_back({"", best});
-  while (int(start.terms.size()) < max_terms) {
-    double round_best = -INFINITY;
-    const Term* pick = nullptr;
-    for (const Term& c : candidates) {
-      if (std::find_if(start.terms.begin(), start.terms.end(), [&](const Term& t) { return t.feature == c.feature; }) !=
-          start.terms.end())
-        continue;  // one form per feature
-      ModelSpec trial = start;
-      trial.terms.push_back(c);
-      const double r2 = loo_r2(trial, train);
-      if (r2 > round_best) {
-        round_best = r2;
-        pick = &c;
-      }
-    }
-    if (!pick || !(round_best >= best + min_gain || (start.terms.empty() && std::isfinite(round_best)))) break;
-    start.terms.push_back(*pick);
-    best = round_best;
-    s.path.push_back({pick->name(), best});
-  }
-  s.spec = start;
+  // model::forward_path minimises, so the score is -R^2; an empty start takes any first term with a finite R^2.
+  const double start_r2 = start.terms.empty() ? -INFINITY : loo_r2(start, train);
+  if (!start.terms.empty()) s.path.push_back({"", start_r2});
+  auto with = [&](const std::vector<std::size_t>& chosen) {
+    ModelSpec trial = start;
+    for (std::size_t i : chosen) trial.terms.push_back(candidates[i]);
+    return trial;
+  };
+  const std::size_t room = int(start.terms.size()) < max_terms ? std::size_t(max_terms) - start.terms.size() : 0;
+  const model::ForwardPath path = model::forward_path(
+      candidates.size(), -start_r2, room,
+      [&](const std::vector<std::size_t>& chosen) { return -loo_r2(with(chosen), train); },
+      [&](const std::vector<std::size_t>& chosen, std::size_t i) {  // one form per feature
+        const ModelSpec current = with(chosen);
+        return std::none_of(current.terms.begin(), current.terms.end(),
+                            [&](const Term& t) { return t.feature == candidates[i].feature; });
+      },
+      min_gain);
+  for (std::size_t k = 0; k < path.chosen.size(); ++k) s.path.push_back({candidates[path.chosen[k]].name(), -path.scores[k]});
+  s.spec = with(path.chosen);
   return s;
 }
 

@@ -30,14 +30,18 @@ Predictor Predictor::train(const std::string& name, const Dataset& data, Scheme 
   return p;
 }
 
-Interval Predictor::interval(double predicted_ms, double coverage) const {
+Interval interval_from_log_errors(const std::vector<double>& sorted_log_errors, double predicted_ms, double coverage) {
   Interval i;
   i.coverage = coverage;
-  if (!(predicted_ms > 0) || log_errors_.empty()) return i;
+  if (!(predicted_ms > 0) || sorted_log_errors.empty()) return i;
   const double tail = (1 - coverage) / 2;
-  i.low_ms = predicted_ms * std::exp(stats::quantile(log_errors_, tail));
-  i.high_ms = predicted_ms * std::exp(stats::quantile(log_errors_, 1 - tail));
+  i.low_ms = predicted_ms * std::exp(stats::quantile(sorted_log_errors, tail));
+  i.high_ms = predicted_ms * std::exp(stats::quantile(sorted_log_errors, 1 - tail));
   return i;
+}
+
+Interval Predictor::interval(double predicted_ms, double coverage) const {
+  return interval_from_log_errors(log_errors_, predicted_ms, coverage);
 }
 
 }  // namespace volperf::model

@@ -22,6 +22,12 @@ struct Interval {
   double coverage = 0;  // the fraction of cross-validated errors the interval's ratios were taken from
 };
 
+// Central interval of `coverage` around a prediction from sorted held-out log(measured / predicted): the
+// prediction times exp of the errors' empirical (type 7) quantiles at (1 - coverage) / 2 and its complement,
+// no normal assumption. Missing bounds without errors or without a positive prediction. Predictor and the
+// planner's ErrorBand both answer with it.
+Interval interval_from_log_errors(const std::vector<double>& sorted_log_errors, double predicted_ms, double coverage);
+
 class Predictor {
  public:
   // Fits `model` on all rows and cross-validates it under `error_scheme` (the question the planner

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/stats.hpp"
@@ -38,30 +39,47 @@ int group_of(const Dataset& data, std::size_t row, const FitContext& context) {
   return o.device;
 }
 
+ForwardPath forward_path(std::size_t candidates, double start_score, std::size_t max_added,
+                         const std::function<double(const std::vector<std::size_t>&)>& score,
+                         const std::function<bool(const std::vector<std::size_t>&, std::size_t)>& allowed,
+                         double min_gain, double tie_tolerance) {
+  ForwardPath path;
+  path.score = start_score;
+  while (path.chosen.size() < max_added) {
+    double round_score = std::numeric_limits<double>::infinity();
+    std::size_t pick = candidates;
+    for (std::size_t i = 0; i < candidates; ++i) {
+      if (std::find(path.chosen.begin(), path.chosen.end(), i) != path.chosen.end() || !allowed(path.chosen, i)) continue;
+      auto trial = path.chosen;
+      trial.push_back(i);
+      const double s = score(trial);
+      if (pick == candidates ? s < round_score : s < round_score - tie_tolerance * std::fabs(round_score))
+        round_score = s, pick = i;
+    }
+    if (pick == candidates || !(round_score < path.score - min_gain)) break;
+    path.chosen.push_back(pick);
+    path.scores.push_back(round_score);
+    path.score = round_score;
+  }
+  return path;
+}
+
 Selection forward_select(const std::vector<std::string>& mandatory, const std::vector<std::string>& candidates,
                          const std::function<double(const std::vector<std::string>&)>& score,
                          std::size_t max_features, double min_gain) {
-  Selection best{mandatory, score(mandatory)};
-  std::vector<std::string> pool = candidates;
-  while (best.features.size() < max_features && !pool.empty()) {
-    double round_score = std::numeric_limits<double>::infinity();
-    std::size_t pick = pool.size();
-    for (std::size_t i = 0; i < pool.size(); ++i) {
-      auto trial = best.features;
-      trial.push_back(pool[i]);
-      const double s = score(trial);
-      // Scores equal to within rounding are ties, won by the earlier candidate: two feature sets with
-      // one column span (log_cores_clock + log_cores vs + log_clock) score alike up to the last bits,
-      // which a rank update and a refit round differently.
-      if (pick == pool.size() ? s < round_score : s < round_score - 1e-9 * std::fabs(round_score))
-        round_score = s, pick = i;
-    }
-    if (pick == pool.size() || !(round_score < best.score - min_gain)) break;
-    best.features.push_back(pool[pick]);
-    best.score = round_score;
-    pool.erase(pool.begin() + std::ptrdiff_t(pick));
-  }
-  return best;
+  auto names = [&](const std::vector<std::size_t>& chosen) {
+    std::vector<std::string> features = mandatory;
+    for (std::size_t i : chosen) features.push_back(candidates[i]);
+    return features;
+  };
+  // Scores equal to within rounding are ties, won by the earlier candidate: two feature sets with one
+  // column span (log_cores_clock + log_cores vs + log_clock) score alike up to the last bits, which a rank
+  // update and a refit round differently.
+  const ForwardPath path = forward_path(
+      candidates.size(), score(mandatory), max_features > mandatory.size() ? max_features - mandatory.size() : 0,
+      [&](const std::vector<std::size_t>& chosen) { return score(names(chosen)); },
+      [](const std::vector<std::size_t>&, std::size_t) { return true; }, min_gain, 1e-9);
+  return {names(path.chosen), path.score};
 }
 
 }  // namespace volperf::model

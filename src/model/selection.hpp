@@ -23,6 +23,21 @@ int group_of(const Dataset& data, std::size_t row, const FitContext& context);
 // log(measured / predicted) of the rows with a positive prediction: an interval's raw material.
 std::vector<double> log_errors(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
+// Greedy forward selection, the one both the models' feature choice and frame's term choice use. Lower
+// scores are better. Each round scores every candidate that `allowed` admits next to those chosen so far
+// and adds the lowest, while it is below the current score by more than min_gain and fewer than
+// max_added were added. Within a round a score that is lower by no more than tie_tolerance (relative)
+// does not displace an earlier candidate.
+struct ForwardPath {
+  std::vector<std::size_t> chosen;  // candidate indices, in the order added
+  std::vector<double> scores;       // the score after each addition
+  double score = 0;                 // the last of scores, or start_score when nothing was added
+};
+ForwardPath forward_path(std::size_t candidates, double start_score, std::size_t max_added,
+                         const std::function<double(const std::vector<std::size_t>&)>& score,
+                         const std::function<bool(const std::vector<std::size_t>&, std::size_t)>& allowed,
+                         double min_gain, double tie_tolerance = 0);
+
 struct Selection {
   std::vector<std::string> features;
   double score = 0;  // the inner-CV median relative error of that choice

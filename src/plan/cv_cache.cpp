@@ -11,6 +11,7 @@
 #include "core/util.hpp"
 #include "model/linear_model.hpp"
 #include "model/validate.hpp"
+#include "store/plan_cache.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -66,18 +67,14 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
   out.scheme = scheme;
   if (has_table_) {
     try {
-      auto s = db_.prepare(
-          "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms, coverage_80 FROM plan_cache "
-          "WHERE fingerprint = ?");
-      s.bind_all(key);
-      if (s.step()) {
-        out.rows = std::size_t(s.int64(0));
-        out.predicted = std::size_t(s.int64(1));
-        out.median_rel_error = s.real_or_null(2).value_or(model::missing);
-        out.mean_rel_error = s.real_or_null(3).value_or(model::missing);
-        out.log_errors = nlohmann::json::parse(s.text(4)).get<std::vector<double>>();
-        out.cv_ms = s.real(5);
-        out.coverage_80 = s.real_or_null(6).value_or(model::missing);
+      if (const auto cached = store::find_plan_cache(db_, key)) {
+        out.rows = std::size_t(cached->rows);
+        out.predicted = std::size_t(cached->predicted);
+        out.median_rel_error = cached->median_rel_error.value_or(model::missing);
+        out.mean_rel_error = cached->mean_rel_error.value_or(model::missing);
+        out.log_errors = cached->log_errors;
+        out.cv_ms = cached->cv_ms;
+        out.coverage_80 = cached->coverage_80.value_or(model::missing);
         out.from_cache = true;
         return out;
       }
@@ -101,20 +98,10 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
 
   if (writable_ && has_table_) {
     try {
-      store::Transaction tx(db_);
-      db_.prepare("DELETE FROM plan_cache WHERE model = ? AND scheme = ? AND data_kind = ?")
-          .bind_all(model_name, model::to_string(scheme), data_kind)
-          .run();
       auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
-      db_.prepare(
-             "INSERT OR REPLACE INTO plan_cache (fingerprint, model, scheme, data_kind, rows, predicted, "
-             "median_rel_error, mean_rel_error, coverage_80, log_errors, cv_ms, created_at) "
-             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
-          .bind_all(key, model_name, model::to_string(scheme), data_kind, std::int64_t(out.rows),
-                    std::int64_t(out.predicted), optional(out.median_rel_error), optional(out.mean_rel_error),
-                    optional(out.coverage_80), nlohmann::json(out.log_errors).dump(), out.cv_ms, util::utc_now_iso8601())
-          .run();
-      tx.commit();
+      store::replace_plan_cache(db_, key, model_name, model::to_string(scheme), data_kind,
+                                {std::int64_t(out.rows), std::int64_t(out.predicted), optional(out.median_rel_error),
+                                 optional(out.mean_rel_error), optional(out.coverage_80), out.log_errors, out.cv_ms});
     } catch (const Error& e) {  // busy or read-only: the answer stands, it is just not kept
       log::verbose(std::string("plan cache not written: ") + e.what());
     }

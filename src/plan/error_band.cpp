@@ -25,13 +25,7 @@ ErrorBand::ErrorBand(std::vector<double> log_errors) {
 }
 
 model::Interval ErrorBand::interval(double predicted_ms, double coverage) const {
-  model::Interval i;
-  i.coverage = coverage;
-  if (empty() || !(predicted_ms > 0)) return i;
-  const double tail = (1 - coverage) / 2;
-  i.low_ms = predicted_ms * std::exp(stats::quantile(log_errors_, tail));
-  i.high_ms = predicted_ms * std::exp(stats::quantile(log_errors_, 1 - tail));
-  return i;
+  return model::interval_from_log_errors(log_errors_, predicted_ms, coverage);
 }
 
 double ErrorBand::probability_within(double predicted_ms, double budget_ms) const {

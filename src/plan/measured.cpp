@@ -4,19 +4,19 @@
 #include <cmath>
 
 #include "core/util.hpp"
+#include "store/observations.hpp"
 
 namespace volperf::plan {
 
 std::map<std::string, DeviceLimits> device_limits(const store::Database& db) {
   std::map<std::string, DeviceLimits> out;
-  auto s = db.prepare("SELECT fingerprint, global_mem_bytes, max_alloc_bytes, vram_gb, price_usd FROM device");
-  while (s.step()) {
+  for (const auto& d : store::device_memory(db)) {
     DeviceLimits l;
-    if (auto g = s.real_or_null(1); g && *g > 0) l.global_mem_bytes = *g;
-    else if (auto v = s.real_or_null(3)) l.global_mem_bytes = *v * 1e9;
-    if (auto a = s.real_or_null(2); a && *a > 0) l.max_alloc_bytes = *a;
-    l.price_usd = s.real_or_null(4);
-    out[s.text(0)] = l;
+    if (auto g = d.global_mem_bytes; g && *g > 0) l.global_mem_bytes = *g;
+    else if (auto v = d.vram_gb) l.global_mem_bytes = *v * 1e9;
+    if (auto a = d.max_alloc_bytes; a && *a > 0) l.max_alloc_bytes = *a;
+    l.price_usd = d.price_usd;
+    out[d.fingerprint] = l;
   }
   return out;
 }

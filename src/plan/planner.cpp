@@ -13,6 +13,7 @@
 #include "plan/size_stage.hpp"
 #include "plan/subset.hpp"
 #include "plan/work_stage.hpp"
+#include "store/volumes.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -20,10 +21,9 @@ namespace {
 // The requested volume's index among the collected workloads (matched by content hash), or -1.
 int find_collected(const store::Database& db, const model::Dataset& data, const std::optional<std::string>& hash) {
   if (!hash) return -1;
-  auto s = db.prepare("SELECT volume_id, name FROM volume WHERE content_hash = ?");
-  s.bind_all(*hash);
-  if (!s.step()) return -1;
-  const std::string id = std::to_string(s.int64(0)), name = s.text(1);
+  const auto stored = store::find_volume_name(db, *hash);
+  if (!stored) return -1;
+  const std::string id = std::to_string(stored->first), name = stored->second;
   for (const auto& candidate : {name, name + "#" + id}) {
     const int w = data.find_workload(candidate, "collected");
     if (w >= 0) return w;

@@ -12,6 +12,7 @@
 #include "model/model.hpp"
 #include "plan/catalog.hpp"
 #include "plan/measured.hpp"
+#include "store/provenance.hpp"
 
 namespace volperf::report {
 namespace {
@@ -32,16 +33,9 @@ std::size_t distinct_workloads(const model::Dataset& d) {
 
 Provenance load_provenance(const store::Database& db) {
   Provenance p;
-  auto runs = db.prepare(R"(
-    SELECT r.uuid, r.kind, coalesce(d.name, '-'), r.host, r.started_at, coalesce(r.finished_at, ''), r.status,
-           r.tool_version, coalesce(r.git_revision, ''),
-           coalesce(json_extract(r.parameters, '$.image[0]') || 'x' || json_extract(r.parameters, '$.image[1]'), ''),
-           (SELECT count(*) FROM config_result cr WHERE cr.run_id = r.run_id)
-    FROM run r LEFT JOIN device d USING (device_id)
-    ORDER BY r.started_at, r.run_id)");
-  while (runs.step()) {
-    Provenance::Run r{runs.text(0), runs.text(1), runs.text(2), runs.text(3), runs.text(4), runs.text(5),
-                      runs.text(6), runs.text(7), runs.text(8), runs.text(9), runs.int64(10)};
+  for (const auto& run : store::run_summaries(db)) {
+    Provenance::Run r{run.uuid,   run.kind,         run.device,       run.host,  run.started_at, run.finished_at,
+                      run.status, run.tool_version, run.git_revision, run.image, run.results};
     if (r.kind == "collect") {
       if (p.first.empty() || r.started_at < p.first) p.first = r.started_at;
       const std::string end = r.finished_at.empty() ? r.started_at : r.finished_at;
@@ -49,22 +43,11 @@ Provenance load_provenance(const store::Database& db) {
     }
     p.runs.push_back(std::move(r));
   }
-  auto devices = db.prepare(R"(
-    SELECT d.name, d.device_type, d.vendor, d.fingerprint,
-           (SELECT max(value) FROM device_measurement m WHERE m.device_id = d.device_id AND m.status = 'ok'
-              AND m.unit = 'GB/s' AND m.metric LIKE 'bandwidth%'),
-           (SELECT max(value) FROM device_measurement m WHERE m.device_id = d.device_id AND m.status = 'ok'
-              AND m.metric LIKE 'fp32%')
-    FROM device d WHERE d.origin = 'opencl' ORDER BY d.name)");
-  while (devices.step())
-    p.devices.push_back({devices.text(0), devices.text(1), devices.text(2), devices.text(3),
-                         devices.real_or_null(4).value_or(model::missing),
-                         devices.real_or_null(5).value_or(model::missing)});
-  auto sources = db.prepare(R"(
-    SELECT s.name, coalesce(s.description, ''), s.imported_at, count(DISTINCT t.device_id), count(t.timing_id)
-    FROM external_source s LEFT JOIN external_timing t USING (source_id) GROUP BY s.source_id ORDER BY s.name)");
-  while (sources.step())
-    p.sources.push_back({sources.text(0), sources.text(1), sources.text(2), sources.int64(3), sources.int64(4)});
+  for (const auto& d : store::opencl_device_summaries(db))
+    p.devices.push_back({d.name, d.type, d.vendor, d.fingerprint, d.measured_bandwidth_gbs.value_or(model::missing),
+                         d.measured_fp32_gflops.value_or(model::missing)});
+  for (const auto& src : store::external_source_summaries(db))
+    p.sources.push_back({src.name, src.description, src.imported_at, src.devices, src.timings});
   return p;
 }
 

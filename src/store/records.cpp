@@ -2,11 +2,10 @@
 
 #include "build_info.hpp"
 #include "core/util.hpp"
-#include "device/session.hpp"
 
 namespace volperf::store {
 
-std::int64_t upsert_device(const Database& db, const device::DeviceInfo& d) {
+std::int64_t upsert_device(const Database& db, const DeviceRecord& d) {
   Statement s = db.prepare(R"(
     INSERT INTO device (fingerprint, fingerprint_rule, origin, vendor, name, device_type, compute_units,
                         stream_processors, stream_processor_rule, max_clock_mhz, global_mem_bytes,
@@ -19,15 +18,9 @@ std::int64_t upsert_device(const Database& db, const device::DeviceInfo& d) {
       local_mem_bytes = excluded.local_mem_bytes, max_alloc_bytes = excluded.max_alloc_bytes,
       image_support = excluded.image_support
     RETURNING device_id)");
-  s.bind_all(d.fingerprint, d.fingerprint_rule, d.vendor, d.name, device::to_string(d.type),
-             std::int64_t(d.compute_units));
-  if (d.cores.stream_processors)
-    s.bind(7, std::int64_t(d.cores.stream_processors));
-  else
-    s.bind(7, std::nullopt);
-  s.bind(8, d.cores.rule).bind(9, std::int64_t(d.max_clock_mhz)).bind(10, std::int64_t(d.global_mem_bytes));
-  s.bind(11, std::int64_t(d.local_mem_bytes)).bind(12, std::int64_t(d.max_alloc_bytes));
-  s.bind(13, std::int64_t(d.image_support ? 1 : 0)).bind(14, util::utc_now_iso8601());
+  s.bind_all(d.fingerprint, d.fingerprint_rule, d.vendor, d.name, d.device_type, d.compute_units,
+             d.stream_processors, d.stream_processor_rule, d.max_clock_mhz, d.global_mem_bytes, d.local_mem_bytes,
+             d.max_alloc_bytes, std::int64_t(d.image_support ? 1 : 0), util::utc_now_iso8601());
   s.step();
   return s.int64(0);
 }
@@ -39,7 +32,7 @@ RunRow begin_run(const Database& db, const RunStart& r) {
                      platform, driver_version, seed, parameters, started_at, status)
     VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running'))");
   s.bind_all(row.uuid, r.kind, r.device_id, util::host_name(), util::os_description(), build::version,
-             build::git_revision, device::kernel_source_hash(), r.build_options, r.platform, r.driver_version,
+             build::git_revision, r.kernel_hash, r.build_options, r.platform, r.driver_version,
              r.seed, r.parameters.dump(), util::utc_now_iso8601());
   s.run();
   row.run_id = db.last_insert_id();

@@ -6,12 +6,7 @@
 
 namespace volperf::store {
 
-std::int64_t upsert_volume(const Database& db, const volume::Volume& v, const volume::VolumeStats& s) {
-  return upsert_volume(db, v, s, volume::content_hash(v));
-}
-
-std::int64_t upsert_volume(const Database& db, const volume::Volume& v, const volume::VolumeStats& s,
-                           const std::string& hash) {
+std::int64_t upsert_volume(const Database& db, const VolumeRecord& v) {
   // added_at keeps the first time the data was seen; everything else describes the latest add.
   Statement q = db.prepare(R"(
     INSERT INTO volume (content_hash, name, path, format, dim_x, dim_y, dim_z, bits, value_type, file_bytes,
@@ -26,15 +21,10 @@ std::int64_t upsert_volume(const Database& db, const volume::Volume& v, const vo
       brick_occupancy = excluded.brick_occupancy, histogram = excluded.histogram,
       generator = coalesce(excluded.generator, volume.generator)
     RETURNING volume_id)");
-  std::optional<std::string> path, generator;
-  if (!v.source_path.empty()) path = v.source_path;
-  if (!v.generator_kind.empty())
-    generator = nlohmann::json{{"kind", v.generator_kind}, {"seed", v.generator_seed}}.dump();
-  q.bind_all(hash, v.name, path, v.format, std::int64_t(v.dims[0]), std::int64_t(v.dims[1]), std::int64_t(v.dims[2]),
-             int(volume::bits_of(v.source_type)), volume::to_string(v.source_type), std::int64_t(v.file_bytes),
-             v.spacing[0], v.spacing[1], v.spacing[2], v.value_min, v.value_max, s.noise_threshold,
-             s.fill_fraction, std::int64_t(s.brick_size), s.brick_occupancy, nlohmann::json(s.histogram).dump(),
-             generator, util::utc_now_iso8601());
+  q.bind_all(v.content_hash, v.name, v.path, v.format, v.dims[0], v.dims[1], v.dims[2], v.bits, v.value_type,
+             v.file_bytes, v.spacing[0], v.spacing[1], v.spacing[2], v.value_min, v.value_max, v.noise_threshold,
+             v.fill_fraction, v.brick_size, v.brick_occupancy, nlohmann::json(v.histogram).dump(), v.generator,
+             util::utc_now_iso8601());
   q.step();
   return q.int64(0);
 }
@@ -44,6 +34,13 @@ std::optional<std::int64_t> find_volume(const Database& db, const std::string& h
   q.bind_all(hash);
   if (!q.step()) return std::nullopt;
   return q.int64(0);
+}
+
+std::optional<std::pair<std::int64_t, std::string>> find_volume_name(const Database& db, const std::string& hash) {
+  Statement q = db.prepare("SELECT volume_id, name FROM volume WHERE content_hash = ?");
+  q.bind_all(hash);
+  if (!q.step()) return std::nullopt;
+  return std::pair(q.int64(0), q.text(1));
 }
 
 std::vector<VolumeRow> list_volumes(const Database& db) {

@@ -10,10 +10,6 @@
 
 #include "volume/volume.hpp"
 
-namespace volperf::device {
-struct DeviceInfo;
-}
-
 namespace volperf::volume {
 
 // Descriptor of a bare .raw file (x fastest); given with --dims/--type/--endian on the command line.
@@ -54,10 +50,6 @@ Header read_header(const std::string& path, const std::optional<RawSpec>& raw = 
 // read_header, then reads, checks and normalises every voxel (uint8/uint16 kept, float mapped to uint16
 // over its [min, max], which are recorded in value_min/value_max).
 Volume load(const std::string& path, const std::optional<RawSpec>& raw = std::nullopt);
-
-// Throws Error(Input) unless the compact volume fits the device: one allocation of storage_bytes(), and
-// with check_image the device's 3D image extents.
-void check_fits_device(const Volume& volume, const device::DeviceInfo& device, bool check_image = true);
 
 // Writers for the compact storage (uint8, or uint16 little-endian unless big_endian).
 void write_raw(const Volume& volume, const std::string& path, bool big_endian = false);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.hpp"
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "device/discovery.hpp"
 #include "store/records.hpp"
@@ -144,7 +145,7 @@ TEST_CASE("bad benchmark options are usage errors", "[bench]") {
 TEST_CASE("stored measurements match the report", "[bench][store]") {
   test::TempDir dir;
   auto db = store::Database::open(dir.file("b.sqlite"));
-  const auto device_id = store::upsert_device(db, session().info());
+  const auto device_id = collect::upsert_device(db, session().info());
   const auto run = store::begin_run(db, {.kind = "bench", .device_id = device_id});
   auto options = tiny();
   options.only = {"bandwidth_triad", "fp32_mad", "launch_latency"};

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "device/discovery.hpp"
 #include "store/database.hpp"
@@ -45,8 +46,8 @@ TEST_CASE("devices are stored once per fingerprint", "[device][store]") {
   test::TempDir dir;
   auto db = store::Database::open(dir.file("d.sqlite"));
   const auto d = device::discover().front();
-  const auto id1 = store::upsert_device(db, d);
-  const auto id2 = store::upsert_device(db, d);
+  const auto id1 = collect::upsert_device(db, d);
+  const auto id2 = collect::upsert_device(db, d);
   CHECK(id1 == id2);
   CHECK(db.scalar_int("SELECT count(*) FROM device") == 1);
   CHECK(db.scalar_int("SELECT stream_processors FROM device") == d.cores.stream_processors);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "collect/records.hpp"
 #include "frame/frame_store.hpp"
 #include "frame/study.hpp"
 #include "render_support.hpp"
@@ -86,10 +87,10 @@ TEST_CASE("frame store: measured frames and features are stored, loaded back and
     auto db = store::Database::open(path);
     store::RunStart start;
     start.kind = "frame";
-    start.device_id = store::upsert_device(db, session.info());
+    start.device_id = collect::upsert_device(db, session.info());
     const auto run = store::begin_run(db, start);
     uuid = run.uuid;
-    const auto volume_id = store::upsert_volume(db, vol, volume::compute_stats(vol));
+    const auto volume_id = collect::upsert_volume(db, vol, volume::compute_stats(vol));
     store_frames(db, run.run_id, volume_id, {"train", SequenceKind::Random, 1}, r.train, r.train_predictions);
     store_frames(db, run.run_id, volume_id, {"test", SequenceKind::Realistic, 2}, r.test, r.test_predictions);
     store_model(db, run.run_id, r.model, r.test_scores.r2, r.test_scores.median_rel_error);

@@ -3,6 +3,7 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/util.hpp"
 #include "device/discovery.hpp"
@@ -21,7 +22,7 @@ void populate(const std::string& path, const std::string& host_tag, int configs 
   auto db = store::Database::open(path);
   device::DeviceInfo d = device::discover().front();
   d.fingerprint += ":" + host_tag;
-  const auto device_id = store::upsert_device(db, d);
+  const auto device_id = collect::upsert_device(db, d);
   const auto run = store::begin_run(db, {.kind = "collect", .device_id = device_id, .seed = 7});
   db.prepare(R"(INSERT INTO volume (content_hash, name, format, dim_x, dim_y, dim_z, bits, value_type, file_bytes,
                                     added_at) VALUES ('vol-hash-1', 'neghip', 'nrrd', 64, 64, 64, 8, 'uint8', 262144, 'now')

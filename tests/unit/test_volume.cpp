@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "device/discovery.hpp"
 #include "support.hpp"
+#include "render/device_fit.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -317,15 +318,15 @@ TEST_CASE("check_fits_device names the volume, the limit and the device", "[volu
   Volume tall;
   tall.source_path = "tall.nhdr";
   tall.dims = {1, 1, 4096};
-  CHECK_THROWS_WITH(check_fits_device(tall, d),
+  CHECK_THROWS_WITH(render::check_fits_device(tall, d),
                     "tall.nhdr: volume 1x1x4096 exceeds the 3D image limit 2048x2048x2048 of device 'Small GPU' (0:0)");
-  check_fits_device(tall, d, false);  // a buffer-based renderer only needs the allocation
+  render::check_fits_device(tall, d, false);  // a buffer-based renderer only needs the allocation
   Volume big;
   big.name = "cloud";
   big.dims = {16, 16, 16};
   big.storage = ValueType::UInt16;
   try {
-    check_fits_device(big, d);
+    render::check_fits_device(big, d);
     FAIL("an 8192-byte volume fitted a 4096-byte allocation");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::Input);

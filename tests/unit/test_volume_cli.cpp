@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "collect/records.hpp"
 #include "store/database.hpp"
 #include "store/volumes.hpp"
 #include "support.hpp"
@@ -240,8 +241,8 @@ TEST_CASE("upsert_volume is idempotent and records statistics and generator", "[
   auto db = store::Database::open(dir.file("u.sqlite"));
   const volume::Volume v = volume::generate("cloud", {16, 16, 16}, 4);
   const auto stats = volume::compute_stats(v);
-  const auto id = store::upsert_volume(db, v, stats);
-  CHECK(store::upsert_volume(db, v, stats) == id);
+  const auto id = collect::upsert_volume(db, v, stats);
+  CHECK(collect::upsert_volume(db, v, stats) == id);
   CHECK(db.scalar_int("SELECT count(*) FROM volume") == 1);
   CHECK(store::find_volume(db, volume::content_hash(v)) == id);
   auto q = db.prepare("SELECT fill_fraction, brick_size, generator, format, bits FROM volume");

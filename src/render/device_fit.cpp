@@ -1,10 +1,10 @@
 // Whether a volume can be uploaded to a device at all: checked before a render, so an oversized data set
 // is a clear input error rather than an OpenCL allocation failure half-way through a run.
-#include "core/error.hpp"
-#include "device/discovery.hpp"
-#include "volume/io.hpp"
+#include "render/device_fit.hpp"
 
-namespace volperf::volume {
+#include "core/error.hpp"
+
+namespace volperf::render {
 
 namespace {
 
@@ -14,7 +14,7 @@ std::string extent(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
 
 }  // namespace
 
-void check_fits_device(const Volume& v, const device::DeviceInfo& d, bool check_image) {
+void check_fits_device(const volume::Volume& v, const device::DeviceInfo& d, bool check_image) {
   const std::string file = v.source_path.empty() ? v.name : v.source_path;
   const std::string shown = extent(v.dims[0], v.dims[1], v.dims[2]);
   const std::string device = "device '" + d.name + "' (" + d.selector() + ")";
@@ -26,7 +26,7 @@ void check_fits_device(const Volume& v, const device::DeviceInfo& d, bool check_
                              extent(d.image3d_max[0], d.image3d_max[1], d.image3d_max[2]) + " of " + device);
   }
   const std::string need = "volume " + shown + " needs " + std::to_string(v.storage_bytes()) + " bytes as " +
-                           to_string(v.storage);
+                           volume::to_string(v.storage);
   if (d.max_alloc_bytes && v.storage_bytes() > d.max_alloc_bytes)
     fail_input(file, need + " but " + device + " allows at most " + std::to_string(d.max_alloc_bytes) +
                          " bytes in one allocation");
@@ -35,4 +35,4 @@ void check_fits_device(const Volume& v, const device::DeviceInfo& d, bool check_
                          " bytes of global memory");
 }
 
-}  // namespace volperf::volume
+}  // namespace volperf::render
