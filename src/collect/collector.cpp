@@ -7,7 +7,7 @@
 #include "collect/device_lock.hpp"
 #include "collect/interrupt.hpp"
 #include "collect/records.hpp"
-#include "collect/run_plan.hpp"
+#include "collect/collection_run.hpp"
 #include "collect/timing.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -34,54 +34,54 @@ std::string eta(double seconds) {
 }
 
 // One device, one run: bench, then every (volume, configuration) not yet stored for this run.
-RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, RunPlan& plan) {
+RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, CollectionRun& run) {
   DeviceLock lock(info.fingerprint, info.name);
   device::Session session(info);
   if (!session.profiling())
     log::warn(info.name + ": no profiling queue; kernel times fall back to the host clock");
 
   const std::int64_t device_id = collect::upsert_device(db, info);
-  if (!plan.run_id)
-    start_run(db, plan, device_id);
+  if (!run.run_id)
+    start_run(db, run, device_id);
   else
-    store::reopen_run(db, *plan.run_id);
-  RunOutcome out{plan.run_uuid, info.name, "running", *plan.run_id, 0,
-                 int(plan.volumes.size() * plan.sequence.size()), {}};
+    store::reopen_run(db, *run.run_id);
+  RunOutcome out{run.run_uuid, info.name, "running", *run.run_id, 0,
+                 int(run.volumes.size() * run.sequence.size()), {}};
 
-  if (plan.bench && !store::has_device_measurements(db, *plan.run_id)) {
+  if (run.bench && !store::has_device_measurements(db, *run.run_id)) {
     log::info(info.name + ": micro-benchmarks");
     bench::BenchOptions bo;
-    bo.quick = plan.bench_quick;
+    bo.quick = run.bench_quick;
     bench::run_benchmarks(session, bo, [&](const bench::BenchResult& r) {
-      bench::store_result(db, *plan.run_id, device_id, r);
+      bench::store_result(db, *run.run_id, device_id, r);
     });
   }
 
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   int done_here = 0;
-  const int already = store::config_result_count(db, *plan.run_id);
+  const int already = store::config_result_count(db, *run.run_id);
   out.configs_done = already;
-  for (std::size_t vi = 0; vi < plan.volumes.size() && !interrupted(); ++vi) {
-    PlannedVolume& pv = plan.volumes[vi];
-    const auto finished = store::stored_sequence_numbers(db, *plan.run_id, pv.volume_id);
-    if (finished.size() == plan.sequence.size()) continue;
-    const volume::Volume volume = load_planned_volume(pv);
+  for (std::size_t vi = 0; vi < run.volumes.size() && !interrupted(); ++vi) {
+    CollectionVolume& pv = run.volumes[vi];
+    const auto finished = store::stored_sequence_numbers(db, *run.run_id, pv.volume_id);
+    if (finished.size() == run.sequence.size()) continue;
+    const volume::Volume volume = load_run_volume(pv);
     render::check_fits_device(volume, info, false);
     render::Renderer renderer(session, volume);
     std::vector<std::size_t> pending;
-    for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq)
+    for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
       if (!finished.count(int(seq))) pending.push_back(seq);
     // Every pending configuration gets one slice of its budget per round and is stored (one transaction)
     // right after its slice of the last round. An interruption stops after the current slice; what was not
     // stored yet is timed again from the start by --resume.
-    const TimingOptions& o = plan.timing;
+    const TimingOptions& o = run.timing;
     const int rounds = std::max(1, o.rounds);
     // One round's share of the budget; after the first round one untimed frame, because the previous
     // slice rendered another configuration.
     const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
                               std::max(1, o.max_reps / rounds), 1, 1};
-    std::vector<ConfigTiming> timings(plan.sequence.size());
+    std::vector<ConfigTiming> timings(run.sequence.size());
     render::run_rounds(rounds, pending.size(), {.slice = [&](int round, std::size_t k) {
         const std::size_t seq = pending[k];
         // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
@@ -90,21 +90,21 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
         const double done_equiv = done_here + in_volume;
         const double remaining = out.configs_total - out.configs_done - in_volume;
         log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
-                      std::to_string(plan.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
-                      std::to_string(plan.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
+                      std::to_string(run.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
+                      std::to_string(run.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
                       std::to_string(rounds) + " | ETA " +
                       eta(done_equiv > 0 ? elapsed / done_equiv * remaining : NAN));
         ConfigTiming& t = timings[seq];
-        warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
-        time_slice(renderer, plan.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
+        warm_up(renderer, run.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
+        time_slice(renderer, run.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
         if (round + 1 < rounds) return;
-        finish_timing(renderer, plan.sequence[seq], t);
-        store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], t);
+        finish_timing(renderer, run.sequence[seq], t);
+        store_configuration(db, *run.run_id, pv.volume_id, int(seq), run.sequence[seq], t);
         if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
         // With one round, drift probes between configurations (with more, after each round below).
-        if (rounds == 1 && anchor_after(int(seq), int(plan.sequence.size())) && seq > 0) {
-          const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], o);
-          if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, int(seq), anchor);
+        if (rounds == 1 && anchor_after(int(seq), int(run.sequence.size())) && seq > 0) {
+          const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], o);
+          if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, int(seq), anchor);
         }
         ++done_here;
         ++out.configs_done;
@@ -112,18 +112,18 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
       // Drift probe after each round: the first configuration again, for one slice.
       .after_round = [&](int round) {
         if (interrupted() || rounds == 1) return;
-        const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], slice);
-        const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
-        if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
+        const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], slice);
+        const int position = int((round + 1) * run.sequence.size() - 1);  // in the interleaved timeline
+        if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, position, anchor);
       },
       .stop = [] { return interrupted(); }});
   }
   log::progress_done();
   out.status = out.configs_done == out.configs_total ? "complete" : "partial";
   std::optional<std::string> reason;
-  if (interrupted()) reason = "interrupted by signal " + std::to_string(interrupt_signal()) + "; resume with --resume " + plan.run_uuid;
-  store::finish_run(db, *plan.run_id, out.status, reason);
-  out.averages = run_averages(db, *plan.run_id);
+  if (interrupted()) reason = "interrupted by signal " + std::to_string(interrupt_signal()) + "; resume with --resume " + run.run_uuid;
+  store::finish_run(db, *run.run_id, out.status, reason);
+  out.averages = run_averages(db, *run.run_id);
   return out;
 }
 
@@ -131,18 +131,19 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
 
 std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions& options) {
   const auto devices = device::discover();
-  std::vector<RunPlan> plans = options.resume ? std::vector<RunPlan>{resume_plan(db, *options.resume, devices, options.settings_given)}
-                                              : new_plans(db, options, devices);
+  std::vector<CollectionRun> runs = options.resume
+                                        ? std::vector<CollectionRun>{resume_run(db, *options.resume, devices, options.settings_given)}
+                                        : new_runs(db, options, devices);
   InterruptGuard guard;
   std::vector<RunOutcome> outcomes;
-  for (RunPlan& plan : plans) {
+  for (CollectionRun& run : runs) {
     if (interrupted()) break;
     try {
-      outcomes.push_back(run_device(db, plan.device, plan));
+      outcomes.push_back(run_device(db, run.device, run));
     } catch (...) {
-      if (plan.run_id) {
+      if (run.run_id) {
         try {
-          store::finish_run(db, *plan.run_id, "failed", "stopped by an error; see the collector's log");
+          store::finish_run(db, *run.run_id, "failed", "stopped by an error; see the collector's log");
         } catch (...) {
         }
       }

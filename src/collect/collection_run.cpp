@@ -1,4 +1,4 @@
-#include "collect/run_plan.hpp"
+#include "collect/collection_run.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace volperf::collect {
 
-nlohmann::json RunPlan::parameters() const {
+nlohmann::json CollectionRun::parameters() const {
   nlohmann::json vols = nlohmann::json::array();
   for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
   const char* affinity = std::getenv("POCL_AFFINITY");  // set by device::discover unless the user chose
@@ -68,8 +68,8 @@ void check_options(const CollectOptions& o) {
 
 }  // namespace
 
-std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& o,
-                               const std::vector<device::DeviceInfo>& devices) {
+std::vector<CollectionRun> new_runs(const store::Database& db, const CollectOptions& o,
+                                    const std::vector<device::DeviceInfo>& devices) {
   check_options(o);
   const auto selected = device::select(devices, o.device_selector);
   struct Checked {
@@ -87,7 +87,7 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     c.volume = std::move(v);
     checked.push_back(std::move(c));
   }
-  std::vector<PlannedVolume> planned;
+  std::vector<CollectionVolume> planned;
   {
     store::Transaction tx(db);
     for (const auto& c : checked)
@@ -95,9 +95,9 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
                          collect::upsert_volume(db, c.volume, c.stats, c.hash)});
     tx.commit();
   }
-  std::vector<RunPlan> plans;
+  std::vector<CollectionRun> runs;
   for (const auto& d : selected) {
-    RunPlan p;
+    CollectionRun p;
     p.device = d;
     p.volumes = planned;
     p.sequence_options = {o.configs, o.seed, o.width, o.height};
@@ -106,9 +106,9 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     p.bench = o.bench;
     p.bench_quick = o.bench_quick;
     p.noise_threshold = o.noise_threshold;
-    plans.push_back(std::move(p));
+    runs.push_back(std::move(p));
   }
-  return plans;
+  return runs;
 }
 
 namespace {
@@ -128,14 +128,14 @@ std::string settings_text(const nlohmann::json& j) {
 
 }  // namespace
 
-RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
-                    const std::vector<std::string>& settings_given) {
+CollectionRun resume_run(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
+                         const std::vector<std::string>& settings_given) {
   const auto q = ref == "latest" ? store::latest_unfinished_collect_run(db, util::host_name())
                                  : store::find_collect_run(db, ref);
   if (!q)
     fail_usage(ref == "latest" ? "no unfinished collection run on this host to resume"
                                : "no collection run " + ref + " in " + db.path());
-  RunPlan p;
+  CollectionRun p;
   p.run_id = q->run_id;
   p.run_uuid = q->uuid;
   if (q->status == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
@@ -169,7 +169,7 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
   p.bench_quick = j.at("bench_quick").get<bool>();
   p.noise_threshold = j.at("noise_threshold").get<double>();
   for (const auto& v : j.at("volumes")) {
-    PlannedVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};
+    CollectionVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};
     const auto id = store::find_volume(db, pv.content_hash);
     if (!id) fail_input(pv.path, "volume of run " + p.run_uuid + " is missing from the database");
     pv.volume_id = *id;
@@ -178,21 +178,21 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
   return p;
 }
 
-void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id) {
+void start_run(const store::Database& db, CollectionRun& run, std::int64_t device_id) {
   store::RunStart start;
   start.kind = "collect";
   start.kernel_hash = device::kernel_source_hash();
   start.device_id = device_id;
-  start.platform = plan.device.platform_name + " " + plan.device.platform_version;
-  start.driver_version = plan.device.driver_version;
-  start.seed = std::int64_t(plan.sequence_options.seed);
-  start.parameters = plan.parameters();
+  start.platform = run.device.platform_name + " " + run.device.platform_version;
+  start.driver_version = run.device.driver_version;
+  start.seed = std::int64_t(run.sequence_options.seed);
+  start.parameters = run.parameters();
   const auto row = store::begin_run(db, start);
-  plan.run_id = row.run_id;
-  plan.run_uuid = row.uuid;
+  run.run_id = row.run_id;
+  run.run_uuid = row.uuid;
 }
 
-volume::Volume load_planned_volume(const PlannedVolume& pv) {
+volume::Volume load_run_volume(const CollectionVolume& pv) {
   volume::Volume v = volume::load(pv.path);
   if (volume::content_hash(v) != pv.content_hash)
     fail_input(pv.path, "no longer holds the data this run started with (content hash " + pv.content_hash +
