@@ -200,9 +200,9 @@ Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, con
       candidates.size(), -start_r2, room,
       [&](const std::vector<std::size_t>& chosen) { return -loo_r2(with(chosen), train); },
       [&](const std::vector<std::size_t>& chosen, std::size_t i) {  // one form per feature
-        const ModelSpec current = with(chosen);
-        return std::none_of(current.terms.begin(), current.terms.end(),
-                            [&](const Term& t) { return t.feature == candidates[i].feature; });
+        const int feature = candidates[i].feature;
+        return std::none_of(start.terms.begin(), start.terms.end(), [&](const Term& t) { return t.feature == feature; }) &&
+               std::none_of(chosen.begin(), chosen.end(), [&](std::size_t k) { return candidates[k].feature == feature; });
       },
       min_gain);
   for (std::size_t k = 0; k < path.chosen.size(); ++k) s.path.push_back({candidates[path.chosen[k]].name(), -path.scores[k]});

@@ -1,0 +1,83 @@
+// The pieces several modules share (docs/architecture.md): forward selection, the interval from held-out
+// log errors, and the interleaved timing rounds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <utility>
+
+#include "model/predictor.hpp"
+#include "model/selection.hpp"
+#include "render/rounds.hpp"
+
+using namespace volperf;
+
+namespace {
+
+// Score of a chosen set: 10 minus the candidates' gains, so candidate 2 (gain 5) is best, then 0 (gain 3).
+double score_of(const std::vector<std::size_t>& chosen) {
+  const double gain[] = {3, 0.001, 5, 1};
+  double s = 10;
+  for (std::size_t i : chosen) s -= gain[i];
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("forward_path adds the best candidate per round while it gains more than min_gain", "[model][selection]") {
+  const auto all = [](const std::vector<std::size_t>&, std::size_t) { return true; };
+  const model::ForwardPath p = model::forward_path(4, 10, 4, score_of, all, 0.01);
+  // Candidate 1 gains 0.001 < min_gain, so it is never added.
+  CHECK(p.chosen == std::vector<std::size_t>{2, 0, 3});
+  CHECK(p.scores == std::vector<double>{5, 2, 1});
+  CHECK(p.score == 1);
+  CHECK(model::forward_path(4, 10, 1, score_of, all, 0.01).chosen == std::vector<std::size_t>{2});  // max_added
+  // A start score no candidate beats by min_gain: nothing is added and the score stays.
+  const model::ForwardPath none = model::forward_path(4, 4, 4, score_of, all, 0.01);
+  CHECK(none.chosen.empty());
+  CHECK(none.score == 4);
+  // `allowed` excludes candidates (frame: one form per feature).
+  const auto not_two = [](const std::vector<std::size_t>&, std::size_t i) { return i != 2; };
+  CHECK(model::forward_path(4, 10, 4, score_of, not_two, 0.01).chosen == std::vector<std::size_t>{0, 3});
+}
+
+TEST_CASE("forward_path breaks ties within the tolerance for the earlier candidate", "[model][selection]") {
+  const auto all = [](const std::vector<std::size_t>&, std::size_t) { return true; };
+  // Candidate 1 scores lower than candidate 0 by 1e-12 relative: a tie under 1e-9, a win without tolerance.
+  const auto score = [](const std::vector<std::size_t>& c) { return c.empty() ? 2.0 : c[0] == 0 ? 1.0 : 1.0 - 1e-12; };
+  CHECK(model::forward_path(2, 2, 1, score, all, 0, 1e-9).chosen == std::vector<std::size_t>{0});
+  CHECK(model::forward_path(2, 2, 1, score, all, 0, 0).chosen == std::vector<std::size_t>{1});
+}
+
+TEST_CASE("forward_select keeps the mandatory features first and counts them in max_features", "[model][selection]") {
+  const std::vector<std::string> candidates = {"a", "b", "c"};
+  const auto score = [](const std::vector<std::string>& f) { return 10.0 - double(f.size()); };
+  const model::Selection s = model::forward_select({"m"}, candidates, score, 3, 0.5);
+  CHECK(s.features == std::vector<std::string>{"m", "a", "b"});
+  CHECK(s.score == 7);
+}
+
+TEST_CASE("interval_from_log_errors takes type-7 quantiles of the errors as ratios", "[model]") {
+  const std::vector<double> errors = {std::log(0.5), 0, std::log(2.0)};  // sorted
+  const model::Interval full = model::interval_from_log_errors(errors, 10, 1.0);
+  CHECK(full.low_ms == Approx(5));
+  CHECK(full.high_ms == Approx(20));
+  const model::Interval half = model::interval_from_log_errors(errors, 10, 0.5);  // quantiles 0.25, 0.75
+  CHECK(half.low_ms == Approx(10 * std::exp(std::log(0.5) / 2)));
+  CHECK(half.high_ms == Approx(10 * std::exp(std::log(2.0) / 2)));
+  CHECK(half.coverage == 0.5);
+  CHECK(std::isnan(model::interval_from_log_errors({}, 10, 0.8).low_ms));
+  CHECK(std::isnan(model::interval_from_log_errors(errors, 0, 0.8).high_ms));
+}
+
+TEST_CASE("run_rounds gives every item one slice per round, in order, and stops when asked", "[render]") {
+  std::vector<std::pair<int, std::size_t>> order;
+  std::vector<int> after;
+  render::run_rounds(2, 3, {.slice = [&](int r, std::size_t i) { order.emplace_back(r, i); },
+                            .after_round = [&](int r) { after.push_back(r); }});
+  CHECK(order == std::vector<std::pair<int, std::size_t>>{{0, 0}, {0, 1}, {0, 2}, {1, 0}, {1, 1}, {1, 2}});
+  CHECK(after == std::vector<int>{0, 1});
+  order.clear();
+  render::run_rounds(3, 3, {.slice = [&](int r, std::size_t i) { order.emplace_back(r, i); },
+                            .stop = [&] { return order.size() == 4; }});
+  CHECK(order.size() == 4);
+}
