@@ -1,5 +1,6 @@
-// volperf bench-loo (hidden): times leave-one-out of the pooled model on a deterministic synthetic
-// data set of D devices x W workloads, and checks a few held-out predictions against brute-force refits.
+// volperf loo-speed (hidden; the old name bench-loo is kept as an alias): times leave-one-out of the
+// pooled model on a deterministic synthetic data set of D devices x W workloads, and checks a few held-out
+// predictions against brute-force refits.
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -11,7 +12,7 @@
 namespace volperf::cli {
 namespace {
 
-struct BenchOptions {
+struct LooSpeedOptions {
   int devices = 1000, workloads = 100, repeats = 5;
   unsigned seed = 1;
   bool explicit_dummies = false;
@@ -24,7 +25,7 @@ struct Synthetic {
 };
 
 // log t = work(w) - 0.9 log bw + 0.3 log(cores x clock) - 0.2 [vendor B] + noise (sd 0.1).
-Synthetic generate(const BenchOptions& o) {
+Synthetic generate(const LooSpeedOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> log_bw(std::log(100.0), std::log(2000.0)), log_cc(std::log(1e6), std::log(3e7));
   std::normal_distribution<double> work(0, 2), noise(0, 0.1);
@@ -81,7 +82,7 @@ double brute_force_gap(const Synthetic& s, const model::OlsOptions& o, const Eig
   return gap;
 }
 
-void run(const Globals& g, const BenchOptions& o) {
+void run(const Globals& g, const LooSpeedOptions& o) {
   const Synthetic s = generate(o);
   model::OlsOptions options;
   options.absorb = s.workload;
@@ -118,8 +119,10 @@ void run(const Globals& g, const BenchOptions& o) {
 }
 
 void setup(CLI::App& parent, Globals& g) {
-  auto o = std::make_shared<BenchOptions>();
-  CLI::App* cmd = parent.add_subcommand("bench-loo", "Benchmark: leave-one-out shortcuts on synthetic data");
+  auto o = std::make_shared<LooSpeedOptions>();
+  // Not a micro-benchmark of bench/: the speed of the models' leave-one-out shortcuts.
+  CLI::App* cmd = parent.add_subcommand("loo-speed", "Speed of the leave-one-out shortcuts on synthetic data");
+  cmd->alias("bench-loo");
   cmd->group("");  // hidden from --help: a developer's benchmark, not a user command
   cmd->add_option("--devices", o->devices, "synthetic devices")->check(CLI::Range(2, 100000))->capture_default_str();
   cmd->add_option("--workloads", o->workloads, "synthetic workloads")->check(CLI::Range(2, 100000))->capture_default_str();
