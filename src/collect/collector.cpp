@@ -6,14 +6,19 @@
 #include "bench/bench.hpp"
 #include "collect/device_lock.hpp"
 #include "collect/interrupt.hpp"
-#include "collect/run_plan.hpp"
+#include "collect/records.hpp"
+#include "collect/collection_run.hpp"
 #include "collect/timing.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "device/session.hpp"
+#include "render/device_fit.hpp"
 #include "render/renderer.hpp"
+#include "render/rounds.hpp"
 #include "store/records.hpp"
+#include "store/results.hpp"
+#include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -29,58 +34,55 @@ std::string eta(double seconds) {
 }
 
 // One device, one run: bench, then every (volume, configuration) not yet stored for this run.
-RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, RunPlan& plan) {
+RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, CollectionRun& run) {
   DeviceLock lock(info.fingerprint, info.name);
   device::Session session(info);
   if (!session.profiling())
     log::warn(info.name + ": no profiling queue; kernel times fall back to the host clock");
 
-  const std::int64_t device_id = store::upsert_device(db, info);
-  if (!plan.run_id)
-    start_run(db, plan, device_id);
+  const std::int64_t device_id = collect::upsert_device(db, info);
+  if (!run.run_id)
+    start_run(db, run, device_id);
   else
-    db.prepare("UPDATE run SET status = 'running', status_reason = NULL, finished_at = NULL WHERE run_id = ?")
-        .bind_all(*plan.run_id)
-        .run();
-  RunOutcome out{plan.run_uuid, info.name, "running", *plan.run_id, 0,
-                 int(plan.volumes.size() * plan.sequence.size()), {}};
+    store::reopen_run(db, *run.run_id);
+  RunOutcome out{run.run_uuid, info.name, "running", *run.run_id, 0,
+                 int(run.volumes.size() * run.sequence.size()), {}};
 
-  if (plan.bench && !bench_done(db, *plan.run_id)) {
+  if (run.bench && !store::has_device_measurements(db, *run.run_id)) {
     log::info(info.name + ": micro-benchmarks");
     bench::BenchOptions bo;
-    bo.quick = plan.bench_quick;
+    bo.quick = run.bench_quick;
     bench::run_benchmarks(session, bo, [&](const bench::BenchResult& r) {
-      bench::store_result(db, *plan.run_id, device_id, r);
+      bench::store_result(db, *run.run_id, device_id, r);
     });
   }
 
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   int done_here = 0;
-  const int already = stored_configs(db, *plan.run_id);
+  const int already = store::config_result_count(db, *run.run_id);
   out.configs_done = already;
-  for (std::size_t vi = 0; vi < plan.volumes.size() && !interrupted(); ++vi) {
-    PlannedVolume& pv = plan.volumes[vi];
-    const auto finished = finished_sequence_numbers(db, *plan.run_id, pv.volume_id);
-    if (finished.size() == plan.sequence.size()) continue;
-    const volume::Volume volume = load_planned_volume(pv);
-    volume::check_fits_device(volume, info, false);
+  for (std::size_t vi = 0; vi < run.volumes.size() && !interrupted(); ++vi) {
+    CollectionVolume& pv = run.volumes[vi];
+    const auto finished = store::stored_sequence_numbers(db, *run.run_id, pv.volume_id);
+    if (finished.size() == run.sequence.size()) continue;
+    const volume::Volume volume = load_run_volume(pv);
+    render::check_fits_device(volume, info, false);
     render::Renderer renderer(session, volume);
     std::vector<std::size_t> pending;
-    for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq)
+    for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
       if (!finished.count(int(seq))) pending.push_back(seq);
     // Every pending configuration gets one slice of its budget per round and is stored (one transaction)
     // right after its slice of the last round. An interruption stops after the current slice; what was not
     // stored yet is timed again from the start by --resume.
-    const TimingOptions& o = plan.timing;
+    const TimingOptions& o = run.timing;
     const int rounds = std::max(1, o.rounds);
     // One round's share of the budget; after the first round one untimed frame, because the previous
     // slice rendered another configuration.
     const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
                               std::max(1, o.max_reps / rounds), 1, 1};
-    std::vector<ConfigTiming> timings(plan.sequence.size());
-    for (int round = 0; round < rounds && !interrupted(); ++round) {
-      for (std::size_t k = 0; k < pending.size() && !interrupted(); ++k) {
+    std::vector<ConfigTiming> timings(run.sequence.size());
+    render::run_rounds(rounds, pending.size(), {.slice = [&](int round, std::size_t k) {
         const std::size_t seq = pending[k];
         // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
         const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
@@ -88,39 +90,40 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
         const double done_equiv = done_here + in_volume;
         const double remaining = out.configs_total - out.configs_done - in_volume;
         log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
-                      std::to_string(plan.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
-                      std::to_string(plan.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
+                      std::to_string(run.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
+                      std::to_string(run.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
                       std::to_string(rounds) + " | ETA " +
                       eta(done_equiv > 0 ? elapsed / done_equiv * remaining : NAN));
         ConfigTiming& t = timings[seq];
-        warm_up(renderer, plan.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
-        time_slice(renderer, plan.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
-        if (round + 1 < rounds) continue;
-        finish_timing(renderer, plan.sequence[seq], t);
-        store_configuration(db, *plan.run_id, pv.volume_id, int(seq), plan.sequence[seq], t);
+        warm_up(renderer, run.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
+        time_slice(renderer, run.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
+        if (round + 1 < rounds) return;
+        finish_timing(renderer, run.sequence[seq], t);
+        store_configuration(db, *run.run_id, pv.volume_id, int(seq), run.sequence[seq], t);
         if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
         // With one round, drift probes between configurations (with more, after each round below).
-        if (rounds == 1 && anchor_after(int(seq), int(plan.sequence.size())) && seq > 0) {
-          const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], o);
-          if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, int(seq), anchor);
+        if (rounds == 1 && anchor_after(int(seq), int(run.sequence.size())) && seq > 0) {
+          const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], o);
+          if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, int(seq), anchor);
         }
         ++done_here;
         ++out.configs_done;
-      }
+      },
       // Drift probe after each round: the first configuration again, for one slice.
-      if (!interrupted() && rounds > 1) {
-        const ConfigTiming anchor = time_configuration(renderer, plan.sequence[0], slice);
-        const int position = int((round + 1) * plan.sequence.size() - 1);  // in the interleaved timeline
-        if (anchor.ok) store_anchor(db, *plan.run_id, pv.volume_id, position, anchor);
-      }
-    }
+      .after_round = [&](int round) {
+        if (interrupted() || rounds == 1) return;
+        const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], slice);
+        const int position = int((round + 1) * run.sequence.size() - 1);  // in the interleaved timeline
+        if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, position, anchor);
+      },
+      .stop = [] { return interrupted(); }});
   }
   log::progress_done();
   out.status = out.configs_done == out.configs_total ? "complete" : "partial";
   std::optional<std::string> reason;
-  if (interrupted()) reason = "interrupted by signal " + std::to_string(interrupt_signal()) + "; resume with --resume " + plan.run_uuid;
-  store::finish_run(db, *plan.run_id, out.status, reason);
-  out.averages = run_averages(db, *plan.run_id);
+  if (interrupted()) reason = "interrupted by signal " + std::to_string(interrupt_signal()) + "; resume with --resume " + run.run_uuid;
+  store::finish_run(db, *run.run_id, out.status, reason);
+  out.averages = run_averages(db, *run.run_id);
   return out;
 }
 
@@ -128,18 +131,19 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
 
 std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions& options) {
   const auto devices = device::discover();
-  std::vector<RunPlan> plans = options.resume ? std::vector<RunPlan>{resume_plan(db, *options.resume, devices, options.settings_given)}
-                                              : new_plans(db, options, devices);
+  std::vector<CollectionRun> runs = options.resume
+                                        ? std::vector<CollectionRun>{resume_run(db, *options.resume, devices, options.settings_given)}
+                                        : new_runs(db, options, devices);
   InterruptGuard guard;
   std::vector<RunOutcome> outcomes;
-  for (RunPlan& plan : plans) {
+  for (CollectionRun& run : runs) {
     if (interrupted()) break;
     try {
-      outcomes.push_back(run_device(db, plan.device, plan));
+      outcomes.push_back(run_device(db, run.device, run));
     } catch (...) {
-      if (plan.run_id) {
+      if (run.run_id) {
         try {
-          store::finish_run(db, *plan.run_id, "failed", "stopped by an error; see the collector's log");
+          store::finish_run(db, *run.run_id, "failed", "stopped by an error; see the collector's log");
         } catch (...) {
         }
       }
@@ -150,32 +154,27 @@ std::vector<RunOutcome> collect(const store::Database& db, const CollectOptions&
 }
 
 std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare(R"(
-    SELECT d.name, d.fingerprint, v.name, v.content_hash, cr.status, cr.median_ms, cr.mad_ms, cr.n
-    FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
-    JOIN volume v ON v.volume_id = cr.volume_id WHERE cr.run_id = ? ORDER BY v.name, v.content_hash, cr.seq)");
-  s.bind(1, run_id);
   std::vector<VolumeAverage> out;
   std::vector<double> variance_sums;
-  while (s.step()) {
-    if (out.empty() || out.back().volume_hash != s.text(3)) {
+  for (const auto& r : store::run_results(db, run_id)) {
+    if (out.empty() || out.back().volume_hash != r.volume_hash) {
       VolumeAverage a;
-      a.device = s.text(0);
-      a.device_fingerprint = s.text(1);
-      a.volume = s.text(2);
-      a.volume_hash = s.text(3);
+      a.device = r.device;
+      a.device_fingerprint = r.device_fingerprint;
+      a.volume = r.volume;
+      a.volume_hash = r.volume_hash;
       out.push_back(a);
       variance_sums.push_back(0);
     }
     VolumeAverage& a = out.back();
-    if (s.text(4) != "ok") {
+    if (r.status != "ok") {
       ++a.failed_configs;
       continue;
     }
     ++a.configs;
-    a.mean_ms += s.real(5);
+    a.mean_ms += r.median_ms;
     // Standard error of a median ~ 1.2533 sigma / sqrt(n), sigma ~ 1.4826 MAD for normal-like noise.
-    const double se = 1.2533 * 1.4826 * s.real(6) / std::sqrt(double(std::max<std::int64_t>(1, s.int64(7))));
+    const double se = 1.2533 * 1.4826 * r.mad_ms / std::sqrt(double(std::max<std::int64_t>(1, r.n)));
     variance_sums.back() += se * se;
   }
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -184,15 +183,7 @@ std::vector<VolumeAverage> run_averages(const store::Database& db, std::int64_t 
     a.mean_ms /= a.configs;
     // Drift: the first configuration measured again during the run. Slow changes of the machine's speed
     // move every configuration together, so their relative spread applies to the mean undivided.
-    auto anchors = db.prepare(R"(
-      SELECT cr.median_ms FROM config_result cr JOIN volume v USING (volume_id)
-      WHERE cr.run_id = ?1 AND v.content_hash = ?2 AND cr.seq = 0 AND cr.status = 'ok'
-      UNION ALL
-      SELECT a.median_ms FROM anchor_result a JOIN volume v USING (volume_id)
-      WHERE a.run_id = ?1 AND v.content_hash = ?2)");
-    anchors.bind_all(run_id, a.volume_hash);
-    std::vector<double> medians;
-    while (anchors.step()) medians.push_back(anchors.real(0));
+    const std::vector<double> medians = store::anchor_medians(db, run_id, a.volume_hash);
     if (medians.size() >= 2) {
       const auto s = stats::summarize(medians);
       a.drift_rel = s.cv;

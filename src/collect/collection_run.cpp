@@ -1,13 +1,17 @@
-#include "collect/run_plan.hpp"
+#include "collect/collection_run.hpp"
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
+#include "collect/records.hpp"
 #include "core/error.hpp"
 #include "core/util.hpp"
+#include "device/session.hpp"
+#include "render/device_fit.hpp"
 #include "render/renderer.hpp"
 #include "store/records.hpp"
+#include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
 #include "volume/stats.hpp"
@@ -16,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace volperf::collect {
 
-nlohmann::json RunPlan::parameters() const {
+nlohmann::json CollectionRun::parameters() const {
   nlohmann::json vols = nlohmann::json::array();
   for (const auto& v : volumes) vols.push_back({{"path", v.path}, {"name", v.name}, {"content_hash", v.content_hash}});
   const char* affinity = std::getenv("POCL_AFFINITY");  // set by device::discover unless the user chose
@@ -64,8 +68,8 @@ void check_options(const CollectOptions& o) {
 
 }  // namespace
 
-std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& o,
-                               const std::vector<device::DeviceInfo>& devices) {
+std::vector<CollectionRun> new_runs(const store::Database& db, const CollectOptions& o,
+                                    const std::vector<device::DeviceInfo>& devices) {
   check_options(o);
   const auto selected = device::select(devices, o.device_selector);
   struct Checked {
@@ -76,24 +80,24 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
   std::vector<Checked> checked;
   for (const auto& path : expand_volume_paths(o.volume_paths)) {
     volume::Volume v = volume::load(path);
-    for (const auto& d : selected) volume::check_fits_device(v, d, false);
+    for (const auto& d : selected) render::check_fits_device(v, d, false);
     Checked c{{}, volume::compute_stats(v, o.noise_threshold), volume::content_hash(v)};
     v.data8 = {};
     v.data16 = {};
     c.volume = std::move(v);
     checked.push_back(std::move(c));
   }
-  std::vector<PlannedVolume> planned;
+  std::vector<CollectionVolume> planned;
   {
     store::Transaction tx(db);
     for (const auto& c : checked)
       planned.push_back({fs::absolute(c.volume.source_path).string(), c.volume.name, c.hash,
-                         store::upsert_volume(db, c.volume, c.stats, c.hash)});
+                         collect::upsert_volume(db, c.volume, c.stats, c.hash)});
     tx.commit();
   }
-  std::vector<RunPlan> plans;
+  std::vector<CollectionRun> runs;
   for (const auto& d : selected) {
-    RunPlan p;
+    CollectionRun p;
     p.device = d;
     p.volumes = planned;
     p.sequence_options = {o.configs, o.seed, o.width, o.height};
@@ -102,9 +106,9 @@ std::vector<RunPlan> new_plans(const store::Database& db, const CollectOptions& 
     p.bench = o.bench;
     p.bench_quick = o.bench_quick;
     p.noise_threshold = o.noise_threshold;
-    plans.push_back(std::move(p));
+    runs.push_back(std::move(p));
   }
-  return plans;
+  return runs;
 }
 
 namespace {
@@ -124,30 +128,24 @@ std::string settings_text(const nlohmann::json& j) {
 
 }  // namespace
 
-RunPlan resume_plan(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
-                    const std::vector<std::string>& settings_given) {
-  auto q = ref == "latest"
-               ? db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
-                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.host = ?
-                               AND r.status IN ('partial', 'running', 'failed')
-                               ORDER BY r.started_at DESC, r.run_id DESC LIMIT 1)")
-               : db.prepare(R"(SELECT r.run_id, r.uuid, r.status, r.parameters, d.fingerprint, d.name FROM run r
-                               JOIN device d USING (device_id) WHERE r.kind = 'collect' AND r.uuid = ?)");
-  q.bind(1, ref == "latest" ? util::host_name() : ref);
-  if (!q.step())
+CollectionRun resume_run(const store::Database& db, const std::string& ref, const std::vector<device::DeviceInfo>& devices,
+                         const std::vector<std::string>& settings_given) {
+  const auto q = ref == "latest" ? store::latest_unfinished_collect_run(db, util::host_name())
+                                 : store::find_collect_run(db, ref);
+  if (!q)
     fail_usage(ref == "latest" ? "no unfinished collection run on this host to resume"
                                : "no collection run " + ref + " in " + db.path());
-  RunPlan p;
-  p.run_id = q.int64(0);
-  p.run_uuid = q.text(1);
-  if (q.text(2) == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
+  CollectionRun p;
+  p.run_id = q->run_id;
+  p.run_uuid = q->uuid;
+  if (q->status == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
   if (!settings_given.empty()) {
     std::string given;
     for (const auto& s : settings_given) given += (given.empty() ? "" : ", ") + s;
     fail_usage("--resume continues run " + p.run_uuid + " with its own settings (" +
-               settings_text(nlohmann::json::parse(q.text(3))) + "); leave out " + given);
+               settings_text(nlohmann::json::parse(q->parameters)) + "); leave out " + given);
   }
-  const std::string fingerprint = q.text(4);
+  const std::string fingerprint = q->device_fingerprint;
   bool found = false;
   for (const auto& d : devices)
     if (d.fingerprint == fingerprint) {
@@ -155,9 +153,9 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
       found = true;
     }
   if (!found)
-    throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q.text(5) + "' (" + fingerprint +
+    throw Error(ErrorKind::NoDevice, "run " + p.run_uuid + " measured '" + q->device_name + "' (" + fingerprint +
                                          "), which is not present on this machine");
-  const auto j = nlohmann::json::parse(q.text(3));
+  const auto j = nlohmann::json::parse(q->parameters);
   if (j.value("sequence_version", 0) != scene::sequence_version)
     fail_usage("run " + p.run_uuid + " used configuration sequence version " +
                std::to_string(j.value("sequence_version", 0)) + "; this volperf generates version " +
@@ -171,7 +169,7 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
   p.bench_quick = j.at("bench_quick").get<bool>();
   p.noise_threshold = j.at("noise_threshold").get<double>();
   for (const auto& v : j.at("volumes")) {
-    PlannedVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};
+    CollectionVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};
     const auto id = store::find_volume(db, pv.content_hash);
     if (!id) fail_input(pv.path, "volume of run " + p.run_uuid + " is missing from the database");
     pv.volume_id = *id;
@@ -180,42 +178,21 @@ RunPlan resume_plan(const store::Database& db, const std::string& ref, const std
   return p;
 }
 
-void start_run(const store::Database& db, RunPlan& plan, std::int64_t device_id) {
+void start_run(const store::Database& db, CollectionRun& run, std::int64_t device_id) {
   store::RunStart start;
   start.kind = "collect";
+  start.kernel_hash = device::kernel_source_hash();
   start.device_id = device_id;
-  start.platform = plan.device.platform_name + " " + plan.device.platform_version;
-  start.driver_version = plan.device.driver_version;
-  start.seed = std::int64_t(plan.sequence_options.seed);
-  start.parameters = plan.parameters();
+  start.platform = run.device.platform_name + " " + run.device.platform_version;
+  start.driver_version = run.device.driver_version;
+  start.seed = std::int64_t(run.sequence_options.seed);
+  start.parameters = run.parameters();
   const auto row = store::begin_run(db, start);
-  plan.run_id = row.run_id;
-  plan.run_uuid = row.uuid;
+  run.run_id = row.run_id;
+  run.run_uuid = row.uuid;
 }
 
-bool bench_done(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare("SELECT count(*) FROM device_measurement WHERE run_id = ?");
-  s.bind(1, run_id);
-  s.step();
-  return s.int64(0) > 0;
-}
-
-int stored_configs(const store::Database& db, std::int64_t run_id) {
-  auto s = db.prepare("SELECT count(*) FROM config_result WHERE run_id = ?");
-  s.bind(1, run_id);
-  s.step();
-  return int(s.int64(0));
-}
-
-std::set<int> finished_sequence_numbers(const store::Database& db, std::int64_t run_id, std::int64_t volume_id) {
-  auto s = db.prepare("SELECT seq FROM config_result WHERE run_id = ? AND volume_id = ?");
-  s.bind_all(run_id, volume_id);
-  std::set<int> out;
-  while (s.step()) out.insert(int(s.int64(0)));
-  return out;
-}
-
-volume::Volume load_planned_volume(const PlannedVolume& pv) {
+volume::Volume load_run_volume(const CollectionVolume& pv) {
   volume::Volume v = volume::load(pv.path);
   if (volume::content_hash(v) != pv.content_hash)
     fail_input(pv.path, "no longer holds the data this run started with (content hash " + pv.content_hash +
