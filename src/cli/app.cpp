@@ -20,7 +20,7 @@ std::vector<Command>& registry() {
 const std::vector<std::string>& help_order() {
   static const std::vector<std::string> order = {"devices", "bench",  "volumes", "render", "collect", "merge",
                                                  "import",  "report", "plan",    "catalog", "frame",  "fit",
-                                                 "export",  "db",     "bench-loo"};
+                                                 "export",  "db",     "loo-speed"};
   return order;
 }
 

@@ -132,7 +132,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run(g, *o); });
 }
 
-VOLPERF_COMMAND("bench-loo", setup);
+VOLPERF_COMMAND("loo-speed", setup);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -24,9 +24,9 @@ TEST_CASE("volperf --help lists the subcommands in the workflow order", "[cli]")
   const std::vector<std::string> workflow = {"devices", "bench",   "volumes", "render", "collect", "merge", "import",
                                              "report",  "plan",    "catalog", "frame",  "fit",     "export", "db"};
   CHECK(listed == workflow);
-  // The same order as the list the binary sorts by; only the hidden bench-loo is not shown.
+  // The same order as the list the binary sorts by; only the hidden loo-speed is not shown.
   std::vector<std::string> shown = volperf::cli::help_order();
-  shown.erase(std::remove(shown.begin(), shown.end(), "bench-loo"), shown.end());
+  shown.erase(std::remove(shown.begin(), shown.end(), "loo-speed"), shown.end());
   CHECK(shown == workflow);
   CHECK(volperf::test::run_volperf("--help").out == r.out);
 }
