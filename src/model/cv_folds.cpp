@@ -83,7 +83,9 @@ FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fo
   std::vector<double> predicted(fold.test.size(), missing), inner;
   if (applicable) {
     auto model = make();
-    model->fit(data, fold.train, c);
+    FitContext outer = c;  // the model's inner folds may be answered from a fit of all rows
+    outer.outer_group = fold.group;
+    model->fit(data, fold.train, outer);
     out.info.kept = model->kept_features();
     out.info.train_r2 = model->train_r2();
     for (std::size_t k = 0; k < fold.test.size(); ++k) {
@@ -146,6 +148,8 @@ FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContex
   std::vector<std::size_t> rows;
   for (std::size_t r = 0; r < data.rows.size(); ++r)
     if (takes_part(data, r, c)) rows.push_back(r);
+  c.cv_rows = std::make_shared<const std::vector<std::size_t>>(rows);
+  c.outer_group = -1;
   const std::vector<Fold> folds = make_folds(data, rows, c);
   std::vector<FoldResult> results(folds.size());
 

@@ -1,7 +1,6 @@
 #include "model/linear_model.hpp"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "model/selection.hpp"
@@ -32,28 +31,16 @@ std::optional<int> LinearModel::group_id(const Part& part, const Workload& w) co
   return it->second;
 }
 
-namespace {
-bool absorbing(LinearSpec::Pool pool) {
-  return pool == LinearSpec::Pool::AbsorbWorkload || pool == LinearSpec::Pool::AbsorbFamily;
-}
-}  // namespace
-
 std::optional<LinearModel::Part> LinearModel::fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
                                                        const std::vector<std::string>& features) const {
-  if (absorbing(spec_.pool) && features.empty()) return std::nullopt;
+  if (absorbing() && features.empty()) return std::nullopt;
   Part part;
   part.design = Design(features, data, rows);
-  if (absorbing(spec_.pool) && part.design.width() == 0) return std::nullopt;
+  if (absorbing() && part.design.width() == 0) return std::nullopt;
   const DesignData dd = build(part.design, data, rows, spec_.log_time);
   OlsOptions options;
-  if (absorbing(spec_.pool)) {
-    for (std::size_t r : dd.rows) {
-      const auto key = group_key(data.workloads[std::size_t(data.rows[r].workload)]);
-      const auto [it, fresh] = part.group.emplace(key, int(part.group.size()));
-      options.absorb.push_back(it->second);
-    }
-  }
-  const auto needed = part.design.width() + (absorbing(spec_.pool) ? Eigen::Index(part.group.size()) : 1);
+  if (absorbing()) options.absorb = absorbed_ids(data, dd.rows, &part.group);
+  const auto needed = part.design.width() + (absorbing() ? Eigen::Index(part.group.size()) : 1);
   if (Eigen::Index(dd.rows.size()) < needed) return std::nullopt;
   part.fit = fit_ols(dd.x, dd.y, part.design.columns(), options);
   part.tss = (dd.y.array() - dd.y.mean()).square().sum();
@@ -102,77 +89,13 @@ double LinearModel::predict_ms(const Device& device, const Workload& workload) c
   Eigen::RowVectorXd x(part.design.width());
   if (!part.design.row(device, workload, x)) return missing;
   int group = -1;
-  if (absorbing(spec_.pool)) {
+  if (absorbing()) {
     const auto id = group_id(part, workload);
     if (!id) return missing;
     group = *id;
   }
   const double value = part.fit.predict(x, group);
   return spec_.log_time ? std::exp(value) : value;
-}
-
-double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>& rows,
-                             const std::vector<std::string>& features, const FitContext& context) const {
-  if (!handles(context.selection) || (absorbing(spec_.pool) && features.empty()))
-    return std::numeric_limits<double>::infinity();
-  const Held held = cv_predictions(data, rows, features, context);
-  return median_relative_error(held.predicted, held.measured);
-}
-
-LinearModel::Held LinearModel::cv_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
-                                              const std::vector<std::string>& features,
-                                              const FitContext& context) const {
-  Held held;
-  if (absorbing(spec_.pool) && features.empty()) return held;
-  auto& measured = held.measured;
-  auto& predicted = held.predicted;
-  // Feature values are gathered from columns computed once per cross-validation, not re-derived by
-  // name for every candidate feature set of every fold.
-  std::shared_ptr<const FeatureColumns> columns;
-  if (context.memo && !context.exact_refits)
-    columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
-  auto evaluate = [&](const std::vector<std::size_t>& part_rows) {
-    const Design design(features, data, part_rows);
-    const DesignData dd = columns ? build(design, data, part_rows, spec_.log_time, *columns)
-                                  : build(design, data, part_rows, spec_.log_time);
-    Eigen::VectorXd p;  // by position in dd.rows, which keeps part_rows' order
-    if (!dd.rows.empty() && (design.width() > 0 || !absorbing(spec_.pool))) {
-      OlsOptions options;
-      if (absorbing(spec_.pool)) {
-        // Absorbed effect ids in order of first appearance, looked up by workload index (a key per
-        // workload, not per row).
-        std::map<std::string, int> ids;
-        std::vector<int> of_workload(data.workloads.size(), -1);
-        for (std::size_t r : dd.rows) {
-          int& id = of_workload[std::size_t(data.rows[r].workload)];
-          if (id < 0)
-            id = ids.emplace(group_key(data.workloads[std::size_t(data.rows[r].workload)]), int(ids.size())).first->second;
-          options.absorb.push_back(id);
-        }
-      }
-      std::vector<int> groups;
-      for (std::size_t r : dd.rows) groups.push_back(group_of(data, r, context));
-      p = context.exact_refits ? group_refit_predictions(dd.x, dd.y, groups, options)
-                               : group_loo_predictions(dd.x, dd.y, groups, options);
-    }
-    std::size_t k = 0;
-    for (std::size_t r : part_rows) {
-      const bool fitted = k < dd.rows.size() && dd.rows[k] == r && p.size();
-      const double value = fitted ? p[Eigen::Index(k)] : missing;
-      k += k < dd.rows.size() && dd.rows[k] == r;
-      if (group_of(data, r, context) < 0) continue;  // never held out, so never scored
-      measured.push_back(data.rows[r].time_ms);
-      predicted.push_back(fitted && spec_.log_time ? std::exp(value) : value);
-    }
-  };
-  if (spec_.pool == LinearSpec::Pool::PerWorkload) {
-    std::map<int, std::vector<std::size_t>> by_workload;
-    for (std::size_t r : rows) by_workload[data.rows[r].workload].push_back(r);
-    for (const auto& [w, part_rows] : by_workload) evaluate(part_rows);
-  } else {
-    evaluate(rows);
-  }
-  return held;
 }
 
 }  // namespace volperf::model

@@ -57,6 +57,14 @@ class LinearModel : public Model {
   };
   std::optional<int> group_id(const Part& part, const Workload& w) const;
   std::string group_key(const Workload& w) const;
+  bool absorbing() const { return spec_.pool == LinearSpec::Pool::AbsorbWorkload || spec_.pool == LinearSpec::Pool::AbsorbFamily; }
+  // Absorbed effect ids of these rows in order of first appearance (ids: by group key, filled if given).
+  std::vector<int> absorbed_ids(const Dataset& data, const std::vector<std::size_t>& rows,
+                                std::map<std::string, int>* ids = nullptr) const;
+  // cv_predictions of an outer fold's training rows from one fit of all rows of the cross-validation
+  // (linear_cv.cpp); nullopt where that cannot answer every inner fold.
+  std::optional<Held> pair_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
+                                       const std::vector<std::string>& features, const FitContext& context) const;
   std::optional<Part> fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
                                const std::vector<std::string>& features) const;
 

@@ -29,17 +29,27 @@ std::string to_string(Scheme scheme);
 // neighbour order of all devices): shared by the folds of one cross-validation, thread-safe.
 class FoldMemo {
  public:
+  // Makes the item on first use; a thread asking for another key meanwhile does not wait for it.
   template <class T>
   std::shared_ptr<const T> get(const std::string& key, const std::function<std::shared_ptr<const T>()>& make) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& slot = items_[key];
-    if (!slot) slot = make();
-    return std::static_pointer_cast<const T>(slot);
+    std::shared_ptr<Slot> slot;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& s = items_[key];
+      if (!s) s = std::make_shared<Slot>();
+      slot = s;
+    }
+    std::call_once(slot->once, [&] { slot->value = make(); });
+    return std::static_pointer_cast<const T>(slot->value);
   }
 
  private:
+  struct Slot {
+    std::once_flag once;
+    std::shared_ptr<const void> value;
+  };
   std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const void>> items_;
+  std::map<std::string, std::shared_ptr<Slot>> items_;
 };
 
 struct FitContext {
@@ -53,6 +63,10 @@ struct FitContext {
   bool exact_refits = false;
   bool intervals = true;  // keep the inner errors intervals are made of (the ablation needs none)
   std::shared_ptr<FoldMemo> memo;  // set by cross_validate; null when fitting outside one
+  // Set by cross_validate for the fit of an outer fold: every row of the cross-validation and the
+  // group (group_of) its fold holds out, so inner folds can be answered from one fit of all rows.
+  std::shared_ptr<const std::vector<std::size_t>> cv_rows;
+  int outer_group = -1;
 };
 
 class Model {

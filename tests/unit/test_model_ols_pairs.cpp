@@ -1,0 +1,136 @@
+// Leaving two groups out of one fit (PairLoo) against refitting without both groups from scratch:
+// plain and absorbed-effect fits, balanced and unbalanced groups, effects that leave with the pair, and
+// the pairs it must refuse (a column only the pair has).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "model/ols.hpp"
+#include "model/ols_pairs.hpp"
+
+using namespace volperf::model;
+using Eigen::Index;
+
+namespace {
+
+struct Data {
+  Eigen::MatrixXd x;
+  Eigen::VectorXd y;
+  std::vector<int> fold;  // group of each row (a device)
+  OlsOptions options;     // absorbed effects (a workload) when absorbing
+};
+
+// groups x effects rows (some left out when unbalanced), 3 columns on scales 1e-3..1e3 plus noise.
+Data make(int groups, int effects, bool absorbing, bool unbalanced, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  Data d;
+  std::vector<double> rows;
+  std::vector<double> xs;
+  for (int g = 0; g < groups; ++g)
+    for (int w = 0; w < effects; ++w) {
+      if (unbalanced && (g * 7 + w * 3) % 5 == 0) continue;
+      const double a = 1e-3 * (1 + g), b = 1e3 * std::sin(0.7 * g + w), c = std::cos(1.3 * w) * (g % 3);
+      xs.insert(xs.end(), {a, b, c});
+      rows.push_back(2 + 50 * a + 1e-3 * b - 0.5 * c + 0.1 * w + noise(rng));
+      d.fold.push_back(g);
+      if (absorbing) d.options.absorb.push_back(w);
+    }
+  d.x = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(xs.data(), Index(rows.size()), 3);
+  d.y = Eigen::Map<Eigen::VectorXd>(rows.data(), Index(rows.size()));
+  return d;
+}
+
+// The fit without groups a and b, predicting b's rows (NaN where b's effect has no row left).
+std::vector<double> refit(const Data& d, int a, int b) {
+  std::vector<int> groups;
+  std::vector<Index> keep, predict;
+  for (Index i = 0; i < d.x.rows(); ++i) {
+    if (d.fold[std::size_t(i)] == a) continue;
+    keep.push_back(i);
+    groups.push_back(d.fold[std::size_t(i)] == b ? 0 : -1);
+  }
+  Eigen::MatrixXd x(Index(keep.size()), d.x.cols());
+  Eigen::VectorXd y(Index(keep.size()));
+  OlsOptions o = d.options;
+  o.absorb.clear();
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    x.row(Index(k)) = d.x.row(keep[k]);
+    y[Index(k)] = d.y[keep[k]];
+    if (!d.options.absorb.empty()) o.absorb.push_back(d.options.absorb[std::size_t(keep[k])]);
+  }
+  const Eigen::VectorXd p = group_refit_predictions(x, y, groups, o);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < keep.size(); ++k)
+    if (groups[k] == 0) out.push_back(p[Index(k)]);
+  return out;
+}
+
+void compare_all_pairs(const Data& d) {
+  const PairLoo loo(d.x, d.y, d.fold, d.options);
+  int compared = 0, missing = 0;
+  for (int a : loo.groups())
+    for (int b : loo.groups()) {
+      if (a == b) continue;
+      Eigen::VectorXd p = Eigen::VectorXd::Constant(d.x.rows(), -1e300);
+      REQUIRE(loo.predict(a, b, p));
+      const std::vector<double> expected = refit(d, a, b);
+      std::size_t k = 0;
+      for (Index i = 0; i < d.x.rows(); ++i) {
+        if (d.fold[std::size_t(i)] != b) continue;
+        INFO("pair " << a << " " << b << " row " << i);
+        REQUIRE(k < expected.size());
+        if (std::isnan(expected[k])) {
+          CHECK(std::isnan(p[i]));
+          ++missing;
+        } else {
+          CHECK(p[i] == Approx(expected[k]).epsilon(1e-10));
+        }
+        ++k, ++compared;
+      }
+    }
+  CHECK(compared > 0);
+  (void)missing;
+}
+
+}  // namespace
+
+TEST_CASE("leaving two groups out of one fit equals refitting without them", "[model][ols]") {
+  SECTION("plain fit with an intercept") { compare_all_pairs(make(7, 4, false, false, 1)); }
+  SECTION("plain fit, unbalanced groups") { compare_all_pairs(make(7, 4, false, true, 2)); }
+  SECTION("absorbed effects") { compare_all_pairs(make(7, 4, true, false, 3)); }
+  SECTION("absorbed effects, unbalanced") { compare_all_pairs(make(8, 5, true, true, 4)); }
+}
+
+TEST_CASE("an absorbed effect that leaves with the pair predicts nothing, the others are refits", "[model][ols]") {
+  Data d = make(6, 3, true, false, 5);
+  // A fourth effect measured on groups 1 and 2 only: leaving out 1 and 2 leaves it no row.
+  for (int g : {1, 2}) {
+    d.x.conservativeResize(d.x.rows() + 1, Eigen::NoChange);
+    d.y.conservativeResize(d.y.rows() + 1);
+    d.x.row(d.x.rows() - 1) << 1e-3 * (1 + g), 5.0 * g, 0.25;
+    d.y[d.y.rows() - 1] = 3.0 + g;
+    d.fold.push_back(g);
+    d.options.absorb.push_back(3);
+  }
+  compare_all_pairs(d);
+  const PairLoo loo(d.x, d.y, d.fold, d.options);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(d.x.rows());
+  REQUIRE(loo.predict(1, 2, p));
+  CHECK(std::isnan(p[d.x.rows() - 1]));
+  CHECK(std::isfinite(p[6]));  // group 2 on the first effect
+}
+
+TEST_CASE("a pair that alone pins a coefficient down is refused", "[model][ols]") {
+  Data d = make(6, 3, false, false, 6);
+  // A column that is non-zero on groups 4 and 5 only: without both it is unidentified.
+  d.x.conservativeResize(Eigen::NoChange, 4);
+  for (Index i = 0; i < d.x.rows(); ++i) d.x(i, 3) = d.fold[std::size_t(i)] >= 4 ? 1.0 + 0.1 * double(i % 3) : 0.0;
+  const PairLoo loo(d.x, d.y, d.fold, d.options);
+  Eigen::VectorXd p = Eigen::VectorXd::Constant(d.x.rows(), 7.0);
+  CHECK_FALSE(loo.predict(4, 5, p));
+  CHECK(p[0] == 7.0);  // nothing written
+  CHECK(loo.predict(0, 5, p));
+  CHECK_FALSE(loo.predict(3, 3, p));
+  CHECK_FALSE(loo.predict(3, 99, p));
+}
