@@ -87,8 +87,7 @@ std::optional<LinearModel::Held> LinearModel::pair_predictions(const Dataset& da
     if (!loo) continue;
     auto& p = predicted[key];
     p = Eigen::VectorXd::Constant(loo->rows(), missing);
-    for (int inner : loo->groups())
-      if (inner != context.outer_group && !loo->predict(context.outer_group, inner, p)) return std::nullopt;
+    if (!loo->predict_all(context.outer_group, p)) return std::nullopt;
   }
   Held held;
   // Row order as cv_predictions: by part, then as given.

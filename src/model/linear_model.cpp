@@ -32,13 +32,16 @@ std::optional<int> LinearModel::group_id(const Part& part, const Workload& w) co
 }
 
 std::optional<LinearModel::Part> LinearModel::fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
-                                                       const std::vector<std::string>& features) const {
+                                                       const std::vector<std::string>& features,
+                                                       const FeatureColumns* columns) const {
   if (absorbing() && features.empty()) return std::nullopt;
   Part part;
   part.design = Design(features, data, rows);
   if (absorbing() && part.design.width() == 0) return std::nullopt;
-  const DesignData dd = build(part.design, data, rows, spec_.log_time);
+  const DesignData dd = columns ? build(part.design, data, rows, spec_.log_time, *columns)
+                                : build(part.design, data, rows, spec_.log_time);
   OlsOptions options;
+  options.diagnostics = false;  // predictions need the coefficients only
   if (absorbing()) options.absorb = absorbed_ids(data, dd.rows, &part.group);
   const auto needed = part.design.width() + (absorbing() ? Eigen::Index(part.group.size()) : 1);
   if (Eigen::Index(dd.rows.size()) < needed) return std::nullopt;
@@ -49,6 +52,11 @@ std::optional<LinearModel::Part> LinearModel::fit_part(const Dataset& data, cons
 
 void LinearModel::fit_features(const Dataset& data, const std::vector<std::size_t>& rows,
                                const std::vector<std::string>& features) {
+  fit_features(data, rows, features, nullptr);
+}
+
+void LinearModel::fit_features(const Dataset& data, const std::vector<std::size_t>& rows,
+                               const std::vector<std::string>& features, const FeatureColumns* columns) {
   kept_ = features;
   parts_.clear();
   double rss = 0, tss = 0;
@@ -59,11 +67,14 @@ void LinearModel::fit_features(const Dataset& data, const std::vector<std::size_
     parts_.emplace(key, std::move(*part));
   };
   if (spec_.pool == LinearSpec::Pool::PerWorkload) {
-    std::map<std::string, std::vector<std::size_t>> by_workload;
-    for (std::size_t r : rows) by_workload[workload_key(data.workloads[std::size_t(data.rows[r].workload)])].push_back(r);
-    for (const auto& [key, part_rows] : by_workload) add(key, fit_part(data, part_rows, features));
+    // Rows by workload index, parts in key order (a key per workload, not per row).
+    std::map<int, std::vector<std::size_t>> by_index;
+    for (std::size_t r : rows) by_index[data.rows[r].workload].push_back(r);
+    std::map<std::string, const std::vector<std::size_t>*> by_workload;
+    for (const auto& [w, part_rows] : by_index) by_workload.emplace(workload_key(data.workloads[std::size_t(w)]), &part_rows);
+    for (const auto& [key, part_rows] : by_workload) add(key, fit_part(data, *part_rows, features, columns));
   } else {
-    add("", fit_part(data, rows, features));
+    add("", fit_part(data, rows, features, columns));
   }
   train_r2_ = tss > 0 ? 1 - rss / tss : missing;
 }
@@ -74,7 +85,10 @@ void LinearModel::fit(const Dataset& data, const std::vector<std::size_t>& rows,
     features = forward_select(spec_.mandatory, spec_.candidates,
                               [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context); })
                    .features;
-  fit_features(data, rows, features);
+  std::shared_ptr<const FeatureColumns> columns;
+  if (context.memo && !context.exact_refits)
+    columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
+  fit_features(data, rows, features, columns.get());
   inner_errors_.clear();
   if (context.intervals && handles(context.selection)) {
     const Held held = cv_predictions(data, rows, features, context);

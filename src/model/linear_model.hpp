@@ -66,7 +66,10 @@ class LinearModel : public Model {
   std::optional<Held> pair_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
                                        const std::vector<std::string>& features, const FitContext& context) const;
   std::optional<Part> fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
-                               const std::vector<std::string>& features) const;
+                               const std::vector<std::string>& features, const FeatureColumns* columns) const;
+  // fit_features with feature values from shared columns (null: derived by name).
+  void fit_features(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features,
+                    const FeatureColumns* columns);
 
   LinearSpec spec_;
   std::vector<std::string> kept_;

@@ -192,6 +192,14 @@ OlsFit fit_ols(const MatrixXd& x, const VectorXd& y, std::vector<std::string> na
   f.r_squared = tss > 0 ? 1.0 - rss / tss : std::numeric_limits<double>::quiet_NaN();
 
   f.coefficients = s.beta.cwiseQuotient(p.scale);
+  if (p.absorbing) {
+    f.group_effects.resize(p.group_mean_y.size());
+    for (Index g = 0; g < f.group_effects.size(); ++g)
+      f.group_effects[g] = p.group_mean_y[g] - p.group_mean_x.row(g).dot(f.coefficients);
+  }
+  f.residuals = residual;
+  f.fitted = y - residual;
+  if (!o.diagnostics) return f;
   f.std_errors = VectorXd::Constant(cols, std::numeric_limits<double>::quiet_NaN());
   f.aliased.assign(cols, true);
   const MatrixXd r_inv = s.qr.matrixQR()
@@ -206,15 +214,8 @@ OlsFit fit_ols(const MatrixXd& x, const VectorXd& y, std::vector<std::string> na
 
   const MatrixXd q1 = detail::thin_q(s);
   f.leverage = q1.rowwise().squaredNorm();
-  if (p.absorbing) {
-    const VectorXd beta_raw = f.coefficients;
-    f.group_effects.resize(p.group_mean_y.size());
-    for (Index g = 0; g < f.group_effects.size(); ++g)
-      f.group_effects[g] = p.group_mean_y[g] - p.group_mean_x.row(g).dot(beta_raw);
+  if (p.absorbing)
     for (Index i = 0; i < n; ++i) f.leverage[i] += 1.0 / p.group_rows[p.group[i]];
-  }
-  f.residuals = residual;
-  f.fitted = y - residual;
   f.condition_number = detail::condition_number(s);
   f.warnings = detail::diagnose(x, p, s, f.names, f.condition_number);
   if (f.df_residual <= 0)

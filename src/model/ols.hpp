@@ -21,6 +21,9 @@ struct OlsOptions {
   // within groups (Frisch-Waugh-Lovell), so thousands of fixed effects cost nothing. Replaces the
   // common intercept.
   std::vector<int> absorb;
+  // Standard errors, leverage, condition number and warnings; a caller that uses only coefficients and
+  // residuals (the cross-validation's many fold fits) turns them off.
+  bool diagnostics = true;
 };
 
 struct OlsFit {

@@ -1,6 +1,5 @@
 #include "model/ols_pairs.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,8 +17,50 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double pinned = 1e-8;
 // The per-pair system lives on the stack up to this rank; wider fits are refitted by the caller.
 constexpr int max_rank = 32;
-using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, max_rank, max_rank>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, max_rank, 1>;
+
+// Solves m z = v for the symmetric r x r matrix m = I - K (lower triangle, column-major; K positive
+// semidefinite with eigenvalues at most 1, so m's are at most 1) by Cholesky. False when m is not
+// positive definite or its smallest eigenvalue may be below `pinned`: 1 / ||L^-1||_F^2 bounds it from
+// below, so this refuses at least every system whose reciprocal condition is below `pinned`.
+bool solve_spd(int r, const double* m, const double* v, double* z) {
+  double l[max_rank * max_rank], li[max_rank * max_rank];
+  for (int j = 0; j < r; ++j) {
+    double s = m[j + j * r];
+    for (int k = 0; k < j; ++k) s -= l[j + k * r] * l[j + k * r];
+    if (!(s > 0)) return false;
+    const double d = std::sqrt(s);
+    l[j + j * r] = d;
+    for (int i = j + 1; i < r; ++i) {
+      double t = m[i + j * r];
+      for (int k = 0; k < j; ++k) t -= l[i + k * r] * l[j + k * r];
+      l[i + j * r] = t / d;
+    }
+  }
+  double frobenius = 0;  // of L^-1, column by column
+  for (int j = 0; j < r; ++j) {
+    li[j + j * r] = 1 / l[j + j * r];
+    frobenius += li[j + j * r] * li[j + j * r];
+    for (int i = j + 1; i < r; ++i) {
+      double t = 0;
+      for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
+      li[i + j * r] = t / l[i + i * r];
+      frobenius += li[i + j * r] * li[i + j * r];
+    }
+  }
+  if (r > 0 && !(1 / frobenius > pinned)) return false;
+  double w[max_rank];  // L^-1 v, then z = L^-T w
+  for (int i = 0; i < r; ++i) {
+    double t = 0;
+    for (int k = 0; k <= i; ++k) t += li[i + k * r] * v[k];
+    w[i] = t;
+  }
+  for (int i = 0; i < r; ++i) {
+    double t = 0;
+    for (int k = i; k < r; ++k) t += li[k + i * r] * w[k];
+    z[i] = t;
+  }
+  return true;
+}
 }  // namespace
 
 PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::vector<int>& fold,
@@ -47,27 +88,32 @@ PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::
   groups_.resize(ids_.size());
   for (Index i = 0; i < x.rows(); ++i)
     if (fold[std::size_t(i)] >= 0) groups_[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])].rows.push_back(i);
+  const Index r = rank_;
+  single_rows_ = !absorbing_;
   for (Group& g : groups_) {
     const Index m = Index(g.rows.size());
-    Eigen::MatrixXd u(m, rank_);
+    single_rows_ = single_rows_ && m == 1;
+    Eigen::MatrixXd u(m, r);
     for (Index k = 0; k < m; ++k) u.row(k) = q1_.row(g.rows[std::size_t(k)]);
-    g.gram = u.transpose() * u;
-    g.ue = Eigen::VectorXd::Zero(rank_);
-    for (Index k = 0; k < m; ++k) g.ue += u.row(k).transpose() * residual_[g.rows[std::size_t(k)]];
+    g.gram.resize(std::size_t(r * r));
+    Eigen::Map<Eigen::MatrixXd>(g.gram.data(), r, r) = u.transpose() * u;
+    g.ue.assign(std::size_t(r), 0.0);
+    for (Index k = 0; k < m; ++k)
+      for (Index c = 0; c < r; ++c) g.ue[std::size_t(c)] += u(k, c) * residual_[g.rows[std::size_t(k)]];
     if (!absorbing_) continue;
     for (Index i : g.rows) g.touched.push_back(p.group[std::size_t(i)]);
     std::sort(g.touched.begin(), g.touched.end());
     g.touched.erase(std::unique(g.touched.begin(), g.touched.end()), g.touched.end());
     g.count.assign(g.touched.size(), 0);
     g.residuals.assign(g.touched.size(), 0.0);
-    g.sums = Eigen::MatrixXd::Zero(rank_, Index(g.touched.size()));
+    g.sums.assign(std::size_t(r) * g.touched.size(), 0.0);
     for (Index k = 0; k < m; ++k) {
       const Index i = g.rows[std::size_t(k)];
       const int j = int(std::lower_bound(g.touched.begin(), g.touched.end(), p.group[std::size_t(i)]) - g.touched.begin());
       g.slot.push_back(j);
       ++g.count[std::size_t(j)];
       g.residuals[std::size_t(j)] += residual_[i];
-      g.sums.col(j) += u.row(k).transpose();
+      for (Index c = 0; c < r; ++c) g.sums[std::size_t(j * r + c)] += u(k, c);
     }
   }
 }
@@ -81,63 +127,114 @@ bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const 
   const Group* e = find(inner);
   if (!e || outer == inner || rank_ > max_rank) return false;
   static const Group none;
-  const Group& d = find(outer) ? *find(outer) : none;
-  const Index r = rank_;
+  const Group* d = find(outer);
+  if (single_rows_) return single_rows(d, *e, predictions);
+  return pair(d ? *d : none, *e, predictions);
+}
+
+bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
+  if (rank_ > max_rank) return false;
+  static const Group none;
+  const Group* d = find(outer);
+  for (const Group& e : groups_) {
+    if (&e == d) continue;
+    if (!(single_rows_ ? single_rows(d, e, predictions) : pair(d ? *d : none, e, predictions))) return false;
+  }
+  return true;
+}
+
+// One row out of each group, no absorbed effects: (I - H_GG) is 2 x 2 (1 x 1 without an outer row).
+bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predictions) const {
+  const Index i = e.rows[0];
+  const double hee = q1_.row(i).squaredNorm();
+  if (!d) {
+    if (!(1 - hee > pinned)) return false;
+    predictions[i] = y_[i] - residual_[i] / (1 - hee);
+    return true;
+  }
+  const Index o = d->rows[0];
+  const double hoo = q1_.row(o).squaredNorm(), hoe = q1_.row(o).dot(q1_.row(i));
+  const double a = 1 - hoo, c = 1 - hee, det = a * c - hoe * hoe;
+  // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here).
+  const double mid = (a + c) / 2, half = std::hypot((a - c) / 2, hoe);
+  if (!(mid - half > pinned * (mid + half)) || !(det > 0)) return false;
+  predictions[i] = y_[i] - (a * residual_[i] + hoe * residual_[o]) / det;
+  return true;
+}
+
+bool PairLoo::pair(const Group& d, const Group& e, Eigen::VectorXd& predictions) const {
+  const int r = int(rank_);
   // Woodbury in the coordinates of Q: M = I - U^T B^-1 U and v = U^T B^-1 e over the rows of both
   // groups, where B^-1 adds J / (rows of the effect left) per absorbed effect (see ols_loo.cpp).
-  Small m = Small::Identity(r, r);
-  if (d.gram.size()) m -= d.gram;
-  m -= e->gram;
-  SmallVector v = e->ue;
-  if (d.ue.size()) v += d.ue;
+  double m[max_rank * max_rank], v[max_rank], z[max_rank], sv[max_rank];
+  const bool has_d = !d.gram.empty();
+  for (int j = 0; j < r; ++j) {
+    v[j] = e.ue[std::size_t(j)] + (has_d ? d.ue[std::size_t(j)] : 0);
+    for (int i = j; i < r; ++i)
+      m[i + j * r] = (i == j) - e.gram[std::size_t(i + j * r)] - (has_d ? d.gram[std::size_t(i + j * r)] : 0);
+  }
   // Per absorbed effect of the inner group: its weight 1 / (rows left), summed residual and Q rows.
-  thread_local std::vector<double> weight, residual_sum;
-  thread_local Eigen::MatrixXd sum;
-  const std::size_t te = e->touched.size();
+  thread_local std::vector<double> weight, residual_sum, sum;
+  const std::size_t te = e.touched.size();
   weight.assign(te, 0.0);
   residual_sum.assign(te, 0.0);
-  sum.resize(r, Index(te));
+  sum.resize(te * std::size_t(r));
   bool any_left = !absorbing_;
-  SmallVector sv(r);
   for (std::size_t a = 0, b = 0; a < d.touched.size() || b < te;) {
     const int ga = a < d.touched.size() ? d.touched[a] : std::numeric_limits<int>::max();
-    const int gb = b < te ? e->touched[b] : std::numeric_limits<int>::max();
+    const int gb = b < te ? e.touched[b] : std::numeric_limits<int>::max();
     const int g = std::min(ga, gb);
     const bool in_d = ga == g, in_e = gb == g;
-    const int left = absorbed_rows_[std::size_t(g)] - (in_d ? d.count[a] : 0) - (in_e ? e->count[b] : 0);
+    const int left = absorbed_rows_[std::size_t(g)] - (in_d ? d.count[a] : 0) - (in_e ? e.count[b] : 0);
     // An effect whose rows all leave is estimated by nothing: its rows drop out of the fit as plain
     // rows (already in the Gram sums) and the inner group's rows of it get no prediction.
     if (left > 0) {
       const double w = 1.0 / left;
-      sv.setZero();
       double es = 0;
-      if (in_d) sv += d.sums.col(Index(a)), es += d.residuals[a];
-      if (in_e) sv += e->sums.col(Index(b)), es += e->residuals[b];
-      m.noalias() -= (w * sv) * sv.transpose();
-      v += (w * es) * sv;
-      if (in_e) weight[b] = w, residual_sum[b] = es, sum.col(Index(b)) = sv, any_left = true;
+      for (int c = 0; c < r; ++c) sv[c] = 0;
+      if (in_d) {
+        const double* s = &d.sums[a * std::size_t(r)];
+        for (int c = 0; c < r; ++c) sv[c] += s[c];
+        es += d.residuals[a];
+      }
+      if (in_e) {
+        const double* s = &e.sums[b * std::size_t(r)];
+        for (int c = 0; c < r; ++c) sv[c] += s[c];
+        es += e.residuals[b];
+      }
+      for (int j = 0; j < r; ++j) {
+        const double wj = w * sv[j];
+        v[j] += wj * es;
+        for (int i = j; i < r; ++i) m[i + j * r] -= wj * sv[i];
+      }
+      if (in_e) {
+        weight[b] = w, residual_sum[b] = es, any_left = true;
+        std::copy(sv, sv + r, &sum[b * std::size_t(r)]);
+      }
     }
     a += in_d;
     b += in_e;
   }
   if (!any_left) {  // every absorbed effect of the inner group leaves with the pair: nothing to predict by
-    for (Index i : e->rows) predictions[i] = nan;
+    for (Index i : e.rows) predictions[i] = nan;
     return true;
   }
-  const Eigen::LLT<Small> llt(m);
-  if (llt.info() != Eigen::Success || (r > 0 && !(llt.rcond() > pinned))) return false;
-  const SmallVector z = llt.solve(v);
-  for (std::size_t k = 0; k < e->rows.size(); ++k) {
-    const Index i = e->rows[k];
+  if (!solve_spd(r, m, v, z)) return false;
+  for (std::size_t k = 0; k < e.rows.size(); ++k) {
+    const Index i = e.rows[k];
+    const double* u = q1_.row(i).data();
     double held_out = residual_[i];
-    for (Index c = 0; c < r; ++c) held_out += q1_(i, c) * z[c];
+    for (int c = 0; c < r; ++c) held_out += u[c] * z[c];
     if (absorbing_) {
-      const std::size_t j = std::size_t(e->slot[k]);
+      const std::size_t j = std::size_t(e.slot[k]);
       if (weight[j] == 0) {
         predictions[i] = nan;
         continue;
       }
-      held_out += weight[j] * (residual_sum[j] + sum.col(Index(j)).dot(z));
+      const double* s = &sum[j * std::size_t(r)];
+      double sz = residual_sum[j];
+      for (int c = 0; c < r; ++c) sz += s[c] * z[c];
+      held_out += weight[j] * sz;
     }
     predictions[i] = y_[i] - held_out;
   }

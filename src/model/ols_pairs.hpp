@@ -26,6 +26,9 @@ class PairLoo {
   // without the rows of groups `outer` and `inner` (NaN where its absorbed effect has no row left).
   // False, writing nothing, when that system is (nearly) singular or a group is unknown.
   bool predict(int outer, int inner, Eigen::VectorXd& predictions) const;
+  // The same for every group but `outer`: an outer fold's inner folds. False when any is refused
+  // (what was written is then meaningless).
+  bool predict_all(int outer, Eigen::VectorXd& predictions) const;
   // The groups that have rows (ascending).
   const std::vector<int>& groups() const { return ids_; }
   Eigen::Index rows() const { return y_.size(); }
@@ -36,15 +39,18 @@ class PairLoo {
     std::vector<int> slot;          // each row's entry in touched
     std::vector<int> touched;       // absorbed effects this group has rows of (ascending)
     std::vector<int> count;         // its rows of each
-    Eigen::MatrixXd sums;           // r x touched: Q rows summed per absorbed effect
+    std::vector<double> sums;       // r x touched, column-major: Q rows summed per absorbed effect
     std::vector<double> residuals;  // residuals summed per absorbed effect
-    Eigen::MatrixXd gram;           // r x r: sum of u u^T over its rows
-    Eigen::VectorXd ue;             // sum of u e over its rows
+    std::vector<double> gram;       // r x r, column-major: sum of u u^T over its rows
+    std::vector<double> ue;         // sum of u e over its rows
   };
   const Group* find(int id) const;
+  bool pair(const Group& outer, const Group& inner, Eigen::VectorXd& predictions) const;
+  bool single_rows(const Group* outer, const Group& inner, Eigen::VectorXd& predictions) const;
 
   Eigen::Index rank_ = 0;
   bool absorbing_ = false;
+  bool single_rows_ = true;  // every group one row and no absorbed effects: 2 x 2 systems
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> q1_;  // rows of the thin Q
   Eigen::VectorXd y_, residual_;
   std::vector<int> absorbed_rows_;  // rows of each absorbed effect
