@@ -37,9 +37,11 @@ double linear_nonnegative(const std::vector<const Point*>& p, double bytes) {
   Eigen::MatrixXd x(n, 1);
   Eigen::VectorXd y(n);
   for (Eigen::Index i = 0; i < n; ++i) x(i, 0) = p[std::size_t(i)]->bytes, y[i] = p[std::size_t(i)]->ms;
-  const auto full = fit_ols(x, y, {"size"});
+  OlsOptions plain;
+  plain.diagnostics = false;  // a prediction needs the coefficients only (and this runs per point per fold)
+  const auto full = fit_ols(x, y, {"size"}, plain);
   if (full.coefficients[0] >= 0 && full.coefficients[1] >= 0) return full.predict(Eigen::RowVectorXd::Constant(1, bytes));
-  OlsOptions origin;
+  OlsOptions origin = plain;
   origin.intercept = false;
   const auto slope_only = fit_ols(x, y, {"size"}, origin);  // a = 0: positive data give b > 0
   const double mean = y.mean();                             // b = 0
@@ -52,7 +54,9 @@ double power_law(const std::vector<const Point*>& p, double bytes) {
   Eigen::MatrixXd x(n, 1);
   Eigen::VectorXd y(n);
   for (Eigen::Index i = 0; i < n; ++i) x(i, 0) = std::log(p[std::size_t(i)]->bytes), y[i] = std::log(p[std::size_t(i)]->ms);
-  return std::exp(fit_ols(x, y, {"log_size"}).predict(Eigen::RowVectorXd::Constant(1, std::log(bytes))));
+  OlsOptions plain;
+  plain.diagnostics = false;
+  return std::exp(fit_ols(x, y, {"log_size"}, plain).predict(Eigen::RowVectorXd::Constant(1, std::log(bytes))));
 }
 
 double nearest_size(const std::vector<const Point*>& p, double bytes) {

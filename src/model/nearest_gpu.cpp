@@ -119,6 +119,7 @@ Eigen::VectorXd fit_correction(const Training& t, const std::vector<std::string>
   for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = xs[std::size_t(i)], y[i] = ys[std::size_t(i)];
   OlsOptions options;
   options.intercept = false;
+  options.diagnostics = false;  // the coefficients only
   return fit_ols(x, y, correction, options).coefficients;
 }
 

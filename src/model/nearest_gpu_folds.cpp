@@ -109,6 +109,7 @@ struct Pairs {
     for (Index i = 0; i < x.rows(); ++i) row(*pairs[std::size_t(i)], x.row(i), y[i]);
     OlsOptions o;
     o.intercept = false;
+    o.diagnostics = false;  // the coefficients only
     return fit_ols(x, y, std::vector<std::string>(std::size_t(k), "c"), o).coefficients;
   }
   // log-time prediction of training device e on workload w from its nearest other training device
