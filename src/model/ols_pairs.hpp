@@ -46,6 +46,8 @@ class PairLoo {
   };
   const Group* find(int id) const;
   bool pair(const Group& outer, const Group& inner, Eigen::VectorXd& predictions) const;
+  bool complete_all(const Group& outer, Eigen::VectorXd& predictions) const;
+  void prepare_complete();
   bool single_rows(const Group* outer, const Group& inner, Eigen::VectorXd& predictions) const;
 
   Eigen::Index rank_ = 0;
@@ -57,6 +59,15 @@ class PairLoo {
   std::vector<int> ids_;
   std::vector<int> dense_;          // group id -> index into groups_, -1 where absent
   std::vector<Group> groups_;
+  // Complete designs (every group has the same rows of every absorbed effect, and no effect leaves
+  // with a pair): the cross terms of all pairs with one outer group are one matrix product.
+  bool complete_ = false;
+  Eigen::VectorXd weight_;                       // per effect: 1 / (rows left without a pair)
+  std::vector<Eigen::MatrixXd> a_;               // per group: gram + X W X^T
+  std::vector<Eigen::VectorXd> b_;               // per group: ue + X W E
+  Eigen::MatrixXd xt_, eall_;                    // effects x (groups * r): X^T side by side; effects x groups: E
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u_tilde_;  // u + w x of its group
+  Eigen::VectorXd c_tilde_;                      // e + w E of its group
 };
 
 }  // namespace volperf::model

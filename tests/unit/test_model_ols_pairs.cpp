@@ -69,9 +69,13 @@ std::vector<double> refit(const Data& d, int a, int b) {
 void compare_all_pairs(const Data& d) {
   const PairLoo loo(d.x, d.y, d.fold, d.options);
   int compared = 0, missing = 0;
-  for (int a : loo.groups())
+  for (int a : loo.groups()) {
+    // All inner groups of one outer group at once (the path a complete design takes) ...
+    Eigen::VectorXd all = Eigen::VectorXd::Constant(d.x.rows(), -1e300);
+    REQUIRE(loo.predict_all(a, all));
     for (int b : loo.groups()) {
       if (a == b) continue;
+      // ... and pair by pair.
       Eigen::VectorXd p = Eigen::VectorXd::Constant(d.x.rows(), -1e300);
       REQUIRE(loo.predict(a, b, p));
       const std::vector<double> expected = refit(d, a, b);
@@ -82,13 +86,16 @@ void compare_all_pairs(const Data& d) {
         REQUIRE(k < expected.size());
         if (std::isnan(expected[k])) {
           CHECK(std::isnan(p[i]));
+          CHECK(std::isnan(all[i]));
           ++missing;
         } else {
           CHECK(p[i] == Approx(expected[k]).epsilon(1e-10));
+          CHECK(all[i] == Approx(expected[k]).epsilon(1e-10));
         }
         ++k, ++compared;
       }
     }
+  }
   CHECK(compared > 0);
   (void)missing;
 }
