@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares two `volperf report --format json` outputs number by number (tests/bench/cv_scale.sh).
 
-Timings (fit_ms), the generation time and the tool version are left out; every other number must agree
+Timings (fit_ms), the generation time, the tool version and the database path are left out; every other number must agree
 to a relative REL (default 1e-9), every string and list length exactly.
   tests/bench/compare_reports.py A.json B.json [REL]
 Prints the count of numbers compared, the largest relative difference and its place; exit 1 on a
@@ -11,7 +11,7 @@ import json
 import math
 import sys
 
-SKIP = {"fit_ms", "generated_at", "tool_version"}
+SKIP = {"fit_ms", "generated_at", "tool_version", "database"}
 
 
 def walk(a, b, path, out):

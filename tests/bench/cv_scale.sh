@@ -8,7 +8,11 @@
 # /tmp/volperf-bench.lock.
 #   tests/bench/cv_scale.sh COUNTS TIMEOUT_S VOLPERF...
 # e.g. ROUNDS=2 MODELS="nearest-gpu all" tests/bench/cv_scale.sh "25 50 100 200 400" 120 /tmp/old build/volperf
-# Prints one line per (data, scheme, model): per binary the seconds of each round (">T": no finish).
+# Prints one line per (data, scheme, model): per binary the wall seconds of each round (">T": no finish)
+# and, in brackets, the CPU seconds (user + system) of the last; then the growth table: per scheme,
+# model and binary the median wall seconds at each device count and the exponent of the last doubling
+# (time ~ n^k between the two largest counts that finished), and with two binaries the outputs of the
+# last round compared number by number (tests/bench/compare_reports.py).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 counts=${1-"25 50 100 200 400"}
@@ -26,26 +30,38 @@ flock 9
 # The registry's models (override with MODELS="a b"); a model that does not answer a scheme takes ~0 s.
 models=${MODELS:-"thesis-unseen-volume thesis-unseen-gpu loglog-unseen-gpu pooled-loglog pooled-loglog-size nearest-gpu latency-throughput naive-ratio all"}
 
-time_one() {  # binary db scheme model -> seconds or >limit
+time_one() {  # binary db scheme model out -> seconds or >limit; CPU seconds in $scratch/cpu
   local s e rc=0
   s=$(date +%s%N)
-  timeout "$limit" "$1" -q --db "$2" report "$3" --model "$4" --format json --out "$scratch/out" >/dev/null 2>&1 || rc=$?
+  /usr/bin/time -f "%U %S" -o "$scratch/cpu" timeout "$limit" "$1" -q --db "$2" report "$3" --model "$4" --format json \
+    --out "$5" >/dev/null 2>&1 || rc=$?
   e=$(date +%s%N)
   if [ "$rc" = 124 ]; then echo ">$limit"; elif [ "$rc" != 0 ]; then echo "rc$rc"; else
     awk -v ns=$((e - s)) 'BEGIN { printf "%.2f", ns / 1e9 }'; fi
 }
+results=$scratch/results  # data scheme model binary-index wall cpu
 
 run_db() {  # label db-stem (one database per binary: each imports with its own schema)
   for scheme in $schemes; do
     for m in $models; do
-      declare -A t=()
+      declare -A t=() cpu=()
       for ((r = 0; r < rounds; ++r)); do
-        for i in "${!bins[@]}"; do t[$i]+="$(time_one "${bins[$i]}" "$2.$i.sqlite" "$scheme" "$m") "; done
+        for i in "${!bins[@]}"; do
+          w=$(time_one "${bins[$i]}" "$2.$i.sqlite" "$scheme" "$m" "$scratch/out.$i")
+          c=$(awk '{ printf "%.2f", $1 + $2 }' "$scratch/cpu" 2>/dev/null || echo "?")
+          t[$i]+="$w "
+          cpu[$i]=$c
+          printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$scheme" "$m" "$i" "$w" "$c" >>"$results"
+        done
       done
       line="$1	$scheme	$m"
-      for i in "${!bins[@]}"; do line+="	${t[$i]% }"; done
+      for i in "${!bins[@]}"; do line+="	${t[$i]% } [${cpu[$i]}]"; done
+      if [ "${#bins[@]}" -gt 1 ] && [ -f "$scratch/out.0/$scheme.json" ] && [ -f "$scratch/out.1/$scheme.json" ]; then
+        line+="	$(python3 "$root/tests/bench/compare_reports.py" "$scratch/out.0/$scheme.json" "$scratch/out.1/$scheme.json" 1e-9 2>/dev/null | head -1 || true)"
+      fi
+      rm -rf "$scratch"/out.*
       printf '%s\n' "$line"
-      unset t
+      unset t cpu
     done
   done
 }
@@ -67,4 +83,32 @@ if [ -z "${NO_AIWC:-}" ]; then
   done
   run_db aiwc "$scratch/aiwc"
 fi
+python3 - "$results" "$counts" "${#bins[@]}" <<'PY'
+import math, statistics, sys
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1])]
+counts, nbins = sys.argv[2].split(), int(sys.argv[3])
+wall, cpu = {}, {}
+for data, scheme, model, b, w, c in rows:
+    wall.setdefault((scheme, model, int(b)), {}).setdefault(data, []).append(w)
+    cpu.setdefault((scheme, model, int(b)), {}).setdefault(data, []).append(c)
+def median(ws):
+    done = [float(w) for w in ws if not w.startswith((">", "rc"))]
+    return statistics.median(done) if len(done) == len(ws) else None
+print("\ngrowth: median wall (CPU) seconds by device count (synthetic), k = exponent of the last doubling of wall time; '>' no finish")
+print("scheme\tmodel\tbinary\t" + "\t".join(counts) + "\tk\taiwc")
+for (scheme, model, b) in sorted(wall):
+    cells, done = [], []
+    for n in counts:
+        ws = wall[(scheme, model, b)].get(f"synthetic-{n}", [])
+        m = median(ws) if ws else None
+        cs = [float(c) for c in cpu[(scheme, model, b)].get(f"synthetic-{n}", []) if c.replace(".", "").isdigit()]
+        cells.append(f"{m:.2f} ({statistics.median(cs):.2f})" if m is not None and cs else (ws[0] if ws else "-"))
+        if m is not None: done.append((int(n), m))
+    k = "-"
+    if len(done) >= 2 and done[-1][1] > 0.05 and done[-2][1] > 0:
+        k = f"{math.log(done[-1][1] / done[-2][1]) / math.log(done[-1][0] / done[-2][0]):.1f}"
+    a = wall[(scheme, model, b)].get("aiwc")
+    am = median(a) if a else None
+    print(f"{scheme}\t{model}\t{b}\t" + "\t".join(cells) + f"\t{k}\t" + (f"{am:.2f}" if am is not None else (a[0] if a else "-")))
+PY
 printf 'load: %s\n' "$(uptime)"
