@@ -1,7 +1,7 @@
-// The fast cross-validation (rank updates, shared neighbour orders, folds on every core) against brute
-// force (every inner fold refitted from scratch), and the inner-fold intervals: for every model and
-// scheme, every fold's prediction and interval agree to 1e-9 and the features kept are identical;
-// intervals never see the row they are for.
+// The fast cross-validation (inner folds from one fit of all rows, rank updates, shared neighbour
+// orders, folds on every core) against brute force (every inner fold refitted from scratch), and the
+// inner-fold intervals: for every model and scheme, every fold's prediction and interval agree to 1e-9
+// and the features kept are identical; intervals never see the row they are for.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -58,10 +58,8 @@ bool close(double a, double b) {
   return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
 }
 
-}  // namespace
-
-TEST_CASE("fast cross-validation equals brute-force refits for every model and scheme", "[model][cv]") {
-  const Dataset d = small_fleet();
+// Every model under every scheme it handles: fast and brute-force cross-validation agree fold by fold.
+int compare_fast_and_exact(const Dataset& d) {
   int compared = 0;
   for (const auto& name : model_names())
     for (Scheme scheme : {Scheme::Logo, Scheme::Lovo, Scheme::Transfer}) {
@@ -76,6 +74,7 @@ TEST_CASE("fast cross-validation equals brute-force refits for every model and s
         CHECK(a.folds[i].held_out == b.folds[i].held_out);
         CHECK(a.folds[i].kept == b.folds[i].kept);
         CHECK(a.folds[i].inner_errors == b.folds[i].inner_errors);
+        CHECK(close(a.folds[i].train_r2, b.folds[i].train_r2));
       }
       std::size_t with_interval = 0;
       for (std::size_t i = 0; i < a.predictions.size(); ++i) {
@@ -90,7 +89,26 @@ TEST_CASE("fast cross-validation equals brute-force refits for every model and s
       CHECK(close(a.summary.coverage_80, b.summary.coverage_80));
       ++compared;
     }
-  CHECK(compared >= 10);
+  return compared;
+}
+
+}  // namespace
+
+TEST_CASE("fast cross-validation equals brute-force refits for every model and scheme", "[model][cv]") {
+  CHECK(compare_fast_and_exact(small_fleet()) >= 10);
+}
+
+TEST_CASE("fast cross-validation equals brute-force refits where the shortcut must refit", "[model][cv]") {
+  // An architecture only one device has (without it the column is unidentified, so every inner fold of
+  // its outer fold falls back to refits) and timings missing here and there (groups of unequal size,
+  // absorbed effects with fewer rows: the general pair path, not the complete-design one).
+  Dataset d = small_fleet();
+  d.devices[7].architecture = "arch-c";
+  std::vector<Observation> kept;
+  for (std::size_t r = 0; r < d.rows.size(); ++r)
+    if (r % 7 != 3) kept.push_back(d.rows[r]);
+  d.rows = kept;
+  CHECK(compare_fast_and_exact(d) >= 10);
 }
 
 TEST_CASE("an interval is made of the inner folds' errors only, never of the row it is for", "[model][cv]") {
