@@ -40,4 +40,9 @@ double condition_number(const Solution& solution);
 std::vector<std::string> diagnose(const Eigen::MatrixXd& x, const Problem& problem, const Solution& solution,
                                   const std::vector<std::string>& names, double condition_number);
 
+// PairLoo's r x r systems: up to this rank on the stack (wider fits are refitted by its callers), and
+// their solve, which refuses a reciprocal condition that may be below 1e-8 (ols_pairs.cpp).
+constexpr int pair_max_rank = 32;
+bool solve_spd(int r, const double* m, const double* v, double* z);
+
 }  // namespace volperf::model::detail

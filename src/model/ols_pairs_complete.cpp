@@ -1,0 +1,87 @@
+// PairLoo on complete designs: every group has the same rows of every absorbed effect (a device on
+// every workload), so the cross terms of all pairs with one outer group are three matrix products.
+#include "model/ols_detail.hpp"
+#include "model/ols_pairs.hpp"
+
+namespace volperf::model {
+
+using Eigen::Index;
+
+void PairLoo::prepare_complete() {
+  if (!absorbing_ || groups_.size() < 2) return;
+  const Group& first = groups_.front();
+  for (const Group& g : groups_)
+    if (g.touched != first.touched || g.count != first.count) return;
+  const Index t = Index(first.touched.size()), r = rank_, f = Index(groups_.size());
+  weight_.resize(t);
+  for (Index j = 0; j < t; ++j) {
+    const int left = absorbed_rows_[std::size_t(first.touched[std::size_t(j)])] - 2 * first.count[std::size_t(j)];
+    if (left <= 0) return;
+    weight_[j] = 1.0 / left;
+  }
+  xt_.resize(t, f * r);
+  eall_.resize(t, f);
+  u_tilde_ = q1_;
+  c_tilde_ = residual_;
+  for (Index k = 0; k < f; ++k) {
+    const Group& g = groups_[std::size_t(k)];
+    const Eigen::Map<const Eigen::MatrixXd> x(g.sums.data(), r, t);
+    const Eigen::Map<const Eigen::VectorXd> e(g.residuals.data(), t);
+    a_.push_back(Eigen::Map<const Eigen::MatrixXd>(g.gram.data(), r, r) + x * weight_.asDiagonal() * x.transpose());
+    b_.push_back(Eigen::Map<const Eigen::VectorXd>(g.ue.data(), r) + x * weight_.cwiseProduct(e));
+    xt_.middleCols(k * r, r) = x.transpose();
+    eall_.col(k) = e;
+    for (std::size_t m = 0; m < g.rows.size(); ++m) {
+      const Index i = g.rows[m], j = g.slot[m];
+      u_tilde_.row(i) += weight_[j] * x.col(j).transpose();
+      c_tilde_[i] += weight_[j] * e[j];
+    }
+  }
+  complete_ = true;
+}
+
+// Every inner group of one outer group in a complete design: the Woodbury system of pair (d, e) is
+// M = I - A_d - A_e - C - C^T with C = X_d W X_e^T, v = b_d + b_e + X_d W E_e + X_e W E_d; the products
+// for all e at once are one matrix product each, and a held-out residual is
+// c~_i + w (E_d + X_d^T z) + u~_i . z (u~, c~: the row with its own group's effect terms folded in).
+bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
+  const Index t = weight_.size(), r = rank_, k_d = &d - groups_.data();
+  const Eigen::Map<const Eigen::MatrixXd> xd(d.sums.data(), r, t);
+  const Eigen::Map<const Eigen::VectorXd> ed(d.residuals.data(), t);
+  const Eigen::MatrixXd y = xd * weight_.asDiagonal();
+  const Eigen::MatrixXd cross = y * xt_;                                     // r x (groups r)
+  const Eigen::MatrixXd yv = y * eall_;                                      // r x groups
+  const Eigen::VectorXd xw = xt_.transpose() * weight_.cwiseProduct(ed);   // groups r
+  double m[detail::pair_max_rank * detail::pair_max_rank], v[detail::pair_max_rank], z[detail::pair_max_rank], xdz[4096];
+  std::vector<double> xdz_big;
+  double* xz = xdz;
+  if (t > 4096) xdz_big.resize(std::size_t(t)), xz = xdz_big.data();
+  const int ri = int(r);
+  for (Index k = 0; k < Index(groups_.size()); ++k) {
+    if (k == k_d) continue;
+    const Group& e = groups_[std::size_t(k)];
+    const double* ad = a_[std::size_t(k_d)].data();
+    const double* ae = a_[std::size_t(k)].data();
+    const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
+    for (int j = 0; j < ri; ++j) {
+      v[j] = b_[std::size_t(k_d)][j] + b_[std::size_t(k)][j] + yv(j, k) + xw[k * r + j];
+      for (int i = j; i < ri; ++i) m[i + j * ri] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+    }
+    if (!detail::solve_spd(ri, m, v, z)) return false;
+    for (Index g = 0; g < t; ++g) {
+      double sum = ed[g];
+      for (int q = 0; q < ri; ++q) sum += xd(q, g) * z[q];
+      xz[g] = weight_[g] * sum;
+    }
+    for (std::size_t q = 0; q < e.rows.size(); ++q) {
+      const Index i = e.rows[q];
+      const double* u = u_tilde_.row(i).data();
+      double held_out = c_tilde_[i] + xz[e.slot[q]];
+      for (int p = 0; p < ri; ++p) held_out += u[p] * z[p];
+      predictions[i] = y_[i] - held_out;
+    }
+  }
+  return true;
+}
+
+}  // namespace volperf::model
