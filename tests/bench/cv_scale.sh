@@ -10,9 +10,9 @@
 # e.g. ROUNDS=2 MODELS="nearest-gpu all" tests/bench/cv_scale.sh "25 50 100 200 400" 120 /tmp/old build/volperf
 # Prints one line per (data, scheme, model): per binary the wall seconds of each round (">T": no finish)
 # and, in brackets, the CPU seconds (user + system) of the last; then the growth table: per scheme,
-# model and binary the median wall seconds at each device count and the exponent of the last doubling
-# (time ~ n^k between the two largest counts that finished), and with two binaries the outputs of the
-# last round compared number by number (tests/bench/compare_reports.py).
+# model and binary the median wall (CPU) seconds at each device count and the exponent of the last
+# doubling of CPU time (time ~ n^k between the two largest counts that finished), and with two
+# binaries the outputs of the last round compared number by number (tests/bench/compare_reports.py).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 counts=${1-"25 50 100 200 400"}
@@ -48,7 +48,7 @@ run_db() {  # label db-stem (one database per binary: each imports with its own 
       for ((r = 0; r < rounds; ++r)); do
         for i in "${!bins[@]}"; do
           w=$(time_one "${bins[$i]}" "$2.$i.sqlite" "$scheme" "$m" "$scratch/out.$i")
-          c=$(awk '{ printf "%.2f", $1 + $2 }' "$scratch/cpu" 2>/dev/null || echo "?")
+          c=$(tail -n 1 "$scratch/cpu" | awk '{ printf "%.2f", $1 + $2 }' 2>/dev/null || echo "?")  # after any exit-status line
           t[$i]+="$w "
           cpu[$i]=$c
           printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$scheme" "$m" "$i" "$w" "$c" >>"$results"
@@ -94,16 +94,16 @@ for data, scheme, model, b, w, c in rows:
 def median(ws):
     done = [float(w) for w in ws if not w.startswith((">", "rc"))]
     return statistics.median(done) if len(done) == len(ws) else None
-print("\ngrowth: median wall (CPU) seconds by device count (synthetic), k = exponent of the last doubling of wall time; '>' no finish")
+print("\ngrowth: median wall (CPU) seconds by device count (synthetic), k = exponent of the last doubling of CPU time; '>' no finish")
 print("scheme\tmodel\tbinary\t" + "\t".join(counts) + "\tk\taiwc")
 for (scheme, model, b) in sorted(wall):
-    cells, done = [], []
+    cells, done = [], []  # done: (count, CPU seconds), steadier than wall time on a shared machine
     for n in counts:
         ws = wall[(scheme, model, b)].get(f"synthetic-{n}", [])
         m = median(ws) if ws else None
-        cs = [float(c) for c in cpu[(scheme, model, b)].get(f"synthetic-{n}", []) if c.replace(".", "").isdigit()]
+        cs = [float(c) for c in cpu[(scheme, model, b)].get(f"synthetic-{n}", []) if c.replace(".", "", 1).isdigit()]
         cells.append(f"{m:.2f} ({statistics.median(cs):.2f})" if m is not None and cs else (ws[0] if ws else "-"))
-        if m is not None: done.append((int(n), m))
+        if m is not None and cs: done.append((int(n), statistics.median(cs)))
     k = "-"
     if len(done) >= 2 and done[-1][1] > 0.05 and done[-2][1] > 0:
         k = f"{math.log(done[-1][1] / done[-2][1]) / math.log(done[-1][0] / done[-2][0]):.1f}"
