@@ -6,8 +6,24 @@ typedef ushort voxel_t;
 typedef uchar voxel_t;
 #endif
 
+#ifdef VOLUME_IMAGE
+// The image path: the volume is a 3D image (R, unorm8 or unorm16, so reads are already 0..1) sampled through
+// the texture units. Texel centres sit at i + 0.5 in unnormalised coordinates, voxel centres at i.
+#define VOLUME_PARAM __read_only image3d_t
+__constant sampler_t volume_linear = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_LINEAR;
+__constant sampler_t volume_nearest = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
+inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
+#ifdef SAMPLE_NEAREST
+  const int3 i = clamp(convert_int3(p + 0.5f), (int3)(0), dims.xyz - 1);
+  return read_imagef(vol, volume_nearest, (int4)(i, 0)).x;
+#else
+  return read_imagef(vol, volume_linear, (float4)(p + 0.5f, 0.0f)).x;
+#endif
+}
+#else
+#define VOLUME_PARAM __global const voxel_t*
 // Value at p (voxel coordinates inside the box), normalised to 0..1.
-inline float sample_volume(__global const voxel_t* vol, int4 dims, float3 p) {
+inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
 #ifdef SAMPLE_NEAREST
   const int3 i = clamp(convert_int3(p + 0.5f), (int3)(0), dims.xyz - 1);
   return (float)vol[(i.z * dims.y + i.y) * dims.x + i.x] * VOXEL_SCALE;
@@ -23,10 +39,11 @@ inline float sample_volume(__global const voxel_t* vol, int4 dims, float3 p) {
   return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z) * VOXEL_SCALE;
 #endif
 }
+#endif
 
 #if defined(SHADING) || defined(MODE_ISO)
 // Central differences one voxel apart, clamped to the box; the gradient in world units.
-inline float3 gradient(__global const voxel_t* vol, int4 dims, float3 p, float3 inv_spacing) {
+inline float3 gradient(VOLUME_PARAM vol, int4 dims, float3 p, float3 inv_spacing) {
   const float3 hi = convert_float3(dims.xyz - 1);
   const float3 e = (float3)(1.0f, 0.0f, 0.0f);
   const float gx = sample_volume(vol, dims, fmin(p + e.xyz, hi)) - sample_volume(vol, dims, fmax(p - e.xyz, 0.0f));
@@ -50,7 +67,7 @@ inline float2 blinn_phong(float3 grad, float3 ray_dir) {
 }
 #endif
 
-__kernel void raycast(__global const voxel_t* vol, const int4 dims, __global const int* brick_visible,
+__kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* brick_visible,
                       const int4 brick_dims, __global const float4* tf, __global float4* image, const int width,
                       const int height, const float4 eye, const float4 forward, const float4 right,
                       const float4 up, const float4 inv_spacing, const params_t prm, __global uint4* counters,

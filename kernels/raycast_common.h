@@ -35,7 +35,8 @@ typedef struct {
   float iso;            // iso value (ISO)
   float los_factor;     // LOS: image = los_factor * sum of values
   float mip_max;        // MIP: the volume's maximum; a ray that reaches it cannot grow
-  float pad0, pad1;
+  float tf_floor;       // DVR: values below it read transparent table entries (the packet kernel skips the read)
+  float pad1;
 } params_t;
 
 // Blinn-Phong constants: ambient, diffuse, specular, exponent; iso surfaces are this colour.

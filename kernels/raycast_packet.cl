@@ -2,9 +2,16 @@
 // covers a tile of TILE_W x (PACKET / TILE_W) pixels; lanes keep their own ray state (sample index, brick, DDA)
 // under masks, and the loops run while any lane is active. The maths is that of raycast.cl.
 //
-// Volume layout: one 32-bit word per voxel holding the voxels a trilinear sample reads from one z slice,
-// so a sample is 2 gathers (uchar: the 2x2 footprint x, x+1, y, y+1) or 4 gathers (ushort: x, x+1)
-// instead of 8 scattered byte loads. Built by the host (Renderer), 4 bytes per voxel.
+// Volume layouts (the host builds them; each buffer has 8 bytes of padding so a word read at the last voxel
+// stays inside it). Words are read unaligned (x86 gathers do not care; the packet kernel is for CPUs):
+//   plain (default): the voxels as stored, 1 or 2 bytes per voxel. One 32-bit word at a voxel holds it and
+//     its +x neighbour, so a trilinear sample is 4 gathers (rows y, y+1 of slices z, z+1).
+//   LAYOUT_PAIRS (uint8 only): 2 bytes per voxel, word i = voxel i | its +y neighbour << 8 (the last row
+//     repeats itself). One 32-bit word at pair i brings pairs i and i+1: the 2x2 footprint of a slice, so
+//     a sample is 2 gathers, at twice the volume's bytes.
+// Transfer function: TF_PACKED reads one 64-bit entry per sample (RGBA as unorm16: one gather instead of
+// four float gathers, a 32 KB table that stays in L1); otherwise float RGBA (used when the table holds a
+// NaN or infinity, which unorm16 cannot carry to the image).
 
 #if PACKET == 16
 typedef float16 vf;
@@ -17,6 +24,13 @@ typedef uint16 vu;
 #define GATHER(T, p, i)                                                                                   \
   (T##16)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7], p[(i).s8], \
           p[(i).s9], p[(i).sa], p[(i).sb], p[(i).sc], p[(i).sd], p[(i).se], p[(i).sf])
+#define GATHER_WORD(b, o)                                                                              \
+  (uint16)(WORD_AT(b, (o).s0), WORD_AT(b, (o).s1), WORD_AT(b, (o).s2), WORD_AT(b, (o).s3), WORD_AT(b, (o).s4), \
+           WORD_AT(b, (o).s5), WORD_AT(b, (o).s6), WORD_AT(b, (o).s7), WORD_AT(b, (o).s8), WORD_AT(b, (o).s9), \
+           WORD_AT(b, (o).sa), WORD_AT(b, (o).sb), WORD_AT(b, (o).sc), WORD_AT(b, (o).sd), WORD_AT(b, (o).se), \
+           WORD_AT(b, (o).sf))
+typedef ulong16 vul;
+#define VU convert_uint16
 #define VSTORE vstore16
 // any() of a mask by OR-folding halves: the built-in compiles to a chain of per-lane tests here.
 #define ANY(m) any_fold8((m).lo | (m).hi)
@@ -29,6 +43,11 @@ typedef uint8 vu;
 #define VI convert_int8
 #define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
 #define GATHER(T, p, i) (T##8)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7])
+#define GATHER_WORD(b, o)                                                                              \
+  (uint8)(WORD_AT(b, (o).s0), WORD_AT(b, (o).s1), WORD_AT(b, (o).s2), WORD_AT(b, (o).s3), WORD_AT(b, (o).s4), \
+          WORD_AT(b, (o).s5), WORD_AT(b, (o).s6), WORD_AT(b, (o).s7))
+typedef ulong8 vul;
+#define VU convert_uint8
 #define VSTORE vstore8
 #define ANY(m) any_fold8(m)
 #else
@@ -45,6 +64,16 @@ typedef uint8 vu;
 
 #define INLINE inline __attribute__((always_inline))
 
+#ifdef TF_PACKED
+typedef ulong tf_entry_t;  // RGBA unorm16, R in the low bits
+#else
+typedef float tf_entry_t;  // RGBA float, 4 per entry
+#endif
+
+// A 32-bit word at any byte offset of the volume buffer.
+typedef uint __attribute__((aligned(1))) uint_unaligned;
+#define WORD_AT(b, o) (*(__global const uint_unaligned*)((b) + (o)))
+
 INLINE int any_fold8(int8 m) {
   const int4 a = m.lo | m.hi;
   const int2 b = a.lo | a.hi;
@@ -53,42 +82,64 @@ INLINE int any_fold8(int8 m) {
 
 INLINE vf lerp(vf a, vf b, vf t) { return fma(t, b - a, a); }
 
-INLINE vi word_index(int4 dims, vi x, vi y, vi z) { return (z * dims.y + y) * dims.x + x; }
+INLINE vi voxel_index(int4 dims, vi x, vi y, vi z) { return (z * dims.y + y) * dims.x + x; }
+INLINE vf byte_at(vu w, int shift) { return VF((w >> shift) & 0xffu); }
+
+#if defined(LAYOUT_PAIRS) && defined(VOXEL_USHORT)
+#error the pairs layout is for uint8 volumes
+#endif
+#ifdef LAYOUT_PAIRS
+#define VOXEL_BYTES 2  // bytes per stored element: a pair
+#elif defined(VOXEL_USHORT)
+#define VOXEL_BYTES 2
+#else
+#define VOXEL_BYTES 1
+#endif
 
 // Values at (x, y, z) (voxel coordinates inside the box), normalised to 0..1, for every lane.
-INLINE vf sample_packet(__global const uint* vol, int4 dims, vf x, vf y, vf z) {
+INLINE vf sample_packet(__global const uchar* vol, int4 dims, vf x, vf y, vf z) {
 #ifdef SAMPLE_NEAREST
-  const vi i = word_index(dims, clamp(VI(x + 0.5f), 0, dims.x - 1), clamp(VI(y + 0.5f), 0, dims.y - 1),
-                          clamp(VI(z + 0.5f), 0, dims.z - 1));
+  const vi i = voxel_index(dims, clamp(VI(x + 0.5f), 0, dims.x - 1), clamp(VI(y + 0.5f), 0, dims.y - 1),
+                           clamp(VI(z + 0.5f), 0, dims.z - 1));
+  const vu w = GATHER_WORD(vol, i * VOXEL_BYTES);
 #ifdef VOXEL_USHORT
-  return VF(GATHER(uint, vol, i) & 0xffffu) * VOXEL_SCALE;
+  return VF(w & 0xffffu) * VOXEL_SCALE;
 #else
-  return VF(GATHER(uint, vol, i) & 0xffu) * VOXEL_SCALE;
+  return VF(w & 0xffu) * VOXEL_SCALE;
 #endif
 #else
   const vi ix = clamp(VI(x), 0, dims.x - 2), iy = clamp(VI(y), 0, dims.y - 2), iz = clamp(VI(z), 0, dims.z - 2);
   const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
-#ifdef VOXEL_USHORT
-  const vu w00 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w10 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz));
-  const vu w01 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
-  const vu w11 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz + 1));
-  const vf c00 = lerp(VF(w00 & 0xffffu), VF(w00 >> 16), fx), c10 = lerp(VF(w10 & 0xffffu), VF(w10 >> 16), fx);
-  const vf c01 = lerp(VF(w01 & 0xffffu), VF(w01 >> 16), fx), c11 = lerp(VF(w11 & 0xffffu), VF(w11 >> 16), fx);
+  const vi base = voxel_index(dims, ix, iy, iz) * VOXEL_BYTES;
+  const int sy = dims.x * VOXEL_BYTES, sz = dims.x * dims.y * VOXEL_BYTES;  // row and slice strides in bytes
+#ifdef LAYOUT_PAIRS
+  // Bytes of a word: (x, y), (x, y+1), (x+1, y), (x+1, y+1).
+  const vu w0 = GATHER_WORD(vol, base), w1 = GATHER_WORD(vol, base + sz);
+  const vf c0 = lerp(lerp(byte_at(w0, 0), byte_at(w0, 16), fx), lerp(byte_at(w0, 8), byte_at(w0, 24), fx), fy);
+  const vf c1 = lerp(lerp(byte_at(w1, 0), byte_at(w1, 16), fx), lerp(byte_at(w1, 8), byte_at(w1, 24), fx), fy);
 #else
-  const vu w0 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w1 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
-  const vf c00 = lerp(VF(w0 & 0xffu), VF((w0 >> 8) & 0xffu), fx);
-  const vf c10 = lerp(VF((w0 >> 16) & 0xffu), VF(w0 >> 24), fx);
-  const vf c01 = lerp(VF(w1 & 0xffu), VF((w1 >> 8) & 0xffu), fx);
-  const vf c11 = lerp(VF((w1 >> 16) & 0xffu), VF(w1 >> 24), fx);
+  const vu w00 = GATHER_WORD(vol, base), w10 = GATHER_WORD(vol, base + sy);
+  const vu w01 = GATHER_WORD(vol, base + sz), w11 = GATHER_WORD(vol, base + (sz + sy));
+#ifdef VOXEL_USHORT
+#define LO(w) VF((w) & 0xffffu)
+#define HI(w) VF((w) >> 16)
+#else
+#define LO(w) byte_at(w, 0)
+#define HI(w) byte_at(w, 8)
 #endif
-  return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz) * VOXEL_SCALE;
+  const vf c0 = lerp(lerp(LO(w00), HI(w00), fx), lerp(LO(w10), HI(w10), fx), fy);
+  const vf c1 = lerp(lerp(LO(w01), HI(w01), fx), lerp(LO(w11), HI(w11), fx), fy);
+#undef LO
+#undef HI
+#endif
+  return lerp(c0, c1, fz) * VOXEL_SCALE;
 #endif
 }
 
 #ifdef SHADING
 // Blinn-Phong with a headlight from central differences, as in raycast.cl; writes the colour factor and
 // the specular term per lane.
-INLINE void shade_packet(__global const uint* vol, int4 dims, float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
+INLINE void shade_packet(__global const uchar* vol, int4 dims, float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
                          vf rz, vf* lit, vf* spec) {
   const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
   const vf gx = (sample_packet(vol, dims, fmin(x + 1.0f, hx), y, z) - sample_packet(vol, dims, fmax(x - 1.0f, 0.0f), y, z)) *
@@ -111,8 +162,8 @@ INLINE void shade_packet(__global const uint* vol, int4 dims, float4 inv_spacing
 }
 #endif
 
-__kernel void raycast_packet(__global const uint* vol, const int4 dims, __global const int* brick_visible,
-                             const int4 brick_dims, __global const float* tf, __global float4* image,
+__kernel void raycast_packet(__global const uchar* vol, const int4 dims, __global const int* brick_visible,
+                             const int4 brick_dims, __global const tf_entry_t* tf, __global float4* image,
                              const int width, const int height, const float4 eye, const float4 forward,
                              const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
                              __global uint4* counters, __global uchar* touched) {
@@ -235,12 +286,26 @@ __kernel void raycast_packet(__global const uint* vol, const int4 dims, __global
     n_samples -= active;
     const vi counts = active & (s >= prm.noise);
 #if defined(MODE_DVR)
+#ifdef TF_PACKED
+    // Lanes below the table's transparent floor read entries of zero opacity: when no lane is above it,
+    // the read is left out (every sample is still taken; this is not empty-space skipping).
+    const vi above = counts & (s >= prm.tf_floor);
+    if (ANY(above)) {
+      const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1);
+      const vul q = GATHER(ulong, tf, entry);
+      const vu lo = VU(q), hi = VU(q >> 32);
+      const vf a = select((vf)(0.0f), VF(hi >> 16) * (1.0f / 65535.0f), above);
+      const vi visible = above & (hi > 0xffffu);
+      vf cr = VF(lo & 0xffffu) * (1.0f / 65535.0f), cg = VF(lo >> 16) * (1.0f / 65535.0f),
+         cb = VF(hi & 0xffffu) * (1.0f / 65535.0f);
+#else
     const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1) * 4;
     const vf a = select((vf)(0.0f), GATHER(float, tf, entry + 3), counts);
     // A bit test rather than a > 0: fast-math compares may drop NaN, which must reach the image.
     const vi visible = counts & (AS_VI(a) != 0);
     if (ANY(visible)) {  // the colour is only fetched when some lane composites something
       vf cr = GATHER(float, tf, entry), cg = GATHER(float, tf, entry + 1), cb = GATHER(float, tf, entry + 2);
+#endif
 #ifdef SHADING
       vf lit, spec;
       shade_packet(vol, dims, inv_spacing, x, y, z, rx, ry, rz, &lit, &spec);

@@ -11,6 +11,7 @@
 #include "core/stats.hpp"
 #include "device/discovery.hpp"
 #include "scene/downsample.hpp"
+#include "render/probe.hpp"
 #include "render/reference.hpp"
 #include "render/series.hpp"
 #include "volume/io.hpp"
@@ -22,13 +23,13 @@ using nlohmann::json;
 
 struct RenderOptions {
   std::string volume, device, out, tf = "ramp", mode = "dvr", sampling = "trilinear", image = "512x512";
-  std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group;
+  std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group, volume_path = "auto";
   std::vector<std::uint32_t> dims;
   std::string type, endian;
   std::vector<double> spacing;
   scene::RenderConfig config;
   bool no_ert = false, no_ess = false, compare_reference = false;
-  int frames = 20, warmup = 1, packet = -1;
+  int frames = 20, warmup = 1, packet = -1, tile_width = 4;
 };
 
 std::optional<volume::RawSpec> raw_spec(const RenderOptions& o) {
@@ -102,11 +103,27 @@ void run_render(const Globals& g, RenderOptions& o) {
   device::Session session(info);
   render::Renderer renderer(session, vol);
   renderer.packet = o.packet;
+  renderer.packet_tile_width = o.tile_width;
   if (!o.work_group.empty()) {
     const auto wg = parse_numbers(o.work_group, ',', "--work-group");
     if (wg.size() != 2 || wg[0] < 1 || wg[1] < 1) fail_usage("--work-group: expected X,Y");
     renderer.work_group = {std::size_t(wg[0]), std::size_t(wg[1])};
   }
+  // The kernel variant and volume path: as requested, else measured at start-up (render/probe.hpp).
+  if (o.volume_path != "auto") {
+    try {
+      renderer.path = render::parse_volume_path(o.volume_path);
+    } catch (const std::invalid_argument& e) {
+      fail_usage(std::string("--volume-path: ") + e.what());
+    }
+  }
+  render::PathChoice choice = render::current_path(renderer, config);
+  if (o.volume_path == "auto" && o.packet < 0) {
+    log::progress("probing kernel variants and volume paths");
+    choice = render::probe_paths(renderer, config);
+    log::progress_done();
+  }
+  renderer.release_other_paths(renderer.volume_path(config));  // the constructor uploaded the default layout
   if (!o.sweep.empty()) return run_sweep(g, o, renderer, config);
 
   log::progress("rendering " + std::to_string(o.frames) + " frames");
@@ -127,6 +144,9 @@ void run_render(const Globals& g, RenderOptions& o) {
               {"kernel", {{"variant", renderer.packet_width(config) ? "packet" : "scalar"},
                           {"rays_per_work_item", std::max(1, renderer.packet_width(config))},
                           {"work_group", renderer.work_group},
+                          {"volume_path", render::to_string(renderer.volume_path(config))},
+                          {"bytes_per_voxel", render::bytes_per_voxel(renderer.volume_path(config), vol.storage)},
+                          {"path_choice", choice.to_json()},
                           {"build_options", renderer.build_options(config)}}},
               {"config", scene::to_json(config)},
               {"config_hash", scene::config_hash(config)},
@@ -158,8 +178,9 @@ void run_render(const Globals& g, RenderOptions& o) {
               vol.dims[2], volume::to_string(vol.storage).c_str(), o.mode.c_str(), o.sampling.c_str(),
               config.tf.name().c_str(), config.width, config.height, config.step, config.ert ? "on" : "off",
               config.ess ? "on" : "off");
-  std::printf("device %s '%s', kernel %s\n", info.selector().c_str(), info.name.c_str(),
-              doc["kernel"]["variant"].get<std::string>().c_str());
+  std::printf("device %s '%s', kernel %s, volume path %s (%s)\n", info.selector().c_str(), info.name.c_str(),
+              doc["kernel"]["variant"].get<std::string>().c_str(), doc["kernel"]["volume_path"].get<std::string>().c_str(),
+              choice.how.c_str());
   std::printf("frame ms over %d frames: median %.2f, min %.2f, MAD %.2f\n", o.frames, summary.median, summary.min, summary.mad);
   std::printf("samples %.3g per frame, %.1f M samples/s; rays terminated early %.0f per frame; bricks visible %zu of %zu\n",
               s.mean_samples(), s.samples_per_second() / 1e6,
@@ -248,6 +269,12 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--sweep-steps", o->sweep_steps, "step sizes for --sweep step")->capture_default_str();
   cmd->add_option("--packet", o->packet, "rays per work-item: 0, 8 or 16 (default: 16 on CPUs, else 0)")
       ->check(CLI::IsMember({-1, 0, 8, 16}));
+  cmd->add_option("--volume-path", o->volume_path,
+                  "auto (measured probe at start-up, unless --packet is given), plain, pairs or image")
+      ->capture_default_str();
+  cmd->add_option("--tile-width", o->tile_width, "packet kernel: pixels per tile row (1, 2, 4, 8 or 16)")
+      ->check(CLI::IsMember({1, 2, 4, 8, 16}))
+      ->capture_default_str();
   cmd->add_option("--work-group", o->work_group, "work-group X,Y in work-items (default 8,8)");
   cmd->add_option("--device", o->device, "OpenCL device (index, P:D, fingerprint or name)");
   cmd->callback([&g, o] { run_render(g, *o); });

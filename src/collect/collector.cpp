@@ -12,6 +12,7 @@
 #include "core/log.hpp"
 #include "core/stats.hpp"
 #include "device/session.hpp"
+#include "render/probe.hpp"
 #include "render/renderer.hpp"
 #include "store/records.hpp"
 #include "store/volumes.hpp"
@@ -66,6 +67,11 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     const volume::Volume volume = load_planned_volume(pv);
     volume::check_fits_device(volume, info, false);
     render::Renderer renderer(session, volume);
+    // The kernel variant and volume path by measurement on this device and volume; each stored result
+    // records the pair it was timed with (schema 12).
+    const render::PathChoice choice = render::probe_paths(renderer, plan.sequence.front());
+    log::info(info.name + " | " + pv.name + ": " + (choice.packet ? "packet" : "scalar") + " kernel, " +
+              render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
     std::vector<std::size_t> pending;
     for (std::size_t seq = 0; seq < plan.sequence.size(); ++seq)
       if (!finished.count(int(seq))) pending.push_back(seq);

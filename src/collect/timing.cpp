@@ -68,6 +68,8 @@ void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config
       return;
     }
     t.counters = counted.counters;
+    t.kernel_variant = renderer.packet_width(config) ? "packet" : "scalar";
+    t.volume_path = render::to_string(renderer.volume_path(config));
     t.summary = stats::summarize(t.samples_ms);
     t.outliers = stats::outliers(t.samples_ms);
   });
@@ -98,8 +100,8 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   auto insert = db.prepare(R"(
     INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
                                mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
-                               finished_at, rays, bricks_visited, working_set_bytes)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
+                               finished_at, rays, bricks_visited, working_set_bytes, kernel_variant, volume_path)
+    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
   insert.bind_all(run_id, volume_id, config_id, seq, std::string(t.ok ? "ok" : "failed"));
   insert.bind(6, t.ok ? std::optional<std::string>() : std::optional<std::string>(t.reason));
   insert.bind(7, std::int64_t(t.ok ? t.samples_ms.size() : 0));
@@ -123,6 +125,8 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   } else {
     for (int i = 17; i <= 19; ++i) insert.bind(i, std::nullopt);
   }
+  auto text_or_null = [](const std::string& x) { return x.empty() ? std::optional<std::string>() : std::optional<std::string>(x); };
+  insert.bind(20, text_or_null(t.kernel_variant)).bind(21, text_or_null(t.volume_path));
   insert.run();
   const std::int64_t result_id = db.last_insert_id();
   auto sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");

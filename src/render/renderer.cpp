@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 
 #include "core/error.hpp"
 #include "core/util.hpp"
@@ -14,8 +15,9 @@ namespace volperf::render {
 struct Renderer::Level {
   std::unique_ptr<volume::Volume> owned;  // down-sampled copy; null at factor 1
   const volume::Volume* volume = nullptr;
-  cl::Buffer voxels, packed;  // as stored (raycast.cl) and packed footprints (raycast_packet.cl), on first use
-  std::uint64_t voxel_bytes = 0, packed_bytes = 0;
+  cl::Buffer plain, pairs;  // render/layout.hpp, each uploaded on first use
+  cl::Image3D image;
+  std::uint64_t plain_bytes = 0, pairs_bytes = 0, image_bytes = 0;
   std::map<int, BrickGrid> grids;
   std::string visibility_key;
   std::vector<std::uint8_t> visible;
@@ -24,7 +26,7 @@ struct Renderer::Level {
 
 // Must match params_t in kernels/raycast.cl.
 struct KernelParams {
-  cl_float dt, ert_threshold, noise, iso, los_factor, mip_max, pad0, pad1;
+  cl_float dt, ert_threshold, noise, iso, los_factor, mip_max, tf_floor, pad1;
 };
 
 namespace {
@@ -57,35 +59,11 @@ cl::Buffer upload(cl::Context& ctx, const void* data, std::size_t bytes, const s
   }
 }
 
-// One 32-bit word per voxel with the voxels a trilinear sample at that base reads in its z slice:
-// uint8 (x, y), (x+1, y), (x, y+1), (x+1, y+1) in bytes 0..3; uint16 (x, y), (x+1, y) in halves.
-// Neighbours beyond the last voxel repeat it (the kernel never weights them).
-std::vector<std::uint32_t> pack_footprints(const volume::Volume& v) {
-  std::vector<std::uint32_t> out(v.voxel_count());
-  const std::uint32_t nx = v.dims[0], ny = v.dims[1];
-  for (std::uint32_t z = 0; z < v.dims[2]; ++z)
-    for (std::uint32_t y = 0; y < ny; ++y) {
-      const std::uint32_t y1 = std::min(y + 1, ny - 1);
-      for (std::uint32_t x = 0; x < nx; ++x) {
-        const std::uint32_t x1 = std::min(x + 1, nx - 1);
-        const std::uint64_t i = v.index(x, y, z);
-        if (v.storage == volume::ValueType::UInt8) {
-          const auto& d = v.data8;
-          out[i] = std::uint32_t(d[i]) | std::uint32_t(d[v.index(x1, y, z)]) << 8 |
-                   std::uint32_t(d[v.index(x, y1, z)]) << 16 | std::uint32_t(d[v.index(x1, y1, z)]) << 24;
-        } else {
-          out[i] = std::uint32_t(v.data16[i]) | std::uint32_t(v.data16[v.index(x1, y, z)]) << 16;
-        }
-      }
-    }
-  return out;
-}
-
 }  // namespace
 
 Renderer::Renderer(device::Session& session, const volume::Volume& volume) : session_(session), source_(volume) {
   check_renderable(volume);
-  voxels(level(1), packet_width(RenderConfig{}));
+  set_volume_arg(nullptr, 0, level(1), volume_path(RenderConfig{}));
 }
 
 Renderer::~Renderer() = default;
@@ -105,29 +83,30 @@ Renderer::Level& Renderer::level(int downsample) {
   return *slot;
 }
 
-const cl::Buffer& Renderer::voxels(Level& lv, int lanes) {
+void Renderer::set_volume_arg(cl::Kernel* kernel, int arg, Level& lv, VolumePath p) {
   const volume::Volume& v = *lv.volume;
-  const std::uint64_t bytes = lanes ? v.voxel_count() * 4 : v.storage_bytes();
-  if (session_.info().max_alloc_bytes && bytes > session_.info().max_alloc_bytes)
-    fail_input(v.source_path.empty() ? v.name : v.source_path,
-               "the " + std::string(lanes ? "packed " : "") + "volume needs one " + std::to_string(bytes) +
-                   "-byte buffer, more than the device's largest allocation (" +
-                   std::to_string(session_.info().max_alloc_bytes) + " bytes)");
-  if (lanes) {
-    if (!lv.packed()) {
-      const auto words = pack_footprints(v);
-      lv.packed_bytes = words.size() * sizeof(std::uint32_t);
-      lv.packed = upload(session_.context(), words.data(), lv.packed_bytes, "volume '" + v.name + "'");
-    }
-    return lv.packed;
+  switch (p) {
+    case VolumePath::Plain:
+      if (!lv.plain()) lv.plain = upload_plain(session_, v, lv.plain_bytes);
+      if (kernel) kernel->setArg(arg, lv.plain);
+      break;
+    case VolumePath::Pairs:
+      if (!lv.pairs()) lv.pairs = upload_pairs(session_, v, lv.pairs_bytes);
+      if (kernel) kernel->setArg(arg, lv.pairs);
+      break;
+    case VolumePath::Image:
+      if (!lv.image()) lv.image = upload_image(session_, v, lv.image_bytes);
+      if (kernel) kernel->setArg(arg, lv.image);
+      break;
   }
-  if (!lv.voxels()) {
-    const void* raw = v.storage == volume::ValueType::UInt8 ? static_cast<const void*>(v.data8.data())
-                                                             : static_cast<const void*>(v.data16.data());
-    lv.voxel_bytes = v.storage_bytes();
-    lv.voxels = upload(session_.context(), raw, lv.voxel_bytes, "volume '" + v.name + "'");
+}
+
+void Renderer::release_other_paths(VolumePath keep) {
+  for (auto& [factor, lv] : levels_) {
+    if (keep != VolumePath::Plain) lv->plain = cl::Buffer(), lv->plain_bytes = 0;
+    if (keep != VolumePath::Pairs) lv->pairs = cl::Buffer(), lv->pairs_bytes = 0;
+    if (keep != VolumePath::Image) lv->image = cl::Image3D(), lv->image_bytes = 0;
   }
-  return lv.voxels;
 }
 
 const volume::Volume& Renderer::rendered_volume(int downsample) { return *level(downsample).volume; }
@@ -153,9 +132,35 @@ const std::vector<std::uint8_t>& Renderer::visibility(const RenderConfig& c) {
 }
 
 int Renderer::packet_width(const RenderConfig& c) const {
-  if (c.mode == Mode::Iso) return 0;
+  if (c.mode == Mode::Iso || path == VolumePath::Image) return 0;
   if (packet >= 0) return packet;
   return session_.info().type == device::DeviceType::Cpu ? 16 : 0;
+}
+
+VolumePath Renderer::volume_path(const RenderConfig& c) const {
+  const bool lanes = packet_width(c) > 0, uint8 = source_.storage == volume::ValueType::UInt8;
+  if (!path) return lanes && uint8 ? VolumePath::Pairs : VolumePath::Plain;
+  if (*path == VolumePath::Pairs && !(lanes && uint8)) return VolumePath::Plain;
+  if (*path == VolumePath::Image && lanes) return VolumePath::Plain;
+  return *path;
+}
+
+bool Renderer::packed_tf(const RenderConfig& c) const {
+  const std::string key = c.tf.to_json().dump() + "|" + std::to_string(c.step);
+  if (key != finite_key_) {
+    const std::vector<float> table = c.tf.kernel_table(kernel_table_size, c.step);
+    finite_ = std::all_of(table.begin(), table.end(), [](float x) { return std::isfinite(x); });
+    finite_key_ = key;
+  }
+  return finite_;
+}
+
+int Renderer::table_entries(const RenderConfig& c) const {
+  if (packet_width(c) && c.mode == Mode::Dvr && packed_tf(c)) {
+    static const int n = std::getenv("VOLPERF_PACKED_TF") ? std::atoi(std::getenv("VOLPERF_PACKED_TF")) : kernel_table_size;
+    return n;
+  }
+  return kernel_table_size;
 }
 
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
@@ -164,13 +169,17 @@ std::string Renderer::build_options(const RenderConfig& c) const {
   std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
   if (const int w = packet_width(c)) {
     o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
+    if (volume_path(c) == VolumePath::Pairs) o += " -D LAYOUT_PAIRS";
+    if (c.mode == Mode::Dvr && packed_tf(c)) o += " -D TF_PACKED";
+  } else if (volume_path(c) == VolumePath::Image) {
+    o += " -D VOLUME_IMAGE";
   }
   if (c.sampling == Sampling::Nearest) o += " -D SAMPLE_NEAREST";
   if (source_.storage == volume::ValueType::UInt16) o += " -D VOXEL_USHORT";
   if (c.ert) o += " -D ERT";
   if (c.ess) o += " -D ESS -D BRICK=" + std::to_string(c.brick_size);
   if (c.shading && c.mode == Mode::Dvr) o += " -D SHADING";
-  o += " -D TF_SIZE=" + std::to_string(kernel_table_size);
+  o += " -D TF_SIZE=" + std::to_string(table_entries(c));
   return o;
 }
 
@@ -184,11 +193,26 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   const std::size_t pixels = std::size_t(c.width) * c.height;
   cl::Context& ctx = session_.context();
 
-  const std::string tf_key = util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step)));
+  const int lanes = packet_width(c);
+  const bool packed = lanes && c.mode == Mode::Dvr && packed_tf(c);
+  const std::string tf_key =
+      util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step) + (packed ? "|unorm16" : "")));
   if (tf_key != tf_key_) {
-    const std::vector<float> table = c.tf.kernel_table(kernel_table_size, c.step);
-    tf_bytes_ = table.size() * sizeof(float);
-    tf_buffer_ = upload(ctx, table.data(), tf_bytes_, "transfer-function table");
+    const std::vector<float> table = c.tf.kernel_table(table_entries(c), c.step);
+    if (packed) {
+      const std::vector<cl_ulong> entries = pack_unorm16(table);
+      // entry(s) = round(s * (n - 1)) < first  <=>  s < (first - 0.5) / (n - 1)
+      const std::size_t n = entries.size();
+      std::size_t first = 0;
+      while (first < n && (entries[first] >> 48) == 0) ++first;
+      tf_floor_ = first == 0 ? -1.0f : first == n ? 2.0f : float((double(first) - 0.5) / double(n - 1));
+      tf_bytes_ = entries.size() * sizeof(cl_ulong);
+      tf_buffer_ = upload(ctx, entries.data(), tf_bytes_, "transfer-function table");
+    } else {
+      tf_floor_ = -1.0f;
+      tf_bytes_ = table.size() * sizeof(float);
+      tf_buffer_ = upload(ctx, table.data(), tf_bytes_, "transfer-function table");
+    }
     tf_key_ = tf_key;
   }
   if (pixels != image_pixels_) {
@@ -219,9 +243,8 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   const double largest_dim = std::max({v.dims[0], v.dims[1], v.dims[2]});
   const KernelParams prm = {cl_float(cam.step_world(c.step)), cl_float(c.ert_threshold), cl_float(c.noise_threshold),
                             cl_float(c.iso_value), cl_float(c.los_scale * c.step / largest_dim), cl_float(mip_max),
-                            0.0f, 0.0f};
+                            cl_float(tf_floor_), 0.0f};
 
-  const int lanes = packet_width(c);
   std::string opts = build_options(c);
   if (options.counters) opts += " -D COUNTERS";
   cl::Kernel kernel = lanes ? cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast_packet.cl"}, opts),
@@ -229,7 +252,7 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
                             : cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast.cl"}, opts),
                                          "raycast");
   int arg = 0;
-  kernel.setArg(arg++, voxels(lv, lanes));
+  set_volume_arg(&kernel, arg++, lv, volume_path(c));
   kernel.setArg(arg++, cl_int4{{cl_int(v.dims[0]), cl_int(v.dims[1]), cl_int(v.dims[2]), 0}});
   kernel.setArg(arg++, lv.visible_buffer);
   kernel.setArg(arg++, cl_int4{{cl_int(grid.dims[0]), cl_int(grid.dims[1]), cl_int(grid.dims[2]), 0}});
@@ -290,7 +313,7 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
 MemoryUse Renderer::memory() const {
   MemoryUse m;
   for (const auto& [factor, lv] : levels_) {
-    m.volume += lv->voxel_bytes + lv->packed_bytes;
+    m.volume += lv->plain_bytes + lv->pairs_bytes + lv->image_bytes;
     m.bricks += lv->visible.size() * sizeof(cl_int);
   }
   m.image = image_pixels_ * sizeof(cl_float4);

@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "device/session.hpp"
-#include "render/scene_names.hpp"
 #include "render/image.hpp"
+#include "render/layout.hpp"
+#include "render/scene_names.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::render {
@@ -53,6 +54,7 @@ class Renderer {
   ~Renderer();
 
   FrameResult render(const RenderConfig& config, const RenderOptions& options = {});
+  device::Session& session() { return session_; }
 
   // The volume actually rendered at a down-sampling factor (the source itself at 1).
   const volume::Volume& rendered_volume(int downsample);
@@ -63,24 +65,37 @@ class Renderer {
   const std::vector<std::uint8_t>& visibility(const RenderConfig& config);
   std::size_t visibility_builds() const { return visibility_builds_; }
 
+  // Drops uploaded layouts other than `keep` (after a probe chose it).
+  void release_other_paths(VolumePath keep);
+
   // Device memory held now: the volume level(s) uploaded, brick visibility, image, TF table, counters.
   MemoryUse memory() const;
 
   // Kernel variant: 0 = one ray per work-item (raycast.cl, GPUs), 8 or 16 = that many rays per
-  // work-item in SIMD lanes (raycast_packet.cl, CPU devices). Iso mode always uses the first.
+  // work-item in SIMD lanes (raycast_packet.cl, CPU devices). Iso mode and the image path always use the
+  // first.
   int packet_width(const RenderConfig& config) const;
+  // The volume path a configuration renders with (render/layout.hpp): the requested one where the kernel
+  // variant has it, else plain. Unrequested: pairs for the packet kernel on uint8 volumes, else plain.
+  VolumePath volume_path(const RenderConfig& config) const;
   std::string build_options(const RenderConfig& config) const;
-  // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); a packet covers
-  // packet_tile_width x (lanes / packet_tile_width) pixels; work_group is in work-items.
+  // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); path unset chooses as above (or
+  // set both from a measured probe, render/probe.hpp); a packet covers packet_tile_width x
+  // (lanes / packet_tile_width) pixels; work_group is in work-items.
   int packet = -1;
+  std::optional<VolumePath> path;
   int packet_tile_width = 4;
   std::array<std::size_t, 2> work_group{8, 8};
 
  private:
   struct Level;
   Level& level(int downsample);
-  const cl::Buffer& voxels(Level& level, int lanes);
-  int tile_width(int lanes) const;  // uploads the layout a kernel variant reads, once
+  // Sets the kernel's volume argument (none for a null kernel), uploading the path's layout on first use.
+  void set_volume_arg(cl::Kernel* kernel, int arg, Level& level, VolumePath path);
+  int tile_width(int lanes) const;
+  // The packet kernel reads unorm16 RGBA entries unless the table holds a NaN or infinity.
+  bool packed_tf(const RenderConfig& config) const;
+  int table_entries(const RenderConfig& config) const;
 
   device::Session& session_;
   const volume::Volume& source_;
@@ -88,8 +103,11 @@ class Renderer {
   std::size_t visibility_builds_ = 0;
   cl::Buffer tf_buffer_, image_buffer_, counter_buffer_, touched_buffer_;
   std::string tf_key_;
+  mutable std::string finite_key_;
+  mutable bool finite_ = true;
   std::size_t image_pixels_ = 0, counter_pixels_ = 0, touched_bricks_ = 0;
   std::uint64_t tf_bytes_ = 0;
+  float tf_floor_ = -1;  // values below it read transparent entries of the packed table (KernelParams)
 };
 
 }  // namespace volperf::render

@@ -13,7 +13,7 @@
 //
 // g++ -O3 -march=native -fopenmp -o native_raycast tests/bench/native_raycast.cpp
 // OMP_NUM_THREADS=2 ./native_raycast bonsai.raw 256 256 256 [--image 512x512] [--frames 20]
-//     [--layout pairs|plain] [--tf gather|permute]
+//     [--layout pairs|plain] [--tf gather|permute] [--skip-transparent 0|1]
 #include <immintrin.h>
 #include <omp.h>
 
@@ -86,8 +86,10 @@ Frame make_frame(const Volume& v, double rotate_y_deg, double aspect) {
   return f;
 }
 
+// skip_below: the first table entry with non-zero opacity; a step whose 16 lanes all read entries below it
+// leaves out the table read and compositing (as volperf's packet kernel does; 0 = never skip).
 template <bool Pairs, bool Permute>
-std::uint64_t render(const Volume& v, const Frame& f, int w, int h, const std::uint32_t* tf, float* image) {
+std::uint64_t render(const Volume& v, const Frame& f, int w, int h, const std::uint32_t* tf, int skip_below, float* image) {
   std::uint64_t samples = 0;
   const int tiles_x = (w + 3) / 4, tiles = tiles_x * ((h + 3) / 4);
 #pragma omp parallel for schedule(dynamic, 4) reduction(+ : samples)
@@ -152,6 +154,8 @@ std::uint64_t render(const Volume& v, const Frame& f, int w, int h, const std::u
       }
       const __m512 s = lerp(s0, s1, fz);  // 0..255
       const __m512i entry = _mm512_min_epi32(_mm512_cvttps_epi32(_mm512_add_ps(s, half)), _mm512_set1_epi32(255));
+      k = _mm512_add_epi32(k, _mm512_set1_epi32(1));
+      if (!(active & _mm512_cmpge_epi32_mask(entry, _mm512_set1_epi32(skip_below)))) continue;
       __m512i c;
       if constexpr (Permute) c = tf_permute(table, entry);
       else c = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), active, entry, tf, 4);
@@ -160,7 +164,6 @@ std::uint64_t render(const Volume& v, const Frame& f, int w, int h, const std::u
       acc_g = _mm512_fmadd_ps(wgt, byte_f(c, 8), acc_g);
       acc_b = _mm512_fmadd_ps(wgt, byte_f(c, 16), acc_b);
       acc_a = _mm512_fmadd_ps(wgt, byte_f(c, 24), acc_a);
-      k = _mm512_add_epi32(k, _mm512_set1_epi32(1));
     }
     alignas(64) float out[4][16];
     _mm512_store_ps(out[0], acc_r), _mm512_store_ps(out[1], acc_g), _mm512_store_ps(out[2], acc_b), _mm512_store_ps(out[3], acc_a);
@@ -175,7 +178,7 @@ std::uint64_t render(const Volume& v, const Frame& f, int w, int h, const std::u
 
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr, "native_raycast: %s\nusage: native_raycast RAW NX NY NZ [--image WxH] [--frames N] "
-               "[--layout pairs|plain] [--tf gather|permute] [--out IMAGE.f32]\n", why);
+               "[--layout pairs|plain] [--tf gather|permute] [--skip-transparent 0|1] [--out IMAGE.f32]\n", why);
   std::exit(2);
 }
 
@@ -186,6 +189,7 @@ int main(int argc, char** argv) {
   Volume v{std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]), {}, {}};
   int w = 512, h = 512, frames = 20;
   std::string layout = "pairs", tf_mode = "permute", out;
+  bool skip = false;
   for (int i = 5; i + 1 < argc; i += 2) {
     const std::string a = argv[i], b = argv[i + 1];
     if (a == "--image") { if (std::sscanf(b.c_str(), "%dx%d", &w, &h) != 2) usage("--image WxH"); }
@@ -193,6 +197,7 @@ int main(int argc, char** argv) {
     else if (a == "--layout") layout = b;
     else if (a == "--tf") tf_mode = b;
     else if (a == "--out") out = b;
+    else if (a == "--skip-transparent") skip = b == "1";
     else usage(("unknown option " + a).c_str());
   }
   if (v.nx < 2 || v.ny < 2 || v.nz < 2 || frames < 1 || w < 1 || h < 1) usage("bad dimensions, image or frames");
@@ -213,12 +218,15 @@ int main(int argc, char** argv) {
   } else if (layout != "plain") usage("--layout pairs|plain");
   if (tf_mode != "gather" && tf_mode != "permute") usage("--tf gather|permute");
   const auto tf = ramp_table();
+  int first = 0;
+  while (first < 256 && (tf[first] >> 24) == 0) ++first;
+  const int skip_below = skip ? first : 0;
   std::vector<float> image(std::size_t(w) * h * 4);
   auto frame = [&](int f) {
     const Frame fr = make_frame(v, f, double(w) / h);
     const bool pairs = layout == "pairs", perm = tf_mode == "permute";
-    return pairs ? (perm ? render<true, true>(v, fr, w, h, tf.data(), image.data()) : render<true, false>(v, fr, w, h, tf.data(), image.data()))
-                 : (perm ? render<false, true>(v, fr, w, h, tf.data(), image.data()) : render<false, false>(v, fr, w, h, tf.data(), image.data()));
+    return pairs ? (perm ? render<true, true>(v, fr, w, h, tf.data(), skip_below, image.data()) : render<true, false>(v, fr, w, h, tf.data(), skip_below, image.data()))
+                 : (perm ? render<false, true>(v, fr, w, h, tf.data(), skip_below, image.data()) : render<false, false>(v, fr, w, h, tf.data(), skip_below, image.data()));
   };
   frame(0);  // warm-up
   std::vector<double> ms;
@@ -235,8 +243,9 @@ int main(int argc, char** argv) {
   }
   const double total_ms = [&] { double s = 0; for (double x : ms) s += x; return s; }();
   std::sort(ms.begin(), ms.end());
-  std::printf("native_raycast %s %dx%dx%d %dx%d layout %s (%d bytes/voxel) tf %s threads %d frames %d\n", argv[1], v.nx, v.ny, v.nz,
-              w, h, layout.c_str(), layout == "pairs" ? 2 : 1, tf_mode.c_str(), omp_get_max_threads(), frames);
+  std::printf("native_raycast %s %dx%dx%d %dx%d layout %s (%d bytes/voxel) tf %s skip-transparent %d threads %d frames %d\n",
+              argv[1], v.nx, v.ny, v.nz, w, h, layout.c_str(), layout == "pairs" ? 2 : 1, tf_mode.c_str(), int(skip),
+              omp_get_max_threads(), frames);
   std::printf("samples_per_frame %.0f median_ms %.3f min_ms %.3f max_ms %.3f gsamples_per_s %.4f\n", double(samples) / frames,
               ms[ms.size() / 2], ms.front(), ms.back(), double(samples) / (total_ms * 1e-3) * 1e-9);
   return 0;

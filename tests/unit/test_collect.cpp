@@ -133,6 +133,9 @@ TEST_CASE("a collection stores every configuration of every volume with its samp
   CHECK(count(db, "SELECT min(n) FROM config_result") >= 2);
   CHECK(count(db, "SELECT count(*) FROM sample") == count(db, "SELECT sum(n) FROM config_result"));
   CHECK(count(db, "SELECT count(*) FROM config_result WHERE samples_taken > 0") == 8);
+  // Provenance of the probe's choice: every result names its kernel variant and volume path.
+  CHECK(count(db, "SELECT count(*) FROM config_result WHERE kernel_variant IN ('scalar', 'packet') AND "
+                  "volume_path IN ('plain', 'pairs', 'image')") == 8);
   CHECK(count(db, "SELECT count(*) FROM volume") == 2);
   CHECK(count(db, "SELECT count(*) FROM volume_average") == 2);
   CHECK(test::run_volperf("db check --db " + db).exit_code == 0);

@@ -1,0 +1,111 @@
+#include "render/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace volperf::render {
+
+namespace {
+
+constexpr std::size_t kPadding = 8;
+
+std::string name_of(const volume::Volume& v) { return v.source_path.empty() ? v.name : v.source_path; }
+
+void check_alloc(device::Session& s, const volume::Volume& v, std::uint64_t bytes, const std::string& what) {
+  const std::uint64_t limit = s.info().max_alloc_bytes;
+  if (limit && bytes > limit)
+    fail_input(name_of(v), "the " + what + " volume needs one " + std::to_string(bytes) +
+                               "-byte buffer, more than the device's largest allocation (" + std::to_string(limit) +
+                               " bytes)");
+}
+
+[[noreturn]] void upload_failed(const volume::Volume& v, std::uint64_t bytes, const cl::Error& e) {
+  throw Error(ErrorKind::Runtime, "cannot upload volume '" + v.name + "' (" + std::to_string(bytes) +
+                                      " bytes) to the device: " + device::cl_error_name(e.err()));
+}
+
+const void* raw_data(const volume::Volume& v) {
+  return v.storage == volume::ValueType::UInt8 ? static_cast<const void*>(v.data8.data())
+                                               : static_cast<const void*>(v.data16.data());
+}
+
+}  // namespace
+
+std::string to_string(VolumePath p) {
+  switch (p) {
+    case VolumePath::Plain: return "plain";
+    case VolumePath::Pairs: return "pairs";
+    case VolumePath::Image: return "image";
+  }
+  return "?";
+}
+
+VolumePath parse_volume_path(const std::string& t) {
+  for (VolumePath p : {VolumePath::Plain, VolumePath::Pairs, VolumePath::Image})
+    if (t == to_string(p)) return p;
+  throw std::invalid_argument("volume path must be plain, pairs or image, got '" + t + "'");
+}
+
+int bytes_per_voxel(VolumePath p, volume::ValueType storage) {
+  const int stored = storage == volume::ValueType::UInt8 ? 1 : 2;
+  return p == VolumePath::Pairs ? 2 * stored : stored;
+}
+
+cl::Buffer upload_plain(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {
+  const std::uint64_t data = v.storage_bytes();
+  bytes = data + kPadding;
+  check_alloc(s, v, bytes, "plain");
+  try {
+    cl::Buffer b(s.context(), CL_MEM_READ_ONLY, bytes);
+    const std::uint8_t zeros[kPadding] = {};
+    s.queue().enqueueWriteBuffer(b, CL_TRUE, 0, data, raw_data(v));
+    s.queue().enqueueWriteBuffer(b, CL_TRUE, data, kPadding, zeros);
+    return b;
+  } catch (const cl::Error& e) {
+    upload_failed(v, bytes, e);
+  }
+}
+
+cl::Buffer upload_pairs(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {
+  if (v.storage != volume::ValueType::UInt8) fail_input(name_of(v), "the pairs layout is for uint8 volumes");
+  std::vector<std::uint16_t> words(v.voxel_count() + kPadding / 2, 0);
+  const std::uint32_t nx = v.dims[0], ny = v.dims[1];
+  const auto& d = v.data8;
+  for (std::uint32_t z = 0; z < v.dims[2]; ++z)
+    for (std::uint32_t y = 0; y < ny; ++y) {
+      const std::uint64_t row = v.index(0, y, z), next = v.index(0, y + 1 < ny ? y + 1 : y, z);
+      for (std::uint32_t x = 0; x < nx; ++x) words[row + x] = std::uint16_t(d[row + x] | d[next + x] << 8);
+    }
+  bytes = words.size() * sizeof(std::uint16_t);
+  check_alloc(s, v, bytes, "pairs");
+  try {
+    return cl::Buffer(s.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, words.data());
+  } catch (const cl::Error& e) {
+    upload_failed(v, bytes, e);
+  }
+}
+
+std::vector<cl_ulong> pack_unorm16(const std::vector<float>& rgba) {
+  std::vector<cl_ulong> out(rgba.size() / 4, 0);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (int ch = 0; ch < 4; ++ch)
+      out[i] |= cl_ulong(std::lround(std::clamp(double(rgba[4 * i + ch]), 0.0, 1.0) * 65535.0)) << (16 * ch);
+  return out;
+}
+
+cl::Image3D upload_image(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {
+  bytes = v.storage_bytes();
+  const cl::ImageFormat format(CL_R, v.storage == volume::ValueType::UInt8 ? CL_UNORM_INT8 : CL_UNORM_INT16);
+  try {
+    return cl::Image3D(s.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, format, v.dims[0], v.dims[1], v.dims[2],
+                       0, 0, const_cast<void*>(raw_data(v)));
+  } catch (const cl::Error& e) {
+    upload_failed(v, bytes, e);
+  }
+}
+
+}  // namespace volperf::render

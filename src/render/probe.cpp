@@ -1,0 +1,96 @@
+#include "render/probe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace volperf::render {
+
+nlohmann::json PathChoice::to_json() const {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : candidates) {
+    nlohmann::json j = {{"variant", c.packet ? "packet" : "scalar"}, {"volume_path", render::to_string(c.path)}};
+    if (c.error.empty()) j["min_ms"] = c.min_ms;
+    else j["error"] = c.error;
+    list.push_back(j);
+  }
+  return {{"variant", packet ? "packet" : "scalar"}, {"volume_path", render::to_string(path)}, {"how", how}, {"probe", list}};
+}
+
+std::vector<PathCandidate> path_candidates(const device::DeviceInfo& info, volume::ValueType storage) {
+  std::vector<PathCandidate> out;
+  if (info.type == device::DeviceType::Cpu) {
+    if (storage == volume::ValueType::UInt8) out.push_back({16, VolumePath::Pairs, 0, {}});
+    out.push_back({16, VolumePath::Plain, 0, {}});
+  }
+  out.push_back({0, VolumePath::Plain, 0, {}});
+  if (info.image_support) out.push_back({0, VolumePath::Image, 0, {}});
+  return out;
+}
+
+PathChoice probe_paths(Renderer& r, const RenderConfig& config, int probe_size, int rounds) {
+  const int frames = rounds;
+  RenderConfig c = config;
+  c.width = std::min(c.width, probe_size);
+  c.height = std::min(c.height, probe_size);
+  PathChoice choice;
+  choice.how = "probe";
+  choice.candidates = path_candidates(r.session().info(), r.rendered_volume(c.downsample).storage);
+  // Warm-up (kernel build, layout upload) of each candidate, then rounds of one frame per candidate, so a
+  // spell of host load touches every candidate alike; each keeps its fastest frame.
+  auto use = [&](const PathCandidate& cand) {
+    r.packet = cand.packet;
+    r.path = cand.path;
+  };
+  auto attempt = [&](PathCandidate& cand, const RenderConfig& fc) {
+    try {
+      use(cand);
+      return r.render(fc).kernel_ms;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::Runtime && e.kind() != ErrorKind::Input) throw;
+      cand.error = e.what();
+    } catch (const cl::Error& e) {
+      cand.error = std::string(e.what()) + " (" + device::cl_error_name(e.err()) + ")";
+    }
+    return 0.0;
+  };
+  for (auto& cand : choice.candidates) {
+    use(cand);
+    if (r.volume_path(c) != cand.path || r.packet_width(c) != cand.packet) cand.error = "not available for this configuration";
+    else attempt(cand, c);
+    cand.min_ms = std::numeric_limits<double>::infinity();
+  }
+  for (int f = 0; f < frames; ++f)
+    for (auto& cand : choice.candidates) {
+      if (!cand.error.empty()) continue;
+      RenderConfig fc = c;
+      fc.rotate_y_deg += f;
+      const double ms = attempt(cand, fc);
+      if (cand.error.empty()) cand.min_ms = std::min(cand.min_ms, ms);
+    }
+  double best = std::numeric_limits<double>::infinity();
+  for (auto& cand : choice.candidates) {
+    if (!cand.error.empty()) {
+      cand.min_ms = 0;
+      continue;
+    }
+    if (cand.min_ms < best) best = cand.min_ms, choice.packet = cand.packet, choice.path = cand.path;
+  }
+  if (!std::isfinite(best)) throw Error(ErrorKind::Runtime, "no kernel variant could render the probe frame");
+  r.packet = choice.packet;
+  r.path = choice.path;
+  r.release_other_paths(choice.path);
+  return choice;
+}
+
+PathChoice current_path(const Renderer& r, const RenderConfig& config) {
+  PathChoice choice;
+  choice.packet = r.packet_width(config);
+  choice.path = r.volume_path(config);
+  choice.how = r.packet >= 0 || r.path ? "requested" : "default";
+  return choice;
+}
+
+}  // namespace volperf::render
