@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 
 #include "core/error.hpp"
 #include "core/util.hpp"
@@ -155,13 +154,9 @@ bool Renderer::packed_tf(const RenderConfig& c) const {
   return finite_;
 }
 
-int Renderer::table_entries(const RenderConfig& c) const {
-  if (packet_width(c) && c.mode == Mode::Dvr && packed_tf(c)) {
-    static const int n = std::getenv("VOLPERF_PACKED_TF") ? std::atoi(std::getenv("VOLPERF_PACKED_TF")) : kernel_table_size;
-    return n;
-  }
-  return kernel_table_size;
-}
+// The packed table has the float table's entries: 1024 or 256 measured no faster (issue 18) and would
+// loosen the image bound.
+int Renderer::table_entries(const RenderConfig&) const { return kernel_table_size; }
 
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
 
