@@ -42,6 +42,14 @@ TEST_CASE("volperf render --json reports timing, samples, memory and the referen
   CHECK(j["memory_bytes"]["total"].get<double>() >= j["memory_bytes"]["volume"].get<double>());
   CHECK(j["visible_bricks"].get<int>() > 0);
   CHECK(j["valid"] == true);
+  // The start-up probe's choice is the path the frames used, with every candidate's time.
+  const auto& k = j["kernel"];
+  CHECK(k["path_choice"]["how"] == "probe");
+  CHECK(k["path_choice"]["volume_path"] == k["volume_path"]);
+  CHECK(k["path_choice"]["variant"] == k["variant"]);
+  CHECK(k["path_choice"]["probe"].size() >= 2);
+  CHECK(k["bytes_per_voxel"].get<int>() >= 1);
+  CHECK(j["memory_bytes"]["volume"].get<double>() <= double(k["bytes_per_voxel"].get<int>()) * 24 * 24 * 20 + 8);
   const std::string image = volperf::test::read_file(png);
   REQUIRE(image.size() > 8);
   CHECK(image.substr(1, 3) == "PNG");

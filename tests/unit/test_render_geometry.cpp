@@ -190,9 +190,11 @@ TEST_CASE("device memory is accounted for", "[render]") {
   renderer.render(c);
   const auto m = renderer.memory();
   const int lanes = renderer.packet_width(c);
-  CHECK(m.volume == vol.voxel_count() * (lanes ? 4 : 1));  // packed footprints are 32 bits per voxel
+  // The layout's bytes per voxel (CPU default: y-pairs, 2 per uint8 voxel) and 8 bytes of padding.
+  const auto path = renderer.volume_path(c);
+  CHECK(m.volume == vol.voxel_count() * std::uint64_t(render::bytes_per_voxel(path, vol.storage)) + 8);
   CHECK(m.image == 32u * 32u * 16u);
-  CHECK(m.transfer_function == 4096u * 16u);
+  CHECK(m.transfer_function == 4096u * (lanes ? 8u : 16u));  // the packet kernel's entries are unorm16 RGBA
   CHECK(m.bricks == renderer.brick_grid(1, 16).count() * 4);
   CHECK(m.total() == m.volume + m.bricks + m.image + m.transfer_function + m.counters);
 }

@@ -83,7 +83,7 @@ TEST_CASE("every kernel variant and volume path matches the CPU reference in eve
               {{16, VolumePath::Pairs}, {16, VolumePath::Plain}, {0, VolumePath::Plain}, {0, VolumePath::Image}});
 }
 
-TEST_CASE("16-bit volumes: plain and image paths match the reference; pairs falls back to plain", "[render][paths]") {
+TEST_CASE("16-bit volumes: plain and image paths match the reference, pairs falls back to plain", "[render][paths]") {
   const auto vol = test::wavy_volume({28, 24, 20}, true);
   check_paths(vol, {{16, VolumePath::Plain}, {0, VolumePath::Plain}, {0, VolumePath::Image}});
   render::Renderer renderer(test::render_session(), vol);
