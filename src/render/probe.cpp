@@ -70,14 +70,24 @@ PathChoice probe_paths(Renderer& r, const RenderConfig& config, int probe_size, 
       const double ms = attempt(cand, fc);
       if (cand.error.empty()) cand.min_ms = std::min(cand.min_ms, ms);
     }
-  double best = std::numeric_limits<double>::infinity();
+  // The device type's default (CPU: packet + pairs for uint8, else scalar + plain) is kept unless another
+  // candidate is faster by kProbeMargin: on a loaded host a few small frames cannot tell closer timings
+  // apart, and a wrong switch to a layout with more gathers costs more than the margin.
+  constexpr double kProbeMargin = 0.9;
+  r.packet = -1;
+  r.path.reset();
+  const int default_packet = r.packet_width(c);
+  const VolumePath default_path = r.volume_path(c);
+  double best = std::numeric_limits<double>::infinity(), default_ms = best;
   for (auto& cand : choice.candidates) {
     if (!cand.error.empty()) {
       cand.min_ms = 0;
       continue;
     }
+    if (cand.packet == default_packet && cand.path == default_path) default_ms = cand.min_ms;
     if (cand.min_ms < best) best = cand.min_ms, choice.packet = cand.packet, choice.path = cand.path;
   }
+  if (std::isfinite(default_ms) && best > kProbeMargin * default_ms) choice.packet = default_packet, choice.path = default_path;
   if (!std::isfinite(best)) throw Error(ErrorKind::Runtime, "no kernel variant could render the probe frame");
   r.packet = choice.packet;
   r.path = choice.path;

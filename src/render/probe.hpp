@@ -1,7 +1,8 @@
 #pragma once
 // The start-up probe that picks a device's kernel variant and volume path by measurement: every candidate
 // (packet or scalar kernel x plain, pairs or image, as the device and voxel type allow) renders the same
-// small frame, and the fastest by its minimum kernel time is kept. The choice and the timings go into the
+// small frame, and the fastest by its minimum kernel time is kept (the device type's default unless
+// another candidate is at least 10 % faster). The choice and the timings go into the
 // run's provenance, so timings of different paths are never mixed unknowingly.
 #include <string>
 #include <vector>
@@ -32,7 +33,7 @@ std::vector<PathCandidate> path_candidates(const device::DeviceInfo& info, volum
 
 // Times each candidate on `config` at (at most) probe_size x probe_size pixels: one warm-up frame each, then
 // `rounds` rounds of one frame per candidate (alternating, so host load touches all alike), the fastest
-// frame per candidate. Sets the renderer's packet and path to the fastest and drops the other layouts.
+// frame per candidate. Sets the renderer's packet and path to the choice and drops the other layouts.
 PathChoice probe_paths(Renderer& renderer, const RenderConfig& config, int probe_size = 128, int rounds = 5);
 
 // What the renderer uses for `config` without a probe (how = "requested" when packet or path were set).

@@ -108,7 +108,7 @@ TEST_CASE("random voxels through the pairs layout and the image path match the r
   }
 }
 
-TEST_CASE("the probe times every candidate, keeps the fastest and holds only its layout", "[render][paths]") {
+TEST_CASE("the probe times every candidate, keeps the fastest (or the default within 10 %) and holds only its layout", "[render][paths]") {
   const auto vol = test::wavy_volume({32, 32, 32});
   render::Renderer renderer(test::render_session(), vol);
   const auto c = test::small_config(Mode::Dvr, 32);
@@ -127,7 +127,11 @@ TEST_CASE("the probe times every candidate, keeps the fastest and holds only its
     return x.packet == choice.packet && x.path == choice.path;
   });
   REQUIRE(chosen != choice.candidates.end());
-  CHECK(chosen->min_ms == best);
+  render::Renderer plain_renderer(test::render_session(), vol);
+  const auto deflt = render::current_path(plain_renderer, c);  // no packet or path set: the device's default
+  CHECK(deflt.how == "default");
+  if (choice.packet == deflt.packet && choice.path == deflt.path) CHECK(chosen->min_ms <= best / 0.9);
+  else CHECK(chosen->min_ms == best);
   CHECK(renderer.packet_width(c) == choice.packet);
   CHECK(renderer.volume_path(c) == choice.path);
   CHECK(renderer.memory().volume == std::uint64_t(render::bytes_per_voxel(choice.path, vol.storage)) * vol.voxel_count() +
