@@ -89,12 +89,21 @@ cl::Buffer upload_pairs(device::Session& s, const volume::Volume& v, std::uint64
   }
 }
 
-std::vector<cl_ulong> pack_unorm16(const std::vector<float>& rgba) {
-  std::vector<cl_ulong> out(rgba.size() / 4, 0);
-  for (std::size_t i = 0; i < out.size(); ++i)
+TfTable kernel_tf_table(std::vector<float> rgba, bool packed) {
+  TfTable t;
+  if (!packed) {
+    t.rgba = std::move(rgba);
+    return t;
+  }
+  const std::size_t n = rgba.size() / 4;
+  t.packed.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
     for (int ch = 0; ch < 4; ++ch)
-      out[i] |= cl_ulong(std::lround(std::clamp(double(rgba[4 * i + ch]), 0.0, 1.0) * 65535.0)) << (16 * ch);
-  return out;
+      t.packed[i] |= cl_ulong(std::lround(std::clamp(double(rgba[4 * i + ch]), 0.0, 1.0) * 65535.0)) << (16 * ch);
+  std::size_t first = 0;
+  while (first < n && (t.packed[first] >> 48) == 0) ++first;
+  t.floor = first == 0 ? -1.0f : first == n ? 2.0f : float((double(first) - 0.5) / double(n - 1));
+  return t;
 }
 
 cl::Image3D upload_image(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {

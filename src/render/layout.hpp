@@ -28,8 +28,17 @@ int bytes_per_voxel(VolumePath path, volume::ValueType storage);
 cl::Buffer upload_plain(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
 // uint8 y-pairs: word i = voxel i | voxel (x, min(y + 1, ny - 1), z) << 8, plus padding.
 cl::Buffer upload_pairs(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
-// A float RGBA table (4 per entry, 0..1) as one 64-bit word per entry: unorm16, R in the low bits.
-std::vector<cl_ulong> pack_unorm16(const std::vector<float>& rgba);
+// The transfer-function table a kernel reads: float RGBA (4 per entry), or packed as one 64-bit word per
+// entry (unorm16, R in the low bits) with `floor`, the value below which every entry read is transparent
+// (entry(s) = round(s * (n - 1)) < first opaque entry  <=>  s < (first - 0.5) / (n - 1); -1 if none is).
+struct TfTable {
+  std::vector<float> rgba;
+  std::vector<cl_ulong> packed;
+  float floor = -1;
+  const void* data() const { return packed.empty() ? static_cast<const void*>(rgba.data()) : packed.data(); }
+  std::size_t bytes() const { return packed.empty() ? rgba.size() * sizeof(float) : packed.size() * sizeof(cl_ulong); }
+};
+TfTable kernel_tf_table(std::vector<float> rgba, bool packed);
 cl::Image3D upload_image(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
 
 }  // namespace volperf::render

@@ -193,21 +193,10 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   const std::string tf_key =
       util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step) + (packed ? "|unorm16" : "")));
   if (tf_key != tf_key_) {
-    const std::vector<float> table = c.tf.kernel_table(table_entries(c), c.step);
-    if (packed) {
-      const std::vector<cl_ulong> entries = pack_unorm16(table);
-      // entry(s) = round(s * (n - 1)) < first  <=>  s < (first - 0.5) / (n - 1)
-      const std::size_t n = entries.size();
-      std::size_t first = 0;
-      while (first < n && (entries[first] >> 48) == 0) ++first;
-      tf_floor_ = first == 0 ? -1.0f : first == n ? 2.0f : float((double(first) - 0.5) / double(n - 1));
-      tf_bytes_ = entries.size() * sizeof(cl_ulong);
-      tf_buffer_ = upload(ctx, entries.data(), tf_bytes_, "transfer-function table");
-    } else {
-      tf_floor_ = -1.0f;
-      tf_bytes_ = table.size() * sizeof(float);
-      tf_buffer_ = upload(ctx, table.data(), tf_bytes_, "transfer-function table");
-    }
+    const TfTable t = kernel_tf_table(c.tf.kernel_table(table_entries(c), c.step), packed);
+    tf_floor_ = t.floor;
+    tf_bytes_ = t.bytes();
+    tf_buffer_ = upload(ctx, t.data(), tf_bytes_, "transfer-function table");
     tf_key_ = tf_key;
   }
   if (pixels != image_pixels_) {
@@ -242,8 +231,9 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
 
   std::string opts = build_options(c);
   if (options.counters) opts += " -D COUNTERS";
-  cl::Kernel kernel = lanes ? cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast_packet.cl"}, opts),
-                                         "raycast_packet")
+  const std::vector<std::string> packet_files = {"kernels/raycast_common.h", "kernels/raycast_packet_sample.h",
+                                                 "kernels/raycast_packet.cl"};
+  cl::Kernel kernel = lanes ? cl::Kernel(session_.program(packet_files, opts), "raycast_packet")
                             : cl::Kernel(session_.program({"kernels/raycast_common.h", "kernels/raycast.cl"}, opts),
                                          "raycast");
   int arg = 0;

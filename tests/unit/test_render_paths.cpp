@@ -140,3 +140,24 @@ TEST_CASE("the probe times every candidate, keeps the fastest (or the default wi
   CHECK(j["volume_path"] == render::to_string(choice.path));
   CHECK(j["probe"].size() == choice.candidates.size());
 }
+
+TEST_CASE("the packed table's transparent floor is where its first opaque entry starts", "[render][paths]") {
+  const auto ramp = scene::preset("ramp").kernel_table(4096, 1.0);
+  const auto t = render::kernel_tf_table(ramp, true);
+  REQUIRE(t.packed.size() == 4096);
+  CHECK(t.bytes() == 4096u * 8u);
+  // ramp: alpha is 0 up to 0.25 (point values of src/scene/transfer_function.cpp), then rises.
+  CHECK(t.floor == Approx(0.25).margin(1.0 / 4095));
+  for (int i = 0; i < 4096; ++i) {
+    const double s = i / 4095.0;
+    const bool opaque = (t.packed[i] >> 48) != 0;
+    if (s < t.floor) CHECK_FALSE(opaque);
+    if (s > t.floor + 1.0 / 4095) CHECK(opaque);
+  }
+  CHECK(render::kernel_tf_table(ramp, false).floor == -1.0f);  // the float table is always read
+  CHECK(render::kernel_tf_table(scene::preset("opaque").kernel_table(4096, 1.0), true).floor == Approx(0.5).margin(1.0 / 4095));
+  const scene::TransferFunction everywhere("everywhere", {{0, 1, 1, 1, 0.5}, {1, 1, 1, 1, 0.5}});
+  CHECK(render::kernel_tf_table(everywhere.kernel_table(4096, 1.0), true).floor == -1.0f);  // no entry is transparent
+  const scene::TransferFunction nowhere("nowhere", {{0, 1, 1, 1, 0}, {1, 1, 1, 1, 0}});
+  CHECK(render::kernel_tf_table(nowhere.kernel_table(4096, 1.0), true).floor > 1.0f);  // every entry is
+}
