@@ -2,117 +2,10 @@
 // covers a tile of TILE_W x (PACKET / TILE_W) pixels; lanes keep their own ray state (sample index, brick, DDA)
 // under masks, and the loops run while any lane is active. The maths is that of raycast.cl.
 //
-// Volume layout: one 32-bit word per voxel holding the voxels a trilinear sample reads from one z slice,
-// so a sample is 2 gathers (uchar: the 2x2 footprint x, x+1, y, y+1) or 4 gathers (ushort: x, x+1)
-// instead of 8 scattered byte loads. Built by the host (Renderer), 4 bytes per voxel.
+// Types, layouts and sampling: raycast_packet_sample.h.
 
-#if PACKET == 16
-typedef float16 vf;
-typedef int16 vi;
-typedef uint16 vu;
-#define VF convert_float16
-#define AS_VI as_int16
-#define VI convert_int16
-#define LANES (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
-#define GATHER(T, p, i)                                                                                   \
-  (T##16)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7], p[(i).s8], \
-          p[(i).s9], p[(i).sa], p[(i).sb], p[(i).sc], p[(i).sd], p[(i).se], p[(i).sf])
-#define VSTORE vstore16
-// any() of a mask by OR-folding halves: the built-in compiles to a chain of per-lane tests here.
-#define ANY(m) any_fold8((m).lo | (m).hi)
-#elif PACKET == 8
-typedef float8 vf;
-typedef int8 vi;
-typedef uint8 vu;
-#define VF convert_float8
-#define AS_VI as_int8
-#define VI convert_int8
-#define LANES (int8)(0, 1, 2, 3, 4, 5, 6, 7)
-#define GATHER(T, p, i) (T##8)(p[(i).s0], p[(i).s1], p[(i).s2], p[(i).s3], p[(i).s4], p[(i).s5], p[(i).s6], p[(i).s7])
-#define VSTORE vstore8
-#define ANY(m) any_fold8(m)
-#else
-#error PACKET must be 8 or 16
-#endif
-#ifndef TILE_W
-#define TILE_W 4  // lanes per image row in a work-item's tile (a power of two)
-#endif
-#define TILE_H (PACKET / TILE_W)
-
-#ifdef MODE_ISO
-#error iso mode uses raycast.cl
-#endif
-
-#define INLINE inline __attribute__((always_inline))
-
-INLINE int any_fold8(int8 m) {
-  const int4 a = m.lo | m.hi;
-  const int2 b = a.lo | a.hi;
-  return (b.x | b.y) < 0;
-}
-
-INLINE vf lerp(vf a, vf b, vf t) { return fma(t, b - a, a); }
-
-INLINE vi word_index(int4 dims, vi x, vi y, vi z) { return (z * dims.y + y) * dims.x + x; }
-
-// Values at (x, y, z) (voxel coordinates inside the box), normalised to 0..1, for every lane.
-INLINE vf sample_packet(__global const uint* vol, int4 dims, vf x, vf y, vf z) {
-#ifdef SAMPLE_NEAREST
-  const vi i = word_index(dims, clamp(VI(x + 0.5f), 0, dims.x - 1), clamp(VI(y + 0.5f), 0, dims.y - 1),
-                          clamp(VI(z + 0.5f), 0, dims.z - 1));
-#ifdef VOXEL_USHORT
-  return VF(GATHER(uint, vol, i) & 0xffffu) * VOXEL_SCALE;
-#else
-  return VF(GATHER(uint, vol, i) & 0xffu) * VOXEL_SCALE;
-#endif
-#else
-  const vi ix = clamp(VI(x), 0, dims.x - 2), iy = clamp(VI(y), 0, dims.y - 2), iz = clamp(VI(z), 0, dims.z - 2);
-  const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
-#ifdef VOXEL_USHORT
-  const vu w00 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w10 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz));
-  const vu w01 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
-  const vu w11 = GATHER(uint, vol, word_index(dims, ix, iy + 1, iz + 1));
-  const vf c00 = lerp(VF(w00 & 0xffffu), VF(w00 >> 16), fx), c10 = lerp(VF(w10 & 0xffffu), VF(w10 >> 16), fx);
-  const vf c01 = lerp(VF(w01 & 0xffffu), VF(w01 >> 16), fx), c11 = lerp(VF(w11 & 0xffffu), VF(w11 >> 16), fx);
-#else
-  const vu w0 = GATHER(uint, vol, word_index(dims, ix, iy, iz)), w1 = GATHER(uint, vol, word_index(dims, ix, iy, iz + 1));
-  const vf c00 = lerp(VF(w0 & 0xffu), VF((w0 >> 8) & 0xffu), fx);
-  const vf c10 = lerp(VF((w0 >> 16) & 0xffu), VF(w0 >> 24), fx);
-  const vf c01 = lerp(VF(w1 & 0xffu), VF((w1 >> 8) & 0xffu), fx);
-  const vf c11 = lerp(VF((w1 >> 16) & 0xffu), VF(w1 >> 24), fx);
-#endif
-  return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz) * VOXEL_SCALE;
-#endif
-}
-
-#ifdef SHADING
-// Blinn-Phong with a headlight from central differences, as in raycast.cl; writes the colour factor and
-// the specular term per lane.
-INLINE void shade_packet(__global const uint* vol, int4 dims, float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
-                         vf rz, vf* lit, vf* spec) {
-  const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
-  const vf gx = (sample_packet(vol, dims, fmin(x + 1.0f, hx), y, z) - sample_packet(vol, dims, fmax(x - 1.0f, 0.0f), y, z)) *
-                (0.5f * inv_spacing.x);
-  const vf gy = (sample_packet(vol, dims, x, fmin(y + 1.0f, hy), z) - sample_packet(vol, dims, x, fmax(y - 1.0f, 0.0f), z)) *
-                (0.5f * inv_spacing.y);
-  const vf gz = (sample_packet(vol, dims, x, y, fmin(z + 1.0f, hz)) - sample_packet(vol, dims, x, y, fmax(z - 1.0f, 0.0f))) *
-                (0.5f * inv_spacing.z);
-  const vf len = sqrt(gx * gx + gy * gy + gz * gz);
-  // Light and viewer at the eye: the half vector is the view direction, and two-sided means |n . v|.
-  const vf n_dot_v = fabs(gx * rx + gy * ry + gz * rz) / fmax(len, 1e-30f);
-  const vi flat = !(len > 1e-6f);
-  *lit = select(KA + KD * n_dot_v, (vf)(1.0f), flat);
-  vf s = n_dot_v * n_dot_v;  // ^2
-  s = s * s;                 // ^4
-  s = s * s;                 // ^8
-  s = s * s;                 // ^16
-  s = s * s;                 // ^32 = SHININESS
-  *spec = select(KS * s, (vf)(0.0f), flat);
-}
-#endif
-
-__kernel void raycast_packet(__global const uint* vol, const int4 dims, __global const int* brick_visible,
-                             const int4 brick_dims, __global const float* tf, __global float4* image,
+__kernel void raycast_packet(__global const uchar* vol, const int4 dims, __global const int* brick_visible,
+                             const int4 brick_dims, __global const tf_entry_t* tf, __global float4* image,
                              const int width, const int height, const float4 eye, const float4 forward,
                              const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
                              __global uint4* counters, __global uchar* touched) {
@@ -235,12 +128,26 @@ __kernel void raycast_packet(__global const uint* vol, const int4 dims, __global
     n_samples -= active;
     const vi counts = active & (s >= prm.noise);
 #if defined(MODE_DVR)
+#ifdef TF_PACKED
+    // Lanes below the table's transparent floor read entries of zero opacity: when no lane is above it,
+    // the read is left out (every sample is still taken; this is not empty-space skipping).
+    const vi above = counts & (s >= prm.tf_floor);
+    if (ANY(above)) {
+      const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1);
+      const vul q = GATHER(ulong, tf, entry);
+      const vu lo = VU(q), hi = VU(q >> 32);
+      const vf a = select((vf)(0.0f), VF(hi >> 16) * (1.0f / 65535.0f), above);
+      const vi visible = above & (hi > 0xffffu);
+      vf cr = VF(lo & 0xffffu) * (1.0f / 65535.0f), cg = VF(lo >> 16) * (1.0f / 65535.0f),
+         cb = VF(hi & 0xffffu) * (1.0f / 65535.0f);
+#else
     const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1) * 4;
     const vf a = select((vf)(0.0f), GATHER(float, tf, entry + 3), counts);
     // A bit test rather than a > 0: fast-math compares may drop NaN, which must reach the image.
     const vi visible = counts & (AS_VI(a) != 0);
     if (ANY(visible)) {  // the colour is only fetched when some lane composites something
       vf cr = GATHER(float, tf, entry), cg = GATHER(float, tf, entry + 1), cb = GATHER(float, tf, entry + 2);
+#endif
 #ifdef SHADING
       vf lit, spec;
       shade_packet(vol, dims, inv_spacing, x, y, z, rx, ry, rz, &lit, &spec);

@@ -68,6 +68,8 @@ void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config
       return;
     }
     t.counters = counted.counters;
+    t.kernel_variant = renderer.packet_width(config) ? "packet" : "scalar";
+    t.volume_path = render::to_string(renderer.volume_path(config));
     t.summary = stats::summarize(t.samples_ms);
     t.outliers = stats::outliers(t.samples_ms);
   });
@@ -108,6 +110,8 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
     r.bricks_visited = std::int64_t(t.counters->bricks_visited);
     if (t.counters->working_set_bytes) r.working_set_bytes = std::int64_t(*t.counters->working_set_bytes);
   }
+  if (!t.kernel_variant.empty()) r.kernel_variant = t.kernel_variant;
+  if (!t.volume_path.empty()) r.volume_path = t.volume_path;
   r.samples_ms = t.samples_ms;
   r.sample_outliers = t.outliers;
   store::insert_config_result(db, r);

@@ -1,0 +1,44 @@
+#pragma once
+// How the ray-casting kernels read a volume: its device layout ("volume path"). Each path is a trade of
+// device memory against work per sample, so the one a run used is recorded with it (render --json,
+// the collector's config_result.volume_path) and timings of different paths are told apart.
+//   plain  the voxels as stored: 1 (uint8) or 2 (uint16) bytes per voxel; the packet kernel gathers a
+//          voxel and its +x neighbour per 32-bit word, 4 gathers per trilinear sample.
+//   pairs  uint8 only, packet kernel only: 2 bytes per voxel, each 16-bit word a voxel and its +y
+//          neighbour, so one unaligned 32-bit word is a slice's 2x2 footprint: 2 gathers per sample.
+//   image  scalar kernel only, on devices with image support: a 3D image (R, unorm8/unorm16) read
+//          through the texture units with the sampler's filtering; 1 or 2 bytes per voxel.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "device/session.hpp"
+#include "volume/volume.hpp"
+
+namespace volperf::render {
+
+enum class VolumePath { Plain, Pairs, Image };
+
+std::string to_string(VolumePath path);               // plain, pairs, image
+VolumePath parse_volume_path(const std::string& text);  // throws std::invalid_argument
+// Device bytes per voxel of a path for a voxel type (buffers add 8 bytes of padding in all).
+int bytes_per_voxel(VolumePath path, volume::ValueType storage);
+
+// The voxels as stored plus 8 zero bytes, so a 32-bit word read at the last voxel stays in the buffer.
+cl::Buffer upload_plain(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
+// uint8 y-pairs: word i = voxel i | voxel (x, min(y + 1, ny - 1), z) << 8, plus padding.
+cl::Buffer upload_pairs(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
+// The transfer-function table a kernel reads: float RGBA (4 per entry), or packed as one 64-bit word per
+// entry (unorm16, R in the low bits) with `floor`, the value below which every entry read is transparent
+// (entry(s) = round(s * (n - 1)) < first opaque entry  <=>  s < (first - 0.5) / (n - 1); -1 if none is).
+struct TfTable {
+  std::vector<float> rgba;
+  std::vector<cl_ulong> packed;
+  float floor = -1;
+  const void* data() const { return packed.empty() ? static_cast<const void*>(rgba.data()) : packed.data(); }
+  std::size_t bytes() const { return packed.empty() ? rgba.size() * sizeof(float) : packed.size() * sizeof(cl_ulong); }
+};
+TfTable kernel_tf_table(std::vector<float> rgba, bool packed);
+cl::Image3D upload_image(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
+
+}  // namespace volperf::render
