@@ -70,7 +70,7 @@ plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Volum
   }
   if (!o.model.empty()) {
     try {
-      if (!model::make_model(o.model)->handles(model::Scheme::Logo))
+      if (!model::make_model(o.model)->handles(model::Scheme::UnseenGpu))
         fail_usage("--model " + o.model + " cannot predict an unseen GPU");
     } catch (const std::invalid_argument& e) {
       fail_usage(std::string("--model: ") + e.what());

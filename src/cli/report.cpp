@@ -116,8 +116,8 @@ void run_summary(const Globals& g, const ReportOptions& o) {
                            : o.format == "html" ? report::summary_html(summary)
                                                 : report::summary_markdown(summary);
   const std::string path = write_report(o.out, "summary", o.format, text);
-  const auto* logo = summary.best(model::Scheme::Logo);
-  const auto* lovo = summary.best(model::Scheme::Lovo);
+  const auto* logo = summary.best(model::Scheme::UnseenGpu);
+  const auto* lovo = summary.best(model::Scheme::UnseenVolume);
   if (g.json) {
     print_json({{"path", path},
                 {"devices", summary.data.devices.size()},
@@ -165,9 +165,9 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
 void setup(CLI::App& parent, Globals& g) {
   CLI::App* report = parent.add_subcommand("report", "Reports: the collection (summary) and the models' cross-validated accuracy (logo, lovo)");
   report->require_subcommand(1, 1);
-  add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::Logo);
+  add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::UnseenGpu);
   add_scheme(report, g, "lovo", "Leave one workload out: how well each model predicts an unseen volume or size",
-             model::Scheme::Lovo);
+             model::Scheme::UnseenVolume);
   add_scheme(report, g, "transfer",
              "Devices of one type predicted from another (--from cpu --to gpu): each fold holds out one workload's "
              "timings on the target type, as a workload measured on the source type only",

@@ -77,7 +77,7 @@ struct FoldResult {
 FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fold, const FitContext& c,
                    bool applicable) {
   FoldResult out;
-  out.info.held_out = c.selection == Scheme::Logo ? data.devices[std::size_t(fold.group)].name
+  out.info.held_out = c.selection == Scheme::UnseenGpu ? data.devices[std::size_t(fold.group)].name
                                                    : data.workloads[std::size_t(fold.group)].name;
   const auto start = Clock::now();
   std::vector<double> predicted(fold.test.size(), missing), inner;

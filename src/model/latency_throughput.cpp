@@ -80,7 +80,7 @@ class LatencyThroughput : public Model {
            "form (linear, power law, nearest size) chosen by nested leave-one-workload-out CV";
   }
   std::vector<std::string> feature_set() const override { return {"size", "log_size", "nearest_size"}; }
-  bool handles(Scheme scheme) const override { return scheme == Scheme::Lovo; }
+  bool handles(Scheme scheme) const override { return scheme == Scheme::UnseenVolume; }
 
   void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext&) override {
     cells_.clear();

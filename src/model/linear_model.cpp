@@ -17,7 +17,7 @@ std::vector<std::string> LinearModel::feature_set() const {
 
 bool LinearModel::handles(Scheme scheme) const {
   using P = LinearSpec::Pool;
-  if (scheme == Scheme::Lovo) return spec_.pool == P::All || spec_.pool == P::AbsorbFamily;
+  if (scheme == Scheme::UnseenVolume) return spec_.pool == P::All || spec_.pool == P::AbsorbFamily;
   return true;  // Transfer: a per-workload fit sees the held-out workload on the source devices only
 }
 

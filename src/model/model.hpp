@@ -18,8 +18,10 @@
 namespace volperf::model {
 
 enum class Scheme {
-  Logo,      // leave one GPU (device) out: the unseen-GPU question
-  Lovo,      // leave one volume (workload) out: the unseen-input question
+  // The CLI and reports call the first two `logo` and `lovo` (report logo|lovo).
+  UnseenGpu,     // leave one GPU (device) out: the unseen-GPU question
+  UnseenVolume,  // leave one workload out: a collected volume, or an imported table's workload (one
+                 // kernel at one size); the unseen-volume question
   Transfer,  // devices of one type predicted from another (CPU to GPU): each fold holds out the
              // target-type timings of one workload, so the workload is known on source devices only
 };
@@ -55,7 +57,7 @@ class FoldMemo {
 struct FitContext {
   FitContext() = default;
   FitContext(Scheme scheme) : selection(scheme) {}  // NOLINT: a scheme is a context (fit(data, rows, {scheme}))
-  Scheme selection = Scheme::Logo;  // the inner cross-validation that chooses features
+  Scheme selection = Scheme::UnseenGpu;  // the inner cross-validation that chooses features
   // Transfer: the device types trained from and predicted (Device::device_type).
   std::string from_type = "cpu", to_type = "gpu";
   // Every inner fold refitted from scratch instead of the shortcuts (rank updates, cached designs):
@@ -76,7 +78,7 @@ class Model {
   virtual std::string description() const = 0;
   // The features the model may use (fixed ones, or the pool cross-validation chooses from).
   virtual std::vector<std::string> feature_set() const = 0;
-  // Whether its form can predict at all under this scheme (a per-workload model cannot do Lovo).
+  // Whether its form can predict at all under this scheme (a per-workload model cannot do UnseenVolume).
   virtual bool handles(Scheme scheme) const = 0;
   virtual void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext& context) = 0;
   // Milliseconds, or NaN where the fitted model has nothing to say about this pair.

@@ -135,7 +135,7 @@ class NearestGpu : public Model {
     all.insert(all.end(), correction_pool.begin(), correction_pool.end());
     return all;
   }
-  bool handles(Scheme scheme) const override { return scheme == Scheme::Logo; }
+  bool handles(Scheme scheme) const override { return scheme == Scheme::UnseenGpu; }
 
   void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext& context) override {
     train_ = collect(data, rows);

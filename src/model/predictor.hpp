@@ -3,7 +3,7 @@
 // are not in the data (a catalog GPU, a volume not yet rendered), and the model's cross-validated
 // error distribution for prediction intervals.
 //
-//   auto p = model::Predictor::train("nearest-gpu", data, model::Scheme::Logo);
+//   auto p = model::Predictor::train("nearest-gpu", data, model::Scheme::UnseenGpu);
 //   model::Device gpu{.name = "RX 7900 XT", .vendor = "AMD", .vendor_bandwidth_gbs = 800, ...};
 //   double ms = p.predict_ms(gpu, data.workloads[w]);
 //   auto band = p.interval(ms, 0.8);  // 80 % of held-out errors fell inside
@@ -31,9 +31,9 @@ Interval interval_from_log_errors(const std::vector<double>& sorted_log_errors, 
 class Predictor {
  public:
   // Fits `model` on all rows and cross-validates it under `error_scheme` (the question the planner
-  // asks: an unseen GPU is Logo, an unseen volume Lovo). Throws std::invalid_argument for unknown
+  // asks: an unseen GPU is UnseenGpu, an unseen volume UnseenVolume). Throws std::invalid_argument for unknown
   // models or a scheme the model cannot answer.
-  static Predictor train(const std::string& model, const Dataset& data, Scheme error_scheme = Scheme::Logo);
+  static Predictor train(const std::string& model, const Dataset& data, Scheme error_scheme = Scheme::UnseenGpu);
 
   const std::string& model_name() const { return name_; }
   std::vector<std::string> kept_features() const { return model_->kept_features(); }

@@ -11,7 +11,7 @@ namespace volperf::model {
 using Pool = LinearSpec::Pool;
 
 std::string to_string(Scheme scheme) {
-  return scheme == Scheme::Logo ? "logo" : scheme == Scheme::Lovo ? "lovo" : "transfer";
+  return scheme == Scheme::UnseenGpu ? "logo" : scheme == Scheme::UnseenVolume ? "lovo" : "transfer";
 }
 
 namespace {

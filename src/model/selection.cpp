@@ -31,8 +31,8 @@ std::vector<double> log_errors(const std::vector<double>& predicted, const std::
 int group_of(const Dataset& data, std::size_t row, const FitContext& context) {
   const auto& o = data.rows[row];
   switch (context.selection) {
-    case Scheme::Logo: return o.device;
-    case Scheme::Lovo: return o.workload;
+    case Scheme::UnseenGpu: return o.device;
+    case Scheme::UnseenVolume: return o.workload;
     case Scheme::Transfer:
       return data.devices[std::size_t(o.device)].device_type == context.to_type ? o.workload : -1;
   }

@@ -76,7 +76,7 @@ Validation cross_validate(const std::string& model, const Dataset& data, Scheme 
 
 std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
   std::vector<std::vector<std::string>> choices;
-  if (scheme == Scheme::Lovo) {
+  if (scheme == Scheme::UnseenVolume) {
     for (const char* volume : {"res", "size", "log_size", "log_res", "fill"})  // Table 4.7 (and fill, 4.8)
       choices.push_back({"bw", "cores", volume});
     choices.push_back({"bw", "cores", "log_res", "log_size"});
@@ -104,7 +104,7 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
       }
       if (!available) continue;
       LinearSpec spec{"ablation", "", log_time,
-                      scheme == Scheme::Lovo ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
+                      scheme == Scheme::UnseenVolume ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
       FitContext context{scheme};
       context.intervals = false;  // the ablation reports errors, not intervals
       const auto v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);

@@ -37,7 +37,7 @@ struct FoldInfo {
 
 struct Summary {
   std::string model;
-  Scheme scheme = Scheme::Logo;
+  Scheme scheme = Scheme::UnseenGpu;
   bool applicable = true;             // the model's form can predict under this scheme at all
   std::size_t rows = 0, predicted = 0;
   double median_rel_error = missing, mean_rel_error = missing;
@@ -85,8 +85,8 @@ struct AblationRow {
   std::vector<FoldInfo> folds;
 };
 
-// Lovo: the unseen-volume model's volume and device feature choices (Tables 4.7, 4.8) in linear and log
-// time; Logo: the unseen-GPU model's device feature choices. Choices whose features the data lack
+// UnseenVolume: the unseen-volume model's volume and device feature choices (Tables 4.7, 4.8) in linear and log
+// time; UnseenGpu: the unseen-GPU model's device feature choices. Choices whose features the data lack
 // (e.g. resolution and fill for imported kernels) are left out.
 std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme);
 

@@ -119,7 +119,7 @@ class WorkRates : public Model {
            "volumes; a volume's time is its frames' mean; terms by nested leave-one-volume-out CV";
   }
   std::vector<std::string> feature_set() const override { return {"rays", "samples", "working_set"}; }
-  bool handles(Scheme scheme) const override { return scheme == Scheme::Lovo; }
+  bool handles(Scheme scheme) const override { return scheme == Scheme::UnseenVolume; }
 
   void fit(const Dataset& data, const std::vector<std::size_t>& rows, const FitContext&) override {
     cells_.clear();

@@ -14,7 +14,7 @@ namespace volperf::plan {
 
 struct CrossValidated {
   std::string model;
-  model::Scheme scheme = model::Scheme::Logo;
+  model::Scheme scheme = model::Scheme::UnseenGpu;
   std::size_t rows = 0, predicted = 0;
   double median_rel_error = model::missing, mean_rel_error = model::missing;
   double coverage_80 = model::missing;  // held-out rows inside their inner-fold 80 % interval

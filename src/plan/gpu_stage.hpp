@@ -62,6 +62,13 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
                         const TimesByKey& times, const model::Workload& request);
 const std::vector<std::string>& transfer_candidates();
 
+// The candidate with the lowest median error among those that predict at least 90 % of the held-out
+// rows, or null.
+const CrossValidated* best_of(const std::vector<CrossValidated>& cvs);
+// A cross-validation as the error source a plan names in basis.errors (the caller adds the description).
+ErrorSource error_source(const CrossValidated& cv, const std::string& kind, const std::string& transfer,
+                         const std::string& data, std::size_t devices);
+
 // Candidates the planner chooses from on the >= 3 GPU path, in registry terms.
 const std::vector<std::string>& model_candidates();
 

@@ -52,7 +52,8 @@ ModelScore score_of(const CrossValidated& cv) {
   return {cv.model, cv.median_rel_error, cv.predicted, cv.rows, cv.from_cache};
 }
 
-// The lowest median error among candidates that predict at least 90 % of the held-out rows.
+}  // namespace
+
 const CrossValidated* best_of(const std::vector<CrossValidated>& cvs) {
   const CrossValidated* best = nullptr;
   for (const auto& cv : cvs) {
@@ -62,7 +63,22 @@ const CrossValidated* best_of(const std::vector<CrossValidated>& cvs) {
   return best;
 }
 
-}  // namespace
+ErrorSource error_source(const CrossValidated& cv, const std::string& kind, const std::string& transfer,
+                         const std::string& data, std::size_t devices) {
+  ErrorSource e;
+  e.kind = kind;
+  e.transfer = transfer;
+  e.coverage_80 = cv.coverage_80;
+  e.model = cv.model;
+  e.data = data;
+  e.devices = devices;
+  e.timings = cv.rows;
+  e.errors = cv.log_errors.size();
+  e.median_rel_error = cv.median_rel_error;
+  e.from_cache = cv.from_cache;
+  e.cv_ms = cv.cv_ms;
+  return e;
+}
 
 const std::vector<std::string>& model_candidates() {
   static const std::vector<std::string> names = {"nearest-gpu", "loglog-unseen-gpu", "pooled-loglog",
@@ -76,7 +92,7 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   s.method = "model";
   std::vector<CrossValidated> cvs;
   for (const auto& name : forced ? std::vector<std::string>{*forced} : model_candidates()) {
-    cvs.push_back(cache.get(name, gpus, model::Scheme::Logo, "raycast-gpu"));
+    cvs.push_back(cache.get(name, gpus, model::Scheme::UnseenGpu, "raycast-gpu"));
     s.candidates.push_back(score_of(cvs.back()));
   }
   const CrossValidated* best = forced ? &cvs.front() : best_of(cvs);
@@ -91,18 +107,8 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   s.model = best->model;
   s.validated = true;
   s.band = ErrorBand(best->log_errors);
-  ErrorSource e;
-  e.kind = "cv";
-  e.transfer = "gpu-to-gpu";
-  e.coverage_80 = best->coverage_80;
-  e.model = best->model;
-  e.data = "collected ray-caster timings of the measured GPUs";
-  e.devices = gpus.devices.size();
-  e.timings = best->rows;
-  e.errors = best->log_errors.size();
-  e.median_rel_error = best->median_rel_error;
-  e.from_cache = best->from_cache;
-  e.cv_ms = best->cv_ms;
+  ErrorSource e = error_source(*best, "cv", "gpu-to-gpu", "collected ray-caster timings of the measured GPUs",
+                               gpus.devices.size());
   e.description = best->model + " held out one of " + std::to_string(e.devices) + " measured GPUs at a time: " +
                   std::to_string(e.errors) + " ray-caster predictions";
   s.sources.push_back(e);
@@ -126,7 +132,7 @@ GpuStage model_stage(CvCache& cache, const model::Dataset& gpus, const TimesByKe
   std::shared_ptr<model::Model> fitted = model::make_model(s.model);
   std::vector<std::size_t> all(data->rows.size());
   std::iota(all.begin(), all.end(), 0);
-  fitted->fit(*data, all, {model::Scheme::Logo});
+  fitted->fit(*data, all, {model::Scheme::UnseenGpu});
 
   // Catalog GPUs have vendor bandwidth only; give them the measured share the measured GPUs achieve.
   std::vector<double> efficiency;

@@ -59,7 +59,7 @@ void add_proxy(const store::Database& db, CvCache& cache, GpuStage& s, bool from
                     (std::isfinite(t.coverage_80_unwidened) ? std::to_string(int(std::lround(100 * t.coverage_80_unwidened))) : "-") + " %; coverage_80 is that check "
                     "with the widening chosen without the CPU checked)";
   } else {
-    const auto cv = cache.get("naive-ratio", external, model::Scheme::Logo, "external-gpu");
+    const auto cv = cache.get("naive-ratio", external, model::Scheme::UnseenGpu, "external-gpu");
     s.band = ErrorBand(cv.log_errors);
     e.transfer = "gpu-to-gpu";
     e.model = "naive-ratio";

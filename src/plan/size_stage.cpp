@@ -118,7 +118,7 @@ VolumeStep volume_step_by_size(CvCache& cache, const model::Dataset& data, const
       fit = model::make_model(size_model);
       std::vector<std::size_t> all(data.rows.size());
       std::iota(all.begin(), all.end(), 0);
-      fit->fit(data, all, {model::Scheme::Lovo});
+      fit->fit(data, all, {model::Scheme::UnseenVolume});
     }
     auto g = [&](double bytes) {
       model::Workload at = request;
@@ -134,7 +134,7 @@ VolumeStep volume_step_by_size(CvCache& cache, const model::Dataset& data, const
   }
 
   if (out.used_fit) {
-    const auto cv = cache.get(size_model, data, model::Scheme::Lovo, "raycast-size");
+    const auto cv = cache.get(size_model, data, model::Scheme::UnseenVolume, "raycast-size");
     set_volume_error(out, cv, size_model, "size fit", "form " + fit->kept_features().front(),
                      "collected ray-caster timings, leave one volume out", data.devices.size());
     out.summary = std::string(size_model) + " size fit, form " + fit->kept_features().front();

@@ -49,12 +49,8 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
     s.candidates.push_back({cvs.back().model, cvs.back().median_rel_error, cvs.back().predicted, cvs.back().rows,
                             cvs.back().from_cache});
   }
-  const CrossValidated* best = nullptr;
-  for (const auto& cv : cvs)
-    if (std::isfinite(cv.median_rel_error) && double(cv.predicted) >= 0.9 * double(cv.rows) && !cv.log_errors.empty() &&
-        (!best || cv.median_rel_error < best->median_rel_error))
-      best = &cv;
-  if (!best) {
+  const CrossValidated* best = best_of(cvs);
+  if (!best || best->log_errors.empty()) {
     s.warnings.push_back("no model predicts 90 % of the imported GPU timings from CPU timings; scaling by bandwidth instead");
     return s;
   }
@@ -85,18 +81,8 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
   s.model = best->model;
   s.validated = false;  // measured on other kernels' transfers, not on ray casting
   s.band = ErrorBand(best->log_errors);
-  ErrorSource e;
-  e.kind = "transfer-cv";
-  e.transfer = "cpu-to-gpu";
-  e.model = best->model;
-  e.coverage_80 = best->coverage_80;
-  e.data = "imported CPU and GPU timings (not ray casting)";
-  e.devices = external.devices.size();
-  e.timings = best->rows;
-  e.errors = best->log_errors.size();
-  e.median_rel_error = best->median_rel_error;
-  e.from_cache = best->from_cache;
-  e.cv_ms = best->cv_ms;
+  ErrorSource e = error_source(*best, "transfer-cv", "cpu-to-gpu", "imported CPU and GPU timings (not ray casting)",
+                               external.devices.size());
   e.description = "CPU to GPU: " + best->model + " trained on " + std::to_string(cpus) + " imported CPUs and " +
                   std::to_string(gpus) + " GPUs, each imported workload's GPU timings held out in turn (" +
                   std::to_string(e.errors) + " predictions of other kernels, not of ray casting)";

@@ -22,7 +22,7 @@ VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const
   const auto fit = model::make_model(work_model);
   std::vector<std::size_t> all(data.rows.size());
   std::iota(all.begin(), all.end(), 0);
-  fit->fit(data, all, {model::Scheme::Lovo});
+  fit->fit(data, all, {model::Scheme::UnseenVolume});
   std::string terms;
   for (const auto& t : fit->kept_features()) terms += (terms.empty() ? "" : " + ") + t;
   for (std::size_t d = 0; d < data.devices.size(); ++d) {
@@ -47,7 +47,7 @@ VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const
   }
   if (!out.used_fit) return out;
 
-  const auto cv = cache.get(work_model, data, model::Scheme::Lovo, "raycast-work");
+  const auto cv = cache.get(work_model, data, model::Scheme::UnseenVolume, "raycast-work");
   set_volume_error(out, cv, work_model, "work fit", terms,
                    "collected ray-caster timings and counted work, leave one volume out", data.devices.size());
   out.summary = std::string(work_model) + " work fit (" + terms + ") on the file's estimated work";

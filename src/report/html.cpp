@@ -20,7 +20,7 @@ td.n{text-align:right}th{background:#f3f3f3}details{margin:.5em 0}figure{margin:
 figcaption{font-size:13px;color:#555;max-width:760px}.note{color:#555;font-size:13px})";
 
 // The thesis model answering this question, for the comparison plots.
-std::string thesis_model(model::Scheme s) { return s == model::Scheme::Lovo ? "thesis-unseen-volume" : "thesis-unseen-gpu"; }
+std::string thesis_model(model::Scheme s) { return s == model::Scheme::UnseenVolume ? "thesis-unseen-volume" : "thesis-unseen-gpu"; }
 
 std::vector<const model::Validation*> compared(const Report& r) {
   std::vector<const model::Validation*> out;
@@ -53,10 +53,10 @@ svg::BarChart summary_chart(const Report& r) {
   return c;
 }
 
-// Median error per held-out group (device for Logo, workload family for Lovo) for the compared models.
+// Median error per held-out group (device for UnseenGpu, workload family for UnseenVolume) for the compared models.
 svg::BarChart per_group_chart(const Report& r) {
   const auto& d = *r.data;
-  const bool logo = r.scheme == model::Scheme::Logo;
+  const bool logo = r.scheme == model::Scheme::UnseenGpu;
   svg::BarChart c;
   c.title = logo ? "Median relative error per held-out GPU" : "Median relative error per workload family";
   c.y_label = "median relative error (%)";

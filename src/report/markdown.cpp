@@ -60,7 +60,7 @@ std::string to_markdown(const Report& r) {
 
   if (!r.ablation.empty()) {
     s << "\n## Feature ablation (thesis Tables 4.7 and 4.8)\n\n"
-      << (r.scheme == model::Scheme::Lovo ? "The unseen-volume model (one OLS fit across devices and workloads)"
+      << (r.scheme == model::Scheme::UnseenVolume ? "The unseen-volume model (one OLS fit across devices and workloads)"
                                           : "The unseen-GPU model (one OLS fit per workload)")
       << " with each feature choice; train and test R^2 are medians over the folds (test R^2 of one fold: its "
          "held-out predictions against the measurements, as the thesis scores a volume).\n\n"

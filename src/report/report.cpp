@@ -26,13 +26,13 @@ std::string fixed(double value, int decimals) {
 std::string title(const Report& r) {
   if (r.scheme == model::Scheme::Transfer)
     return "Transfer: predicting " + r.to_type + " devices from timings on " + r.from_type + " devices";
-  return r.scheme == model::Scheme::Logo ? "Leave one GPU out: predicting an unseen GPU"
+  return r.scheme == model::Scheme::UnseenGpu ? "Leave one GPU out: predicting an unseen GPU"
                                          : "Leave one workload out: predicting an unseen volume or input size";
 }
 
 std::string how_to_read(const Report& r) {
-  const std::string held = r.scheme == model::Scheme::Logo   ? "one GPU (device)"
-                           : r.scheme == model::Scheme::Lovo ? "one workload (volume, or one kernel size)"
+  const std::string held = r.scheme == model::Scheme::UnseenGpu   ? "one GPU (device)"
+                           : r.scheme == model::Scheme::UnseenVolume ? "one workload (volume, or one kernel size)"
                                                              : "the " + r.to_type + " timings of one workload (its " +
                                                                    r.from_type + " timings stay in training, as a "
                                                                    "workload measured on " + r.from_type + "s only)";

@@ -12,7 +12,7 @@
 namespace volperf::report {
 
 struct Report {
-  model::Scheme scheme = model::Scheme::Logo;
+  model::Scheme scheme = model::Scheme::UnseenGpu;
   std::string from_type, to_type;  // Transfer: the device types trained from and predicted
   std::string database, filter;    // where the data came from
   std::string generated_at, tool_version;

@@ -52,14 +52,14 @@ Provenance load_provenance(const store::Database& db) {
 }
 
 const model::Validation* Summary::find(model::Scheme scheme, const std::string& name) const {
-  for (const auto& v : scheme == model::Scheme::Logo ? logo : lovo)
+  for (const auto& v : scheme == model::Scheme::UnseenGpu ? logo : lovo)
     if (v.summary.model == name) return &v;
   return nullptr;
 }
 
 const model::Validation* Summary::best(model::Scheme scheme) const {
   const model::Validation* best = nullptr;
-  for (const auto& v : scheme == model::Scheme::Logo ? logo : lovo) {
+  for (const auto& v : scheme == model::Scheme::UnseenGpu ? logo : lovo) {
     if (v.summary.model == "naive-ratio" || v.summary.predicted < 0.9 * double(v.summary.rows)) continue;
     if (!best || v.summary.median_rel_error < best->summary.median_rel_error) best = &v;
   }
@@ -109,13 +109,13 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
                   std::to_string(workloads) + ".";
   for (const auto& name : o.models) {
     const auto m = model::make_model(name);
-    if (s.logo_note.empty() && m->handles(model::Scheme::Logo)) {
+    if (s.logo_note.empty() && m->handles(model::Scheme::UnseenGpu)) {
       log::progress("leave one GPU out: " + name);
-      s.logo.push_back(model::cross_validate(name, s.data, model::Scheme::Logo));
+      s.logo.push_back(model::cross_validate(name, s.data, model::Scheme::UnseenGpu));
     }
-    if (s.lovo_note.empty() && m->handles(model::Scheme::Lovo)) {
+    if (s.lovo_note.empty() && m->handles(model::Scheme::UnseenVolume)) {
       log::progress("leave one volume out: " + name);
-      s.lovo.push_back(model::cross_validate(name, s.data, model::Scheme::Lovo));
+      s.lovo.push_back(model::cross_validate(name, s.data, model::Scheme::UnseenVolume));
     }
   }
   log::progress_done();

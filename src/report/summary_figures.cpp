@@ -10,7 +10,7 @@
 namespace volperf::report {
 namespace {
 
-std::string scheme_words(model::Scheme s) { return s == model::Scheme::Logo ? "GPU held out" : "volume held out"; }
+std::string scheme_words(model::Scheme s) { return s == model::Scheme::UnseenGpu ? "GPU held out" : "volume held out"; }
 
 double relative(double predicted, double measured) {
   return std::isfinite(predicted) && measured > 0 ? std::fabs(predicted - measured) / measured : NAN;
@@ -64,9 +64,9 @@ Comparison compare_volume(const Summary& s, int workload) {
   // The best unseen-volume model (the thesis's Fig. 4.9 question), the thesis model, the best unseen-GPU model.
   std::vector<std::pair<model::Scheme, const model::Validation*>> shown;
   std::set<std::string> seen;
-  for (auto [scheme, v] : {std::pair{model::Scheme::Lovo, s.best(model::Scheme::Lovo)},
-                           std::pair{model::Scheme::Lovo, s.find(model::Scheme::Lovo, "thesis-unseen-volume")},
-                           std::pair{model::Scheme::Logo, s.best(model::Scheme::Logo)}})
+  for (auto [scheme, v] : {std::pair{model::Scheme::UnseenVolume, s.best(model::Scheme::UnseenVolume)},
+                           std::pair{model::Scheme::UnseenVolume, s.find(model::Scheme::UnseenVolume, "thesis-unseen-volume")},
+                           std::pair{model::Scheme::UnseenGpu, s.best(model::Scheme::UnseenGpu)}})
     if (v && seen.insert(v->summary.model + model::to_string(scheme)).second) shown.emplace_back(scheme, v);
   const char* colors[] = {"#0072B2", "#009E73", "#CC79A7"};  // never the measured bars' colour
   for (std::size_t i = 0; i < shown.size(); ++i) {
@@ -133,7 +133,7 @@ svg::BarChart error_per_gpu_by_model(const Summary& s, model::Scheme scheme) {
   c.y_max = 200;
   const auto devices = devices_in_order(s);
   for (int d : devices) c.categories.push_back(s.device_label(d));
-  for (const auto& v : scheme == model::Scheme::Logo ? s.logo : s.lovo) {
+  for (const auto& v : scheme == model::Scheme::UnseenGpu ? s.logo : s.lovo) {
     std::map<int, std::vector<double>> errors;
     for (const auto& p : v.predictions)
       if (std::isfinite(p.rel_error)) errors[s.data.rows[p.row].device].push_back(p.rel_error);

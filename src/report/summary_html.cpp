@@ -70,16 +70,16 @@ std::string summary_html(const Summary& r) {
   }
 
   s << "<h2>Relative error per GPU</h2>\n";
-  if (const auto* best = r.best(model::Scheme::Logo)) {
+  if (const auto* best = r.best(model::Scheme::UnseenGpu)) {
     figure(s, "id=\"fig-4-11\"", svg::render(error_per_gpu_by_volume(r, *best)),
            "One bar per volume; the best unseen-GPU model by median error.");
     table(s, error_table(r, *best));
   }
   if (!r.logo.empty())
-    figure(s, "id=\"fig-error-logo\"", svg::render(error_per_gpu_by_model(r, model::Scheme::Logo)),
+    figure(s, "id=\"fig-error-logo\"", svg::render(error_per_gpu_by_model(r, model::Scheme::UnseenGpu)),
            "Median over the device's volumes, each model fitted without that device.");
   if (!r.lovo.empty())
-    figure(s, "id=\"fig-error-lovo\"", svg::render(error_per_gpu_by_model(r, model::Scheme::Lovo)),
+    figure(s, "id=\"fig-error-lovo\"", svg::render(error_per_gpu_by_model(r, model::Scheme::UnseenVolume)),
            "Median over the device's volumes, each model fitted without the volume it predicts.");
   if (r.logo.empty() && r.lovo.empty()) s << "<p>No model could be cross-validated on this collection.</p>\n";
 

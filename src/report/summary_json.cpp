@@ -50,8 +50,8 @@ nlohmann::json summary_json(const Summary& s) {
     devices.push_back({{"name", d.name}, {"type", d.type}, {"vendor", d.vendor}, {"fingerprint", d.fingerprint},
                        {"measured_bandwidth_gbs", json_number(d.measured_bandwidth_gbs)},
                        {"measured_fp32_gflops", json_number(d.measured_fp32_gflops)}});
-  const auto* best_logo = s.best(model::Scheme::Logo);
-  const auto* best_lovo = s.best(model::Scheme::Lovo);
+  const auto* best_logo = s.best(model::Scheme::UnseenGpu);
+  const auto* best_lovo = s.best(model::Scheme::UnseenVolume);
   return {{"database", s.database},
           {"generated_at", s.generated_at},
           {"tool_version", s.tool_version},

@@ -44,7 +44,7 @@ std::string summary_markdown(const Summary& r) {
     s << "### " << volume_label(r.data.workloads[std::size_t(w)]) << "\n\n";
     table(s, comparison_table(r, w));
   }
-  if (const auto* best = r.best(model::Scheme::Logo)) {
+  if (const auto* best = r.best(model::Scheme::UnseenGpu)) {
     s << "## Relative error per GPU, " << best->summary.model << ", GPU held out (thesis Fig. 4.11)\n\n";
     table(s, error_table(r, *best));
   }

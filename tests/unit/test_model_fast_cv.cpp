@@ -62,7 +62,7 @@ bool close(double a, double b) {
 int compare_fast_and_exact(const Dataset& d) {
   int compared = 0;
   for (const auto& name : model_names())
-    for (Scheme scheme : {Scheme::Logo, Scheme::Lovo, Scheme::Transfer}) {
+    for (Scheme scheme : {Scheme::UnseenGpu, Scheme::UnseenVolume, Scheme::Transfer}) {
       if (!make_model(name)->handles(scheme)) continue;
       FitContext fast{scheme}, exact{scheme};
       exact.exact_refits = true;
@@ -119,7 +119,7 @@ TEST_CASE("an interval is made of the inner folds' errors only, never of the row
   for (std::size_t r = 0; r < d.rows.size(); ++r)
     if (d.rows[r].device == 6 && d.rows[r].workload == 2) planted = r, d.rows[r].time_ms *= 50;
   for (const char* name : {"loglog-unseen-gpu", "nearest-gpu", "naive-ratio"}) {
-    const Validation v = cross_validate(name, d, Scheme::Logo);
+    const Validation v = cross_validate(name, d, Scheme::UnseenGpu);
     INFO(name);
     bool found = false;
     for (const auto& p : v.predictions) {

@@ -71,13 +71,13 @@ TEST_CASE("thesis unseen-volume model predicts a negative time for a small volum
   const Dataset d = memory_bound_volumes();
   auto thesis = make_model("thesis-unseen-volume");
   const auto train = rows_where(d, [](const Observation& o) { return o.workload != 0; });  // v18 unseen
-  thesis->fit(d, train, {Scheme::Lovo});
+  thesis->fit(d, train, {Scheme::UnseenVolume});
   CHECK(thesis->kept_features() == std::vector<std::string>{"bw", "cores", "log_size"});
   double lowest = INFINITY;
   for (const auto& device : d.devices) lowest = std::min(lowest, thesis->predict_ms(device, d.workloads[0]));
   CHECK(lowest < 0);
   auto better = make_model("latency-throughput");
-  better->fit(d, train, {Scheme::Lovo});
+  better->fit(d, train, {Scheme::UnseenVolume});
   for (const auto& device : d.devices) CHECK(better->predict_ms(device, d.workloads[0]) > 0);
 }
 
@@ -86,10 +86,10 @@ TEST_CASE("thesis unseen-GPU model predicts a negative time for a much faster GP
   const auto train = rows_where(d, [](const Observation& o) { return o.device < 5; });
   const Device fast = gpu("fast", "NVIDIA", 3000, 4000, 1200);
   auto thesis = make_model("thesis-unseen-gpu");
-  thesis->fit(d, train, {Scheme::Logo});
+  thesis->fit(d, train, {Scheme::UnseenGpu});
   CHECK(thesis->predict_ms(fast, d.workloads[5]) < 0);
   auto loglog = make_model("loglog-unseen-gpu");
-  loglog->fit(d, train, {Scheme::Logo});
+  loglog->fit(d, train, {Scheme::UnseenGpu});
   const double p = loglog->predict_ms(fast, d.workloads[5]);
   CHECK(p > 0);
   CHECK(p == Approx(0.05 + d.workloads[5].bytes / (1e6 * 3000)).epsilon(0.25));  // and close to the truth
@@ -99,8 +99,8 @@ TEST_CASE("on the AIWC GPUs the better models beat the thesis models, overall an
   TempDir dir;
   const Dataset d = aiwc(dir);
   REQUIRE(d.devices.size() == 11);
-  const auto thesis_gpu = cross_validate("thesis-unseen-gpu", d, Scheme::Logo).summary;
-  const auto nearest = cross_validate("nearest-gpu", d, Scheme::Logo).summary;
+  const auto thesis_gpu = cross_validate("thesis-unseen-gpu", d, Scheme::UnseenGpu).summary;
+  const auto nearest = cross_validate("nearest-gpu", d, Scheme::UnseenGpu).summary;
   INFO("LOGO median: nearest-gpu " << nearest.median_rel_error << ", thesis " << thesis_gpu.median_rel_error);
   CHECK(nearest.predicted == d.rows.size());
   CHECK(nearest.median_rel_error < thesis_gpu.median_rel_error);
@@ -108,8 +108,8 @@ TEST_CASE("on the AIWC GPUs the better models beat the thesis models, overall an
     INFO(vendor << ": nearest-gpu " << nearest.median_by_vendor.at(vendor) << ", thesis " << error);
     CHECK(nearest.median_by_vendor.at(vendor) < error);
   }
-  const auto thesis_volume = cross_validate("thesis-unseen-volume", d, Scheme::Lovo).summary;
-  const auto latency = cross_validate("latency-throughput", d, Scheme::Lovo).summary;
+  const auto thesis_volume = cross_validate("thesis-unseen-volume", d, Scheme::UnseenVolume).summary;
+  const auto latency = cross_validate("latency-throughput", d, Scheme::UnseenVolume).summary;
   INFO("LOVO median: latency-throughput " << latency.median_rel_error << ", thesis " << thesis_volume.median_rel_error);
   CHECK(latency.median_rel_error < thesis_volume.median_rel_error);
   CHECK(latency.predicted >= 0.95 * double(d.rows.size()));  // only single-size kernels stay unpredictable
@@ -125,8 +125,8 @@ TEST_CASE("nested feature selection never reads the held-out fold", "[model]") {
     if (o.device == held) o.time_ms *= 7.5;
   for (const char* name : {"nearest-gpu", "pooled-loglog"}) {
     auto a = make_model(name), b = make_model(name);
-    a->fit(d, train, {Scheme::Logo});
-    b->fit(scrambled, train, {Scheme::Logo});
+    a->fit(d, train, {Scheme::UnseenGpu});
+    b->fit(scrambled, train, {Scheme::UnseenGpu});
     INFO(name);
     CHECK(a->kept_features() == b->kept_features());
     for (std::size_t w = 0; w < d.workloads.size(); ++w)
@@ -137,7 +137,7 @@ TEST_CASE("nested feature selection never reads the held-out fold", "[model]") {
 TEST_CASE("Predictor: a catalog GPU that is not in the data, with a cross-validated interval", "[model]") {
   TempDir dir;
   const Dataset d = aiwc(dir);
-  const auto p = Predictor::train("nearest-gpu", d, Scheme::Logo);
+  const auto p = Predictor::train("nearest-gpu", d, Scheme::UnseenGpu);
   CHECK(p.relative_errors().size() == d.rows.size());
   CHECK(std::is_sorted(p.log_errors().begin(), p.log_errors().end()));
   const Device catalog = gpu("catalog:gtx1070", "NVIDIA", 256, 1920, 1683);  // GP104 like the GTX 1080
@@ -149,7 +149,7 @@ TEST_CASE("Predictor: a catalog GPU that is not in the data, with a cross-valida
   const auto band = p.interval(ms, 0.8);
   CHECK(band.low_ms < ms);
   CHECK(band.high_ms > ms);
-  CHECK_THROWS_AS(Predictor::train("latency-throughput", d, Scheme::Logo), std::invalid_argument);
+  CHECK_THROWS_AS(Predictor::train("latency-throughput", d, Scheme::UnseenGpu), std::invalid_argument);
   CHECK_THROWS_AS(make_model("no-such-model"), std::invalid_argument);
 }
 

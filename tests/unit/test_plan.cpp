@@ -470,7 +470,7 @@ TEST_CASE("plan's interval is the model's held-out error distribution", "[plan]"
   auto db = store::Database::open(f.db, {.create = false, .read_only = true});
   auto data = model::load_dataset(db, {.source = "collected", .device_type = "gpu", .image_pixels = plan::reference_pixels});
   plan::enrich_from_catalog(data, plan::load_catalog(std::nullopt));
-  const auto v = model::cross_validate(chosen, data, model::Scheme::Logo);
+  const auto v = model::cross_validate(chosen, data, model::Scheme::UnseenGpu);
   std::vector<double> log_errors;
   for (const auto& p : v.predictions)
     if (p.predicted_ms > 0) log_errors.push_back(std::log(p.measured_ms / p.predicted_ms));

@@ -125,7 +125,7 @@ TEST_CASE("a cross-validation longer than a second shows its folds and the time 
   std::string seen;
   double seconds = 0;
   for (int n = 14; n <= 64 && seconds < 2; n = n * 3 / 2) {
-    model::FitContext c{model::Scheme::Logo};
+    model::FitContext c{model::Scheme::UnseenGpu};
     c.exact_refits = true;
     const auto start = std::chrono::steady_clock::now();
     {

@@ -70,7 +70,7 @@ model::Dataset sparse_sample_data() {
 
 TEST_CASE("work-rates per frame: a sample's cost that depends on the view is predicted exactly", "[work]") {
   const auto data = sparse_sample_data();
-  const auto v = model::cross_validate("work-rates", data, model::Scheme::Lovo);
+  const auto v = model::cross_validate("work-rates", data, model::Scheme::UnseenVolume);
   REQUIRE(v.summary.applicable);
   CHECK(v.summary.predicted == data.rows.size());
   CHECK(v.summary.median_rel_error < 1e-6);
@@ -80,7 +80,7 @@ TEST_CASE("work-rates per frame: a sample's cost that depends on the view is pre
   auto means = data;
   for (auto& o : means.rows) o.frames.clear();
   for (auto& w : means.workloads) w.frames.clear();
-  const auto m = model::cross_validate("work-rates", means, model::Scheme::Lovo);
+  const auto m = model::cross_validate("work-rates", means, model::Scheme::UnseenVolume);
   REQUIRE(m.summary.applicable);
   CHECK(m.summary.median_rel_error > 0.02);
 }
@@ -95,8 +95,8 @@ TEST_CASE("work-rates per frame: a refit without a volume never sees that volume
     for (std::size_t r = 0; r < data.rows.size(); ++r)
       if (data.rows[r].workload != held) train.push_back(r);
     auto a = model::make_model("work-rates"), b = model::make_model("work-rates");
-    a->fit(data, train, {model::Scheme::Lovo});
-    b->fit(changed, train, {model::Scheme::Lovo});
+    a->fit(data, train, {model::Scheme::UnseenVolume});
+    b->fit(changed, train, {model::Scheme::UnseenVolume});
     CHECK(a->kept_features() == b->kept_features());
     for (const auto& w : data.workloads) CHECK(a->predict_ms(data.devices[0], w) == b->predict_ms(data.devices[0], w));
     // A workload without frames gets no per-frame answer (a mean has no sampling density).

@@ -51,12 +51,12 @@ std::vector<std::size_t> rows_without(const model::Dataset& d, int workload) {
 
 TEST_CASE("work-rates: exact work-linear times are predicted for every held-out volume", "[work]") {
   const auto data = linear_work_data();
-  const auto v = model::cross_validate("work-rates", data, model::Scheme::Lovo);
+  const auto v = model::cross_validate("work-rates", data, model::Scheme::UnseenVolume);
   REQUIRE(v.summary.applicable);
   CHECK(v.summary.predicted == data.rows.size());
   CHECK(v.summary.median_rel_error < 1e-6);
   for (const auto& f : v.folds) CHECK(f.kept.front() == "launch");
-  CHECK_FALSE(model::make_model("work-rates")->handles(model::Scheme::Logo));
+  CHECK_FALSE(model::make_model("work-rates")->handles(model::Scheme::UnseenGpu));
 }
 
 TEST_CASE("work-rates: a refit without a volume never sees that volume's work", "[work]") {
@@ -69,8 +69,8 @@ TEST_CASE("work-rates: a refit without a volume never sees that volume's work", 
     changed.rows[std::size_t(held)].time_ms *= 300;
     const auto train = rows_without(data, held);
     auto a = model::make_model("work-rates"), b = model::make_model("work-rates");
-    a->fit(data, train, {model::Scheme::Lovo});
-    b->fit(changed, train, {model::Scheme::Lovo});
+    a->fit(data, train, {model::Scheme::UnseenVolume});
+    b->fit(changed, train, {model::Scheme::UnseenVolume});
     CHECK(a->kept_features() == b->kept_features());
     for (std::size_t w = 0; w < data.workloads.size(); ++w)
       CHECK(a->predict_ms(data.devices[0], data.workloads[w]) == b->predict_ms(data.devices[0], data.workloads[w]));
@@ -84,7 +84,7 @@ TEST_CASE("work-rates: rates are non-negative, so no time is negative, and missi
   auto m = model::make_model("work-rates");
   std::vector<std::size_t> all(data.rows.size());
   for (std::size_t r = 0; r < all.size(); ++r) all[r] = r;
-  m->fit(data, all, {model::Scheme::Lovo});
+  m->fit(data, all, {model::Scheme::UnseenVolume});
   model::Workload huge = data.workloads[0];
   huge.samples = 1e12;
   huge.rays = 0;
