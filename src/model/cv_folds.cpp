@@ -12,6 +12,7 @@
 
 #include "core/log.hpp"
 #include "core/stats.hpp"
+#include "model/predictor.hpp"
 #include "model/selection.hpp"
 #include "model/validate.hpp"
 
@@ -101,13 +102,14 @@ FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fo
   out.info.fit_ms = ms_since(start);
   out.info.inner_errors = inner.size();
   const bool enough = inner.size() >= min_interval_errors;
-  const auto band = stats::conformal_band(inner, interval_coverage);
-  const double lo = enough ? band.first : missing, hi = enough ? band.second : missing;
   std::vector<double> measured, errors;
   for (std::size_t k = 0; k < fold.test.size(); ++k) {
     HeldOutPrediction p{fold.test[k], data.rows[fold.test[k]].time_ms, predicted[k], missing, missing, missing};
     if (std::isfinite(p.predicted_ms)) p.rel_error = relative_error(p.predicted_ms, p.measured_ms);
-    if (p.predicted_ms > 0 && std::isfinite(lo)) p.low_ms = p.predicted_ms * std::exp(lo), p.high_ms = p.predicted_ms * std::exp(hi);
+    if (enough) {
+      const Interval i = interval_from_log_errors(inner, p.predicted_ms, interval_coverage);
+      p.low_ms = i.low_ms, p.high_ms = i.high_ms;
+    }
     measured.push_back(p.measured_ms);
     errors.push_back(p.rel_error);
     out.predictions.push_back(p);

@@ -73,20 +73,13 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
   std::map<std::int64_t, int> workload_of_volume;
   std::map<std::string, int> name_uses;
   const auto work = store::collected_volume_work(db, filter.image_pixels, default_collect_pixels);
+  const auto runs = store::collected_frame_work(db);
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<FrameWork>> frames;  // (device id, volume id)
-  std::map<std::int64_t, std::pair<std::vector<FrameWork>, double>> workload_frames;  // one run's, and its scale
-  for (const auto& run : store::collected_frame_work(db)) {
+  std::map<std::int64_t, const store::CollectedFrames*> first_run;                 // by volume id
+  for (const auto& run : runs) {
     auto& points = frames[{run.device_id, run.volume_id}];
-    std::vector<FrameWork> work_only;
-    for (const auto& f : run.frames) {
-      points.push_back({f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, f.ms});
-      work_only.push_back(points.back());
-      work_only.back().ms = missing;
-    }
-    if (!workload_frames.count(run.volume_id) && !run.frames.empty()) {
-      const double scale = filter.image_pixels ? *filter.image_pixels / run.frames.front().pixels : 1.0;
-      workload_frames.emplace(run.volume_id, std::pair(std::move(work_only), std::isfinite(scale) ? scale : 1.0));
-    }
+    points.insert(points.end(), run.frames.begin(), run.frames.end());
+    if (!run.frames.empty()) first_run.emplace(run.volume_id, &run);
   }
   for (const auto& a : store::collected_averages(db, filter.image_pixels, default_collect_pixels)) {
     const int device = devices.get(a.device_id);
@@ -107,9 +100,11 @@ void load_collected(const store::Database& db, const DatasetFilter& filter, Devi
         w.samples = it->second.samples;
         w.working_set = it->second.working_set_bytes;
       }
-      if (auto f = workload_frames.find(volume_id); f != workload_frames.end()) {
-        w.frames = f->second.first;
-        w.frames_scale = f->second.second;
+      if (auto r = first_run.find(volume_id); r != first_run.end()) {
+        w.frames = r->second->frames;  // the work of one run; the times are the rows'
+        for (auto& f : w.frames) f.ms = missing;
+        const double scale = filter.image_pixels ? *filter.image_pixels / w.frames.front().pixels : 1.0;
+        w.frames_scale = std::isfinite(scale) ? scale : 1.0;
       }
       it = workload_of_volume.emplace(volume_id, int(data.workloads.size())).first;
       data.workloads.push_back(std::move(w));

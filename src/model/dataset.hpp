@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "store/database.hpp"
+#include "store/work.hpp"
 
 namespace volperf::model {
 
@@ -26,12 +27,7 @@ struct Device {
 };
 
 // One rendered configuration: its work and, in an Observation, its median time on that device.
-struct FrameWork {
-  double rays = missing, samples = missing, bricks_visited = missing, working_set = missing;
-  double voxels_per_pixel = missing;  // core/footprint.hpp
-  double pixels = missing;
-  double ms = missing;
-};
+using FrameWork = store::FrameWork;
 
 struct Workload {
   std::string name;    // volume name, or the imported workload ("application/kernel/size" for AIWC)

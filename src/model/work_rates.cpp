@@ -34,6 +34,8 @@ struct Point {
   FrameWork work;
 };
 
+using Frames = std::vector<const FrameWork*>;
+
 bool has_work(const Workload& w) { return std::isfinite(w.rays) && std::isfinite(w.samples) && w.rays >= 0 && w.samples >= 0; }
 
 // "rays", "samples", "bricks_visited"; "samples*vpp" and "bricks_visited*vpp" (scaled by the voxels per
@@ -48,12 +50,12 @@ double term_value(const std::string& term, const FrameWork& f) {
   if (term == "samples*log2(1+vpp)") return f.samples * std::log2(1.0 + f.voxels_per_pixel);
   if (term == "bricks_visited*vpp") return f.bricks_visited * f.voxels_per_pixel;
   if (term == "samples*log_ws")
-    return std::isfinite(f.working_set) ? f.samples * std::log2(std::max(f.working_set, 1024.0) / 1024.0)
+    return std::isfinite(f.working_set_bytes) ? f.samples * std::log2(std::max(f.working_set_bytes, 1024.0) / 1024.0)
                                         : std::numeric_limits<double>::quiet_NaN();
   const auto gt = term.find('>');
   if (gt == std::string::npos) throw std::invalid_argument("work-rates: unknown term '" + term + "'");
-  if (!std::isfinite(f.working_set)) return std::numeric_limits<double>::quiet_NaN();
-  return f.working_set > std::stod(term.substr(gt + 1)) ? f.samples : 0.0;
+  if (!std::isfinite(f.working_set_bytes)) return std::numeric_limits<double>::quiet_NaN();
+  return f.working_set_bytes > std::stod(term.substr(gt + 1)) ? f.samples : 0.0;
 }
 
 struct Rates {
@@ -61,22 +63,22 @@ struct Rates {
   bool converged = true;
 };
 
-Rates fit_rates(const std::vector<const Point*>& points, const std::vector<std::string>& terms) {
+Rates fit_rates(const Frames& frames, const std::vector<std::string>& terms) {
   Rates r;
-  const Eigen::Index n = Eigen::Index(points.size()), k = Eigen::Index(terms.size()) + 1;
+  const Eigen::Index n = Eigen::Index(frames.size()), k = Eigen::Index(terms.size()) + 1;
   if (n == 0) return r;
   Eigen::MatrixXd a(n, k);
   Eigen::VectorXd y(n);
   std::vector<std::string> names = {"launch"};
   names.insert(names.end(), terms.begin(), terms.end());
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Point& p = *points[std::size_t(i)];
+    const FrameWork& f = *frames[std::size_t(i)];
     a(i, 0) = 1.0;
     for (Eigen::Index j = 1; j < k; ++j) {
-      const double v = term_value(terms[std::size_t(j - 1)], p.work);
+      const double v = term_value(terms[std::size_t(j - 1)], f);
       a(i, j) = std::isfinite(v) ? v : 0.0;
     }
-    y[i] = p.work.ms;
+    y[i] = f.ms;
   }
   const NnlsFit fit = fit_nnls(a, y, names);
   r.coefficients = fit.coefficients;
@@ -96,17 +98,16 @@ double predict_rates(const Rates& r, const std::vector<std::string>& terms, cons
 }
 
 // A volume's time: the mean of its frames' (or the one mean-work point's) predictions, times `scale`.
-double predict_volume(const Rates& r, const std::vector<std::string>& terms, const std::vector<const Point*>& frames,
-                      double scale = 1) {
+double predict_volume(const Rates& r, const std::vector<std::string>& terms, const Frames& frames, double scale = 1) {
   if (frames.empty()) return missing;
   double sum = 0;
-  for (const Point* p : frames) sum += predict_rates(r, terms, p->work);
+  for (const FrameWork* f : frames) sum += predict_rates(r, terms, *f);
   return scale * sum / double(frames.size());
 }
 
 FrameWork mean_work(const Workload& w) {
   FrameWork f;
-  f.rays = w.rays, f.samples = w.samples, f.working_set = w.working_set;
+  f.rays = w.rays, f.samples = w.samples, f.working_set_bytes = w.working_set;
   return f;
 }
 
@@ -158,7 +159,7 @@ class WorkRates : public Model {
     terms_ = chosen.features;
     converged_ = true;
     for (const auto& [key, points] : cells_) {
-      rates_[key] = fit_rates(pointers(points, -1), terms_);
+      rates_[key] = fit_rates(frames_of(points, [](int) { return true; }), terms_);
       converged_ = converged_ && rates_[key].converged;
     }
     train_r2_ = in_sample_r2();
@@ -168,12 +169,9 @@ class WorkRates : public Model {
     const auto it = rates_.find(device.key);
     if (it == rates_.end()) return missing;
     if (per_frame_) {
-      if (workload.frames.empty()) return missing;
-      std::vector<Point> points;
-      for (const auto& f : workload.frames) points.push_back({-1, f});
-      std::vector<const Point*> ptrs;
-      for (const auto& p : points) ptrs.push_back(&p);
-      return predict_volume(it->second, terms_, ptrs, workload.frames_scale);
+      Frames frames;
+      for (const auto& f : workload.frames) frames.push_back(&f);
+      return predict_volume(it->second, terms_, frames, workload.frames_scale);
     }
     if (!has_work(workload)) return missing;
     return predict_rates(it->second, terms_, mean_work(workload));
@@ -187,21 +185,17 @@ class WorkRates : public Model {
   double train_r2() const override { return train_r2_; }
 
  private:
-  static std::vector<const Point*> pointers(const std::vector<Point>& points, int exclude) {
-    std::vector<const Point*> out;
+  // The frames of the points whose workload `keep` accepts.
+  template <class Keep>
+  static Frames frames_of(const std::vector<Point>& points, Keep keep) {
+    Frames out;
     for (const auto& p : points)
-      if (p.workload != exclude) out.push_back(&p);
+      if (keep(p.workload)) out.push_back(&p.work);
     return out;
   }
-  static std::vector<const Point*> of_workload(const std::vector<Point>& points, int workload) {
-    std::vector<const Point*> out;
-    for (const auto& p : points)
-      if (p.workload == workload) out.push_back(&p);
-    return out;
-  }
-  static double mean_ms(const std::vector<const Point*>& frames) {
+  static double mean_ms(const Frames& frames) {
     double sum = 0;
-    for (const Point* p : frames) sum += p->work.ms;
+    for (const FrameWork* f : frames) sum += f->ms;
     return sum / double(frames.size());
   }
   static std::set<int> workloads_of(const std::vector<Point>& points) {
@@ -216,9 +210,10 @@ class WorkRates : public Model {
     std::vector<double> predicted, measured;
     for (const auto& [key, points] : cells_)
       for (int w : workloads_of(points)) {
-        const auto frames = of_workload(points, w);
-        predicted.push_back(predict_volume(fit_rates(pointers(points, w), terms), terms, frames));
-        measured.push_back(mean_ms(frames));
+        const Frames held = frames_of(points, [w](int v) { return v == w; });
+        const Frames rest = frames_of(points, [w](int v) { return v != w; });
+        predicted.push_back(predict_volume(fit_rates(rest, terms), terms, held));
+        measured.push_back(mean_ms(held));
       }
     return median_relative_error(predicted, measured);
   }
@@ -227,7 +222,7 @@ class WorkRates : public Model {
     std::vector<double> fitted, measured;
     for (const auto& [key, points] : cells_)
       for (int w : workloads_of(points)) {
-        const auto frames = of_workload(points, w);
+        const Frames frames = frames_of(points, [w](int v) { return v == w; });
         fitted.push_back(predict_volume(rates_.at(key), terms_, frames));
         measured.push_back(mean_ms(frames));
       }

@@ -28,7 +28,7 @@ void put(std::string& s, double v) {
 void put(std::string& s, const std::string& v) { s += v + '\x1f'; }
 
 void put_frame(std::string& s, const model::FrameWork& f) {
-  for (double v : {f.rays, f.samples, f.bricks_visited, f.working_set, f.voxels_per_pixel, f.pixels, f.ms}) put(s, v);
+  for (double v : {f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, f.ms}) put(s, v);
 }
 
 }  // namespace

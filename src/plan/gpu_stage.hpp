@@ -65,6 +65,8 @@ const std::vector<std::string>& transfer_candidates();
 // The candidate with the lowest median error among those that predict at least 90 % of the held-out
 // rows, or null.
 const CrossValidated* best_of(const std::vector<CrossValidated>& cvs);
+// A candidate's figures as basis.candidates lists them.
+ModelScore score_of(const CrossValidated& cv);
 // A cross-validation as the error source a plan names in basis.errors (the caller adds the description).
 ErrorSource error_source(const CrossValidated& cv, const std::string& kind, const std::string& transfer,
                          const std::string& data, std::size_t devices);

@@ -48,11 +48,11 @@ struct Ranges {
   }
 };
 
+}  // namespace
+
 ModelScore score_of(const CrossValidated& cv) {
   return {cv.model, cv.median_rel_error, cv.predicted, cv.rows, cv.from_cache};
 }
-
-}  // namespace
 
 const CrossValidated* best_of(const std::vector<CrossValidated>& cvs) {
   const CrossValidated* best = nullptr;

@@ -42,19 +42,6 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
   const std::size_t cpus = count_device_type(external, "cpu"), gpus = count_device_type(external, "gpu");
   if (cpus < 2 || gpus < std::size_t(min_model_gpus)) return s;  // the caller scales by bandwidth
 
-  const model::FitContext context = cpu_to_gpu();
-  std::vector<CrossValidated> cvs;
-  for (const auto& name : transfer_candidates()) {
-    cvs.push_back(cache.get(name, external, context, "external-transfer"));
-    s.candidates.push_back({cvs.back().model, cvs.back().median_rel_error, cvs.back().predicted, cvs.back().rows,
-                            cvs.back().from_cache});
-  }
-  const CrossValidated* best = best_of(cvs);
-  if (!best || best->log_errors.empty()) {
-    s.warnings.push_back("no model predicts 90 % of the imported GPU timings from CPU timings; scaling by bandwidth instead");
-    return s;
-  }
-
   // The training data: the imported timings, and each measured CPU with the requested volume's time.
   auto data = std::make_shared<model::Dataset>(external);
   const int w = int(data->workloads.size());
@@ -64,15 +51,28 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
     const auto t = times.find(d.key);
     if (d.device_type != "cpu" || t == times.end() || !(t->second.ms > 0)) continue;
     model::Device cpu = d;
-    // OpenCL reports no vendor bandwidth for a CPU; the imported CPUs have their data sheets'. The
-    // measured one stands in (a STREAM triad reaches ~70-90 % of the data sheet on server CPUs).
+    // OpenCL reports no vendor bandwidth for a CPU, where the imported CPUs carry their data sheets':
+    // the measured one stands in.
     if (!(cpu.vendor_bandwidth_gbs > 0)) cpu.vendor_bandwidth_gbs = cpu.measured_bandwidth_gbs;
     data->devices.push_back(cpu);
     data->rows.push_back({int(data->devices.size() - 1), w, t->second.ms, {}});
     s.uses_volume_fit = s.uses_volume_fit || t->second.fitted;
     ++anchors;
   }
-  if (anchors == 0) return s;
+  if (anchors == 0) return s;  // nothing to transfer: no cross-validation is run
+
+  const model::FitContext context = cpu_to_gpu();
+  std::vector<CrossValidated> cvs;
+  for (const auto& name : transfer_candidates()) {
+    cvs.push_back(cache.get(name, external, context, "external-transfer"));
+    s.candidates.push_back(score_of(cvs.back()));
+  }
+  const CrossValidated* best = best_of(cvs);
+  if (!best || best->log_errors.empty()) {
+    s.warnings.push_back("no model predicts 90 % of the imported GPU timings from CPU timings; scaling by bandwidth instead");
+    return s;
+  }
+
   std::shared_ptr<model::Model> fitted = model::make_model(best->model);
   std::vector<std::size_t> all(data->rows.size());
   std::iota(all.begin(), all.end(), 0);

@@ -1,6 +1,7 @@
 #pragma once
 // The measured work of collected volumes (schema 9's volume_work view), for the models' work features.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <vector>
@@ -20,12 +21,14 @@ struct VolumeWork {  // NaN where no collected configuration of the volume has t
 std::map<std::int64_t, VolumeWork> collected_volume_work(const Database& db, std::optional<double> image_pixels,
                                                          double default_pixels);
 
-// One collected configuration's counted work and its median time, for models fitted per frame.
+// One rendered configuration: its counted (or, for a requested volume, estimated) work and its median time
+// on the run's device. The models' frame type too (model::FrameWork); NaN where not known.
 struct FrameWork {
-  double rays, samples, bricks_visited, working_set_bytes;  // NaN where the counter was not recorded
-  double voxels_per_pixel;  // core/footprint.hpp, from the configuration and the volume's grid
-  double pixels;            // the configuration's image
-  double ms;                // its median time on the run's device
+  static constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
+  double rays = unknown, samples = unknown, bricks_visited = unknown, working_set_bytes = unknown;
+  double voxels_per_pixel = unknown;  // core/footprint.hpp, from the configuration and the volume's grid
+  double pixels = unknown;            // the configuration's image
+  double ms = unknown;                // unknown for work that was estimated, not timed
 };
 
 struct CollectedFrames {

@@ -48,7 +48,7 @@ model::Dataset sparse_sample_data() {
       fr.rays = 1e5 * (1 + (v + f) % 3);
       fr.samples = 1e6 * (1 + (3 * v + 2 * f) % 7);
       fr.bricks_visited = 1e4 * (1 + (v * f) % 4);
-      fr.working_set = 1e6;
+      fr.working_set_bytes = 1e6;
       fr.voxels_per_pixel = ((v + 2 * f) % 5 < v % 3 + 1) ? 1.5 : 0.5;
       fr.pixels = 65536;
       fr.ms = 0.2 + 1e-6 * fr.rays + 3e-7 * fr.samples * fr.voxels_per_pixel;
