@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/footprint.hpp"
 #include "render/renderer.hpp"
 #include "render_support.hpp"
 #include "render_volumes.hpp"
@@ -159,6 +160,10 @@ TEST_CASE("volumes inspect --work reports the estimate, its options without --wo
   CHECK(w["samples"].get<double>() > 0);
   CHECK(w["working_set_bytes"].get<double>() <= 32 * 32 * 32);
   CHECK(w["estimate_ms"].get<double>() >= 0);
+  // The sampling density of render's default camera (90 degrees, 2 half-extents) over 40 rows.
+  const scene::RenderConfig defaults;
+  CHECK(w["voxels_per_pixel"].get<double>() ==
+        Approx(voxels_per_pixel({32, 32, 32}, {1, 1, 1}, defaults.fov_y_deg, defaults.distance, 40)).epsilon(1e-12));
   const auto seq = nlohmann::json::parse(
       test::run_volperf("--json volumes inspect " + file + " --work --collect-sequence --configs 3 --image 40x40").out)["work"];
   CHECK(seq["frames"] == 3);
