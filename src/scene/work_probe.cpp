@@ -191,15 +191,17 @@ RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& i
         const double n = length / in.dt + entry;
         // Transmittance in log form: one multiply-add per brick instead of a pow.
         const double lt = in.log_transmittance[i], after = log_t + n * lt;
-        // A ray stops on the first sample that reaches the threshold: a whole number of samples.
-        const double taken = in.ert && lt < 0 && after <= in.log_stop
-                                 ? std::min(n, std::ceil((in.log_stop - log_t) / lt - 1e-9))
-                                 : n;
+        // A ray stops on the first sample that reaches the threshold: a whole number of samples. n is an
+        // average over the sample phase and need not be whole, so the ray stops when the threshold is
+        // reached within the brick, even where that sample is the brick's last (taken == n): going on would
+        // start the next brick below the threshold.
+        const bool stop = in.ert && lt < 0 && after <= in.log_stop;
+        const double taken = stop ? std::min(n, std::ceil((in.log_stop - log_t) / lt - 1e-9)) : n;
         out.samples += taken;
         out.composited += taken * in.shown[i];
         out.sample_depth += taken * (t + 0.5 * taken * in.dt);
         if (in.touched) (*in.touched)[i] = 1;
-        stopped = taken < n;
+        stopped = stop;
         log_t = after;
       }
     }

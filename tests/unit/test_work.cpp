@@ -95,6 +95,30 @@ TEST_CASE("work: a dense box without early termination takes floor(L / dt) + 1 s
   CHECK(e.working_set_bytes == double(v.storage_bytes()));
 }
 
+// The estimate's brick segments hold a fractional number of samples (an average over the sample phase), so
+// the sample that reaches the threshold may be a brick's last. The ray must stop there: carried on with its
+// opacity past the threshold into a faint brick, it once added a large negative share of samples there, and
+// a higher threshold could then take fewer samples than a lower one. A dense front slab one brick thick
+// reaches the threshold near its back face; a faint region follows.
+TEST_CASE("work: the estimated samples never fall as the termination threshold rises", "[work]") {
+  const auto v = test::make_volume({64, 64, 64}, [](double, double, double z) { return z >= 47 ? 0.62 : 0.05; });
+  for (const auto& [rx, ry] : std::vector<std::pair<double, double>>{{0, 0}, {10, 5}, {-20, 15}, {25, -30}}) {
+    auto c = config("ramp", true);
+    c.rotate_x_deg = rx;
+    c.rotate_y_deg = ry;
+    double last = 0;
+    for (double threshold = 0.90; threshold < 0.9995; threshold += 0.0025) {
+      c.ert_threshold = threshold;
+      const double samples = estimated(v, c).samples;
+      INFO("rotation " << rx << "," << ry << ", threshold " << threshold);
+      CHECK(samples >= last);
+      last = samples;
+    }
+    c.ert = false;
+    CHECK(estimated(v, c).samples >= last);
+  }
+}
+
 TEST_CASE("work: an opaque box stops every ray on its first sample, in its front bricks", "[work]") {
   const auto v = test::make_volume({32, 32, 32}, [](double, double, double) { return 1.0; });
   const auto c = config("opaque", true);
