@@ -13,6 +13,7 @@
 #include "device/discovery.hpp"
 #include "device/session.hpp"
 #include "frame/frame_store.hpp"
+#include "frame/recompute.hpp"
 #include "frame/report.hpp"
 #include "render/device_fit.hpp"
 #include "store/records.hpp"
@@ -26,11 +27,13 @@ namespace {
 
 struct FrameOptions {
   std::string volume, sequence = "random", image = "512x512", device, csv, terms, form = "auto", statistic = "median";
-  std::string refit;  // a stored frame run to refit instead of measuring
+  std::string refit;      // a stored frame run to refit instead of measuring
+  std::string recompute;  // with refit: the run's volume, to recompute the stored frames' features
   int train = 70, test = -1, repeats = 5, warmup = 1, probe = frame::default_probe_resolution, window = 3;
   double small_change = 0.1;
   std::uint64_t seed = 1;
   bool count = false;
+  bool probe_given = false;
 };
 
 frame::StudyOptions study_options(const FrameOptions& o) {
@@ -215,6 +218,14 @@ void refit_frame(const Globals& g, FrameOptions o) {
   if (r.train.size() < 10 || r.test.size() < 2)
     throw Error(ErrorKind::Input, g.db_path + ": frame run " + uuid + " holds " + std::to_string(r.train.size()) +
                                          " training and " + std::to_string(r.test.size()) + " test frames, too few to refit");
+  if (!o.recompute.empty()) {
+    const volume::Volume source = volume::load(o.recompute);
+    // The run's own probe resolution unless one is given (the features must be those the run would compute).
+    const int probe = o.probe_given ? o.probe : settings.value("probe", o.probe);
+    frame::recompute_features(r.train, source, probe);
+    frame::recompute_features(r.test, source, probe);
+    settings["recomputed_features"] = {{"volume", o.recompute}, {"probe", probe}};
+  }
   frame::analyse(r, s);
   o.volume = settings.value("volume", std::string("?"));
   o.sequence = settings.value("sequence", std::string("?"));
@@ -239,6 +250,10 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--refit", o->refit,
                   "refit a stored frame run (its UUID, or 'latest') with the model options given, without measuring")
       ->excludes(volume);
+  cmd->add_option("--recompute", o->recompute,
+                  "with --refit: recompute the stored frames' features from this volume file (the run's volume) with "
+                  "today's pre-pass, without a device")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--train", o->train, "frames of the random training sequence")->capture_default_str();
   cmd->add_option("--test", o->test, "frames of the test sequence (default 70 random, 144 realistic)");
   cmd->add_option("--sequence", o->sequence, "test sequence: random or realistic")->capture_default_str();
@@ -248,7 +263,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--csv", o->csv, "write every frame (measured, predicted, features) to this CSV file");
   cmd->add_option("--repeats", o->repeats, "timed renders per configuration (the median is used)")->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "untimed renders per configuration first")->capture_default_str();
-  cmd->add_option("--probe", o->probe, "feature pre-pass rays along the larger image side")->capture_default_str();
+  auto* probe = cmd->add_option("--probe", o->probe, "feature pre-pass rays along the larger image side")->capture_default_str();
   cmd->add_option("--statistic", o->statistic, "a configuration's time: median of the repeats, or min (for a loaded machine)")
       ->capture_default_str();
   cmd->add_flag("--count-samples", o->count, "one more, untimed render per frame with the kernel's counters (CSV/JSON diagnostics)");
@@ -258,7 +273,9 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--window", o->window, "error correction: residuals averaged (0: off)")->capture_default_str();
   cmd->add_option("--small-change", o->small_change, "error correction: largest feature change, as a fraction of its training range")
       ->capture_default_str();
-  cmd->callback([&g, o] {
+  cmd->callback([&g, o, probe] {
+    o->probe_given = probe->count() > 0;
+    if (!o->recompute.empty() && o->refit.empty()) fail_usage("frame: --recompute needs --refit RUN");
     if (!o->refit.empty()) return refit_frame(g, *o);
     if (o->volume.empty()) fail_usage("frame: --volume FILE is required (or --refit RUN to refit stored frames)");
     run_frame(g, *o);

@@ -10,7 +10,7 @@ const std::array<std::string, feature_count>& feature_names() {
   static const std::array<std::string, feature_count> names = {
       "rot_x",     "rot_y",    "depth",      "footprint",   "alpha",           "thickness",
       "visible_fraction", "distance", "megapixels", "est_samples", "est_samples_ert", "est_brick_steps",
-      "est_composited", "est_sample_spread"};
+      "est_composited", "est_sample_spread", "est_samples_x", "est_samples_y", "est_samples_z"};
   return names;
 }
 
@@ -48,6 +48,7 @@ ProbeResult FeatureProbe::compute(const scene::RenderConfig& c, const std::vecto
   // One pixel of the frame spans t x 2 tan(fov / 2) / height world units at distance t.
   const double voxel = std::min({volume_.spacing[0], volume_.spacing[1], volume_.spacing[2]});
   f[EstSampleSpread] = t.sample_depth * (2 * t.tan_half_fov_y / c.height) / voxel * per_ray / 1e6;
+  for (int a = 0; a < 3; ++a) f[EstSamplesX + a] = t.samples_along[std::size_t(a)] * per_ray / 1e6;
   result.us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -34,6 +34,9 @@ enum Feature : int {
                      // only those; a transparent sample in a visible brick is cheaper)
   EstSampleSpread,   // EstSamplesErt, each sample weighted by the voxels one image pixel spans where it is
                      // taken: rays far apart share fewer cache lines, so a sample costs more when zoomed out
+  EstSamplesX,       // EstSamplesErt, each sample weighted by |its ray's direction| along the volume's x axis:
+  EstSamplesY,       // the neighbouring rays of a packet lie across the view, so how far apart in memory their
+  EstSamplesZ,       // voxels are (x is contiguous, z a slice apart) depends on the view's direction
   feature_count
 };
 

@@ -227,7 +227,8 @@ std::vector<Term> candidate_terms(Form form) {
     // training range (on neghip, exp(0.09 x est_samples) overpredicted the largest test frames by 37 %),
     // so amounts enter the log form only as power laws.
     const bool amount = f == EstSamples || f == EstSamplesErt || f == EstBrickSteps || f == EstComposited ||
-                        f == EstSampleSpread || f == Megapixels;
+                        f == EstSampleSpread || f == EstSamplesX || f == EstSamplesY || f == EstSamplesZ ||
+                        f == Megapixels;
     if (!(form == Form::Log && amount)) out.push_back({f, false});
     if (form == Form::Log && !rotation) out.push_back({f, true});
   }

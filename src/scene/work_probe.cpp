@@ -273,6 +273,7 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
       out.samples += rt.samples;
       out.composited += rt.composited;
       out.sample_depth += rt.sample_depth;
+      for (int a = 0; a < 3; ++a) out.samples_along[std::size_t(a)] += rt.samples * std::abs(d[a]) * inv_norm;
     }
   return out;
 }

@@ -32,6 +32,7 @@ struct ProbeTotals {
   double samples = 0;             // samples until the estimated opacity reaches the ERT threshold
   double composited = 0;          // of those, the expected number with opacity > 0
   double sample_depth = 0;        // sum over those samples of their t
+  std::array<double, 3> samples_along{0, 0, 0};  // those samples, each times |its ray's direction| along x, y, z
   double bricks_visited = 0;      // brick-DDA steps up to that stop (the kernel's bricks_visited)
   double bricks_skipped = 0;      // of those, invisible bricks
   double dt = 0;                  // world length of one step

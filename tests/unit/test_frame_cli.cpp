@@ -86,6 +86,21 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
   CHECK(unknown.exit_code == 3);
   CHECK(unknown.err.find("no frame run '00000000") != std::string::npos);
   CHECK(run_volperf("--db " + db + " frame --refit latest --volume x.nhdr").exit_code == 2);
+
+  // Recomputed from the run's volume with the same pre-pass, the features are those stored: the same fit.
+  const auto again = run_volperf("--db " + db + " --json frame --refit latest --recompute " + vol +
+                                 " --form nonnegative --terms est_samples_ert --window 0");
+  INFO(again.err);
+  REQUIRE(again.exit_code == 0);
+  const auto a = nlohmann::json::parse(again.out);
+  REQUIRE(a["frames"].size() == 20);
+  for (std::size_t i = 0; i < 20; ++i)
+    for (const char* f : {"est_samples_ert", "footprint", "depth", "est_samples_y"})
+      CHECK(a["frames"][i][f].get<double>() == Approx(j["frames"][i][f].get<double>()).epsilon(1e-12));
+  CHECK(a["test_r2"].get<double>() == Approx(k["test_r2"].get<double>()).epsilon(1e-12));
+  CHECK(a["settings"]["recomputed_features"]["probe"] == volperf::frame::default_probe_resolution);
+  CHECK(volperf::test::read_file(db) == before);
+  CHECK(run_volperf("--db " + db + " frame --recompute " + vol).exit_code == 2);  // needs --refit
 }
 
 TEST_CASE("volperf frame prints the summary, cost line and ablation as text", "[frame][cli]") {

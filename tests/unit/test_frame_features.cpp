@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "frame/measure.hpp"
 #include "render/renderer.hpp"
@@ -67,6 +68,36 @@ TEST_CASE("frame features: depth grows and footprint shrinks with distance, zoom
     CHECK(f[frame::Depth] < 1);
     last_depth = f[frame::Depth];
     last_footprint = f[frame::Footprint];
+  }
+}
+
+// Each sample counts once per axis with the share of its ray's unit direction along that axis, so for a
+// narrow field of view the three direction features pick out the axis the camera looks along.
+TEST_CASE("frame features: the direction-weighted samples follow the view's axis", "[frame]") {
+  const auto vol = volume::generate("sphere", {48, 48, 48}, 0);
+  const scene::BrickGrid grid = scene::build_brick_grid(vol, 8);
+  FeatureProbe probe(vol, grid, 32);
+  scene::RenderConfig c = sphere_config(48, 8);
+  c.tf = scene::preset("soft");  // translucent: long rays through the ball
+  c.fov_y_deg = 20;
+  c.distance = 6;
+  const auto visible = scene::brick_visibility(grid, c);
+  // rotate_y 90 turns the eye from +z to +x; rotate_x -90 from +z to +y.
+  const std::vector<std::tuple<double, double, int>> views{{0, 0, frame::EstSamplesZ}, {0, 90, frame::EstSamplesX},
+                                                           {-90, 0, frame::EstSamplesY}};
+  for (const auto& [rx, ry, axis] : views) {
+    c.rotate_x_deg = rx;
+    c.rotate_y_deg = ry;
+    const auto f = probe.compute(c, visible).features;
+    INFO("rotation " << rx << "," << ry);
+    REQUIRE(f[frame::EstSamplesErt] > 0);
+    // |d| <= 1 per axis, and the three shares of a unit vector add up to between 1 and sqrt(3).
+    const double sum = f[frame::EstSamplesX] + f[frame::EstSamplesY] + f[frame::EstSamplesZ];
+    CHECK(sum >= f[frame::EstSamplesErt] * (1 - 1e-12));
+    CHECK(sum <= f[frame::EstSamplesErt] * std::sqrt(3.0));
+    CHECK(f[axis] == Approx(f[frame::EstSamplesErt]).epsilon(0.02));  // within 10 degrees of the axis
+    for (int other : {frame::EstSamplesX, frame::EstSamplesY, frame::EstSamplesZ})
+      if (other != axis) CHECK(f[other] < 0.2 * f[frame::EstSamplesErt]);
   }
 }
 
