@@ -15,6 +15,8 @@
 #include "core/util.hpp"
 #include "model/model.hpp"
 #include "plan/planner.hpp"
+#include "plan/split_plan.hpp"
+#include "scene/work_split.hpp"
 #include "store/database.hpp"
 #include "scene/sequence.hpp"
 #include "scene/work.hpp"
@@ -40,7 +42,19 @@ struct PlanOptions {
   std::vector<std::uint32_t> dims;
   std::optional<unsigned> bits;
   std::optional<int> top;
+  std::string gpus;  // --gpus N|auto
+  bool not_resident = false;
 };
+
+// --gpus: a power of two from 1 to plan::max_split_gpus, or "auto" (unset).
+std::optional<int> parse_gpus(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  const std::string limits = "--gpus must be auto or a power of two from 1 to " + std::to_string(plan::max_split_gpus);
+  if (text.empty() || text.size() > 3 || text.find_first_not_of("0123456789") != std::string::npos) fail_usage(limits + ", not '" + text + "'");
+  const int n = std::stoi(text);
+  if (n < 1 || n > plan::max_split_gpus || (n & (n - 1)) != 0) fail_usage(limits + ", not " + text);
+  return n;
+}
 
 plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Volume>& volume) {
   plan::PlanRequest r;
@@ -131,7 +145,10 @@ store::Database open_database(const std::string& path, bool& writable) {
   return store::Database::open(path, {.create = false, .read_only = !writable});
 }
 
-void run_plan(const Globals& g, const PlanOptions& o, bool image_given) {
+void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpus_given) {
+  std::optional<int> gpus;
+  if (gpus_given) gpus = parse_gpus(o.gpus);
+  if (o.not_resident && !gpus_given) fail_usage("--not-resident goes with --gpus");
   std::optional<volume::Volume> volume;
   plan::PlanRequest request = request_from(o, volume);  // usage errors before any file is touched
   const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
@@ -148,6 +165,21 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given) {
     // 79 %, the pixel rule from 512x512 by 16 % (notes, issue 13), so another image goes by the pixel rule.
     const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
     request.work = scene::estimate_work(*volume, scene::configuration_sequence({.width = w, .height = h}));
+  }
+  if (gpus_given) {
+    plan::SplitRequest split{gpus, !o.not_resident, {}};
+    if (volume) {
+      // Each part's work over the same frames as the whole volume's.
+      const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
+      split.part_work = [&volume, w = w, h = h](const scene::Split& s) {
+        return scene::estimate_split_work(*volume, s, scene::configuration_sequence({.width = w, .height = h}));
+      };
+    }
+    const plan::SplitPlanResult result = plan::plan_split(db, writable, catalog, request, split);
+    if (g.json) print_json(split_plan_json(result));
+    else print_split_plan(result);
+    for (const auto& w : result.warnings) log::warn(w);
+    return;
   }
   const plan::PlanResult result = plan::plan(db, writable, catalog, request);
   if (g.json) {
@@ -179,7 +211,11 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--top", o->top, "only the K fastest rows");
   cmd->add_option("--model", o->model, "with 3 or more measured GPUs: this registry model instead of the best by CV");
   cmd->add_option("--catalog", o->catalog, "a catalog CSV file instead of the embedded one");
-  cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0); });
+  cmd->add_option("--gpus", o->gpus,
+                  "sort-last split over N GPUs of each kind (a power of two up to 64), or auto: per GPU the smallest "
+                  "N whose parts fit its memory and meet the target");
+  cmd->add_flag("--not-resident", o->not_resident, "with --gpus: upload every part each frame (default: resident)");
+  cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0, cmd->count("--gpus") > 0); });
 }
 
 VOLPERF_COMMAND("plan", setup);

@@ -19,7 +19,9 @@ std::string ms(double v) {
 
 std::string percent(double p) { return std::isfinite(p) ? format_fixed(100 * p, 0) + " %" : "-"; }
 
-nlohmann::json row_json(const plan::PlanRow& r, std::size_t rank, bool has_target) {
+}  // namespace
+
+nlohmann::json plan_row_json(const plan::PlanRow& r, std::size_t rank, bool has_target) {
   return {{"rank", rank},
           {"gpu", r.name},
           {"vendor", r.vendor},
@@ -45,6 +47,8 @@ nlohmann::json row_json(const plan::PlanRow& r, std::size_t rank, bool has_targe
           {"extrapolated", !r.extrapolation.empty()},
           {"extrapolation", r.extrapolation}};
 }
+
+namespace {
 
 nlohmann::json error_json(const plan::ErrorSource& e) {
   return {{"kind", e.kind},       {"description", e.description}, {"model", e.model},
@@ -96,7 +100,7 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"vram_rule", "volume (uint8: 1 byte, uint16 and float: 2 bytes per voxel) + one byte per "
                                         "16^3 brick + float4 image + 64 KiB transfer function within 90 % of VRAM"}};
   nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t i = 0; i < r.rows.size(); ++i) rows.push_back(row_json(r.rows[i], i + 1, q.budget_ms.has_value()));
+  for (std::size_t i = 0; i < r.rows.size(); ++i) rows.push_back(plan_row_json(r.rows[i], i + 1, q.budget_ms.has_value()));
   nlohmann::json need = {{"volume_bytes", r.need.volume},
                          {"bricks_bytes", r.need.bricks},
                          {"image_bytes", r.need.image},

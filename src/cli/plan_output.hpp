@@ -3,10 +3,16 @@
 #include <nlohmann/json.hpp>
 
 #include "plan/planner.hpp"
+#include "plan/split_plan.hpp"
 
 namespace volperf::cli {
 
 nlohmann::json plan_json(const plan::PlanResult& result);
+nlohmann::json plan_row_json(const plan::PlanRow& row, std::size_t rank, bool has_target);
 void print_plan(const plan::PlanResult& result);
+// plan --gpus (cli/plan_split_output.cpp). Its JSON keeps plan's request, basis and rows keys; each row adds
+// gpus, the per-GPU memory, the total price and the terms of the frame.
+nlohmann::json split_plan_json(const plan::SplitPlanResult& result);
+void print_split_plan(const plan::SplitPlanResult& result);
 
 }  // namespace volperf::cli

@@ -11,6 +11,7 @@
 #include "plan/measured.hpp"
 #include "plan/rows.hpp"
 #include "plan/size_stage.hpp"
+#include "plan/split_step.hpp"
 #include "plan/subset.hpp"
 #include "plan/work_stage.hpp"
 #include "store/volumes.hpp"
@@ -51,13 +52,7 @@ model::Workload requested_workload(const PlanRequest& req, const model::Dataset&
   w.bytes = req.shape.file_bytes;
   if (req.shape.dims) w.voxels = double((*req.shape.dims)[0]) * (*req.shape.dims)[1] * (*req.shape.dims)[2];
   w.fill = req.fill;
-  if (req.work) {
-    w.rays = req.work->work.rays;
-    w.samples = req.work->work.samples;
-    w.working_set = req.work->work.working_set_bytes;
-    for (const auto& f : req.work->per_frame)
-      w.frames.push_back({f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, model::missing});
-  }
+  if (req.work) set_estimated_work(w, *req.work);
   return w;
 }
 
@@ -81,25 +76,31 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   for (const auto& w : collected.workloads)
     if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
   if (known < 0) refuse_far_size(req.shape.file_bytes, min_bytes, max_bytes);
-  const model::Workload request = requested_workload(req, collected, known);
+  model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
   const double pixels = double(req.width) * req.height;
   // The image the work was estimated at (the collected one, so the rates are not asked to extrapolate).
-  const double work_pixels = req.work && req.work->work.pixels > 0 ? std::round(req.work->work.pixels) : pixels;
+  const scene::WorkEstimate* work = req.part_work.empty() ? (req.work ? &*req.work : nullptr) : &req.part_work.front().work;
+  const double work_pixels = work && work->work.pixels > 0 ? std::round(work->work.pixels) : pixels;
   VolumeStep volume;
   if (known >= 0) {
     volume = volume_step_by_size(cache, collected, request, known);
     r.basis.volume_basis = "measured";
     r.basis.volume_basis_note = "the requested volume was collected";
-  } else if (req.work) {
+  } else if (work) {
     const auto start = std::chrono::steady_clock::now();
-    volume = volume_step_by_work(cache, collected, request, work_pixels / reference_pixels);
+    volume = req.part_work.empty()
+                 ? volume_step_by_work(cache, collected, request, work_pixels / reference_pixels)
+                 : split_volume_step(cache, collected, req.part_work, work_pixels / reference_pixels,
+                                     pixels / reference_pixels, request, r.parts);
     r.basis.work_model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    r.basis.work_estimate_ms = req.work->estimate_ms;
+    r.basis.work_estimate_ms = work->estimate_ms;
     r.basis.volume_basis = "work";
-    r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(req.work->frames) +
+    r.basis.volume_basis_note = "the file's estimated work (" + std::to_string(work->frames) +
                                 "-frame collection sequence at " + image_text(work_pixels) + ", estimated in " +
-                                std::to_string(req.work->estimate_ms).substr(0, 5) + " ms) and the work model";
+                                std::to_string(work->estimate_ms).substr(0, 5) + " ms) and the work model";
+    if (!req.part_work.empty())
+      r.basis.volume_basis_note += "; the slowest of " + std::to_string(req.part_work.size()) + " split parts";
     if (!volume.used_fit) {
       volume = volume_step_by_size(cache, collected, request, known);
       r.basis.volume_basis = "size";

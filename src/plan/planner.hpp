@@ -39,6 +39,14 @@ struct PlanRequest {
   // --volume: the file's estimated work per frame, the mean over the collector's sequence at the collected
   // image; step 1 then uses the work model. Unset (--file-size): the size fit.
   std::optional<scene::WorkEstimate> work;
+  // A plan for one part of a sort-last split (plan/split_plan.hpp): every part's estimated work. Step 1 then
+  // predicts each part on every measured device and keeps the slowest (the frame waits for it); `shape`
+  // is then the largest part's and `work` is ignored.
+  struct PartWork {
+    scene::WorkEstimate work;
+    double file_bytes = 0, voxels = 0;  // the part's, ghost layer included
+  };
+  std::vector<PartWork> part_work;
   int width = 512, height = 512;
   std::optional<double> budget_ms;  // from --fps or --budget-ms
   std::optional<double> fps;        // as given
@@ -106,10 +114,20 @@ struct PlanBasis {
   double collected_pixels = model::missing;  // image size of the collected runs (most common)
 };
 
+// Step 1 of a split plan (PlanRequest::part_work): each part's time on each measured device.
+struct PartTimes {
+  std::vector<std::string> devices;     // measured devices (dataset order)
+  std::vector<std::vector<double>> ms;  // [part][device], at the requested image
+  std::vector<double> imbalance;        // per device: slowest / mean part
+  double imbalance_median = model::missing;
+  int slowest = -1;                     // the part slowest on the most devices: its work feeds step 2
+};
+
 struct PlanResult {
   PlanRequest request;
   PlanBasis basis;
   MemoryNeed need;
+  PartTimes parts;                  // split plans only
   std::vector<PlanRow> rows;        // ranked by predicted time, after filters and --top
   std::size_t considered = 0;       // rows before filters
   std::size_t ranked = 0;           // rows after filters, before --top

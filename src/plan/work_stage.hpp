@@ -7,6 +7,7 @@
 #include "model/dataset.hpp"
 #include "plan/cv_cache.hpp"
 #include "plan/size_stage.hpp"
+#include "scene/work.hpp"
 
 namespace volperf::plan {
 
@@ -18,5 +19,12 @@ inline constexpr const char* work_model = "work-rates";
 // falls back to volume_step_by_size.
 VolumeStep volume_step_by_work(CvCache& cache, const model::Dataset& data, const model::Workload& request,
                                double pixel_ratio);
+
+// The same for several requests (the parts of a split) with one fit and one cross-validation.
+std::vector<VolumeStep> volume_steps_by_work(CvCache& cache, const model::Dataset& data,
+                                             const std::vector<model::Workload>& requests, double pixel_ratio);
+
+// A workload's counted-work fields from an estimate: its mean and each frame's work.
+void set_estimated_work(model::Workload& workload, const scene::WorkEstimate& estimate);
 
 }  // namespace volperf::plan

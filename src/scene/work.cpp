@@ -4,11 +4,13 @@
 #include <ctime>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "core/footprint.hpp"
 #include "scene/bricks.hpp"
 #include "scene/downsample.hpp"
 #include "scene/work_probe.hpp"
+#include "scene/work_split.hpp"
 
 namespace volperf::scene {
 namespace {
@@ -30,6 +32,11 @@ struct Level {
 }  // namespace
 
 WorkEstimate estimate_work(const volume::Volume& source, const std::vector<RenderConfig>& frames, int resolution) {
+  return estimate_placed_work(source, frames, nullptr, resolution);
+}
+
+WorkEstimate estimate_placed_work(const volume::Volume& source, const std::vector<RenderConfig>& frames,
+                                  const PartPlacement* placement, int resolution) {
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = thread_cpu_ms();
   WorkEstimate out;
@@ -47,7 +54,14 @@ WorkEstimate estimate_work(const volume::Volume& source, const std::vector<Rende
     auto& grid = lv.grids[c.brick_size];
     if (!grid) grid = std::make_unique<BrickGrid>(build_brick_grid(*lv.volume, c.brick_size));
     auto& probe = lv.probes[c.brick_size];
-    if (!probe) probe = std::make_unique<WorkProbe>(*lv.volume, *grid, resolution);
+    if (!probe) {
+      probe = std::make_unique<WorkProbe>(*lv.volume, *grid, resolution);
+      if (placement) {
+        // A part is cut from the rendered level: a down-sampled level would need its own split.
+        if (c.downsample > 1) throw std::invalid_argument("the work of a split part needs frames without down-sampling");
+        probe->place(placement->whole_dims, placement->offset);
+      }
+    }
     // Without empty-space skipping the kernel samples every brick and walks none.
     const std::string key = c.ess ? visibility_key(c) : "all";
     auto vis = visibility.find(key);
@@ -63,7 +77,9 @@ WorkEstimate estimate_work(const volume::Volume& source, const std::vector<Rende
       f.bricks_skipped = t.bricks_skipped * per_ray;
     }
     f.working_set_bytes = double(working_set_bytes(*grid, touched, voxel_bytes));
-    f.voxels_per_pixel = voxels_per_pixel({source.dims[0], source.dims[1], source.dims[2]}, source.spacing, c.fov_y_deg,
+    // A part is seen through the whole volume's camera: the whole volume's sampling density.
+    const auto& dims = placement ? placement->whole_dims : source.dims;
+    f.voxels_per_pixel = voxels_per_pixel({dims[0], dims[1], dims[2]}, source.spacing, c.fov_y_deg,
                                           c.distance, c.height, c.downsample);
     f.pixels = double(c.width) * c.height;
     out.per_frame.push_back(f);

@@ -52,13 +52,18 @@ void fill_histograms(const volume::Volume& v, const std::vector<T>& data, const 
 }  // namespace
 
 WorkProbe::WorkProbe(const volume::Volume& v, const BrickGrid& grid, int resolution)
-    : volume_(v), grid_(grid), resolution_(std::max(1, resolution)) {
+    : volume_(v), grid_(grid), resolution_(std::max(1, resolution)), camera_dims_(v.dims) {
   histograms_.assign(grid.count() * brick_histogram_bins, 0);
   brick_voxels_.assign(grid.count(), 0);
   if (v.storage == volume::ValueType::UInt8)
     fill_histograms(v, v.data8, grid, histograms_, brick_voxels_);
   else
     fill_histograms(v, v.data16, grid, histograms_, brick_voxels_);
+}
+
+void WorkProbe::place(const std::array<std::uint32_t, 3>& whole_dims, const std::array<std::uint32_t, 3>& offset) {
+  camera_dims_ = whole_dims;
+  offset_ = offset;
 }
 
 std::array<int, 2> WorkProbe::probe_size(int width, int height) const {
@@ -119,12 +124,14 @@ struct ProbeRay {
   double origin[3], dir[3], inv[3];
 };
 
-// Entry and exit of the box [0, dims - 1] (slab test); false when the ray misses it.
-bool enter_box(const ProbeRay& r, const std::array<std::uint32_t, 3>& dims, double& t0, double& t1) {
+// Entry and exit of the box [lo, lo + dims - 1] (slab test); false when the ray misses it.
+bool enter_box(const ProbeRay& r, const std::array<std::uint32_t, 3>& dims, double& t0, double& t1,
+               const double lo[3] = nullptr) {
   t0 = 0;
   t1 = INFINITY;
   for (int a = 0; a < 3; ++a) {
-    double near = -r.origin[a] * r.inv[a], far = (dims[a] - 1.0 - r.origin[a]) * r.inv[a];
+    const double low = lo ? lo[a] : 0.0;
+    double near = (low - r.origin[a]) * r.inv[a], far = (low + dims[a] - 1.0 - r.origin[a]) * r.inv[a];
     if (near > far) std::swap(near, far);
     t0 = std::max(t0, near);
     t1 = std::min(t1, far);
@@ -148,10 +155,14 @@ struct TraceInputs {
   double dt, log_stop;
   bool ert;
   std::vector<std::uint8_t>* touched;
+  bool placed;  // a part of a larger volume (WorkProbe::place)
 };
 
 // Walks the brick grid along one ray from its box entry, like the kernel's DDA (bricks of B voxels).
-RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& in, std::uint64_t& steps_total) {
+// `sample_at_entry`: the ray's first sample lies on t0 (the whole box's entry), else the whole ray's
+// sample positions fall anywhere in the entry brick.
+RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& in, std::uint64_t& steps_total,
+                   bool sample_at_entry = true) {
   RayTrace out;
   const BrickGrid& g = in.grid;
   const double B = g.brick_size;
@@ -186,7 +197,7 @@ RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& i
       if (!stopped) {
         // The kernel's first sample sits on the box entry itself, so a visible entry brick takes
         // ceil(length / dt) samples: length / dt + 1/2 on average over the sample phase.
-        const double entry = t == t0 ? 0.5 : 0.0;
+        const double entry = t == t0 && sample_at_entry ? 0.5 : 0.0;
         out.entry_samples += entry;
         const double n = length / in.dt + entry;
         // Transmittance in log form: one multiply-add per brick instead of a pow.
@@ -223,20 +234,24 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
   RenderConfig probe = c;
   probe.width = pw;
   probe.height = ph;
-  const Camera cam = make_camera(probe, volume_.dims, volume_.spacing);
+  const Camera cam = make_camera(probe, camera_dims_, volume_.spacing);
   out.dt = cam.step_world(c.step);
   out.tan_half_fov_y = cam.tan_half_fov_y;
   double half_diagonal = 0, eye_distance = 0;
   for (int a = 0; a < 3; ++a) {
-    const double h = 0.5 * (volume_.dims[a] - 1.0) * volume_.spacing[a];
+    const double h = 0.5 * (camera_dims_[a] - 1.0) * volume_.spacing[a];
     half_diagonal += h * h;
     eye_distance += cam.eye_world[a] * cam.eye_world[a];
   }
   out.far = std::sqrt(eye_distance) + std::sqrt(half_diagonal);
 
   const TraceInputs in{grid_, visible, brick_log_transmittance_, brick_shown_, out.dt,
-                       std::log(std::max(1e-12, 1.0 - c.ert_threshold)), c.ert && c.mode == Mode::Dvr, touched};
-  const Vec3 eye = cam.world_to_voxel(cam.eye_world);
+                       std::log(std::max(1e-12, 1.0 - c.ert_threshold)), c.ert && c.mode == Mode::Dvr, touched,
+                       camera_dims_ != volume_.dims || offset_ != std::array<std::uint32_t, 3>{0, 0, 0}};
+  Vec3 eye = cam.world_to_voxel(cam.eye_world);
+  // A part's voxel coordinates start at its first voxel; the whole box lies at -offset in them.
+  const double whole_lo[3] = {-double(offset_[0]), -double(offset_[1]), -double(offset_[2])};
+  for (int a = 0; a < 3; ++a) eye[a] -= offset_[a];
   const double tan_x = cam.tan_half_fov_y * cam.aspect, tan_y = cam.tan_half_fov_y;
   const double inv_spacing[3] = {1 / volume_.spacing[0], 1 / volume_.spacing[1], 1 / volume_.spacing[2]};
   ProbeRay ray{{eye[0], eye[1], eye[2]}, {}, {}};
@@ -259,7 +274,13 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
       double t0 = 0, t1 = 0;
       if (!enter_box(ray, volume_.dims, t0, t1)) continue;
       ++out.box_hits;
-      const RayTrace rt = trace_ray(ray, t0, t1, in, out.brick_steps);
+      bool sample_at_entry = true;
+      if (in.placed) {
+        double w0 = 0, w1 = 0;
+        enter_box(ray, camera_dims_, w0, w1, whole_lo);
+        sample_at_entry = std::abs(w0 - t0) <= 1e-9 * std::max(1.0, w0);
+      }
+      const RayTrace rt = trace_ray(ray, t0, t1, in, out.brick_steps, sample_at_entry);
       out.bricks_visited += rt.steps;
       out.bricks_skipped += rt.skipped;
       if (!rt.hit) continue;

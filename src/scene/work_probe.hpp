@@ -54,6 +54,12 @@ class WorkProbe {
   // it too, and it does nothing when they are unchanged.
   void prepare(const RenderConfig& config);
 
+  // Renders the probe's volume as a part of a larger one (sort-last split, scene/split.hpp): the camera is
+  // the whole volume's (whole_dims) and the part's first voxel sits at `offset` in it. A ray then enters
+  // the part with opacity 0 (its own ERT) and takes the whole ray's sample positions: a first sample on
+  // the part's entry only where that is the whole box's entry.
+  void place(const std::array<std::uint32_t, 3>& whole_dims, const std::array<std::uint32_t, 3>& offset);
+
   int resolution() const { return resolution_; }
   // Rays of the pre-pass for an image: resolution along the larger side.
   std::array<int, 2> probe_size(int width, int height) const;
@@ -66,6 +72,8 @@ class WorkProbe {
   const volume::Volume& volume_;
   const BrickGrid& grid_;
   int resolution_;
+  std::array<std::uint32_t, 3> camera_dims_;       // the volume the camera frames (the whole one for a part)
+  std::array<std::uint32_t, 3> offset_{0, 0, 0};  // the probe volume's first voxel in it
   std::vector<std::uint32_t> histograms_;  // brick_histogram_bins per brick
   std::vector<std::uint32_t> brick_voxels_;
   std::vector<float> brick_alpha_;  // expected opacity of one sample in the brick (step-corrected)

@@ -71,3 +71,41 @@ TEST_CASE("plan --volume: the work is estimated at the collected image, another 
     CHECK(b.at(name) == Approx(ms / 4).epsilon(1e-9));
   }
 }
+
+TEST_CASE("plan --volume --gpus: each part's predicted time per measured device, the slowest sets the frame", "[plan][split]") {
+  CountedWork w;
+  const auto base = run_volperf("--db " + w.db + " --json plan --volume " + w.volume + " --image 512x512 --catalog " + w.catalog);
+  const auto split = run_volperf("--db " + w.db + " --json plan --volume " + w.volume + " --image 512x512 --gpus 4 --catalog " + w.catalog);
+  INFO(base.err << split.err);
+  REQUIRE(base.exit_code == 0);
+  REQUIRE(split.exit_code == 0);
+  const Json one = Json::parse(base.out), j = Json::parse(split.out);
+  CHECK(j["basis"]["volume_basis"] == "work");
+  CHECK_THAT(j["basis"]["volume_basis_note"].get<std::string>(), Catch::Contains("slowest of 4 split parts"));
+  const Json* option = nullptr;
+  for (const auto& o : j["split"]["options"])
+    if (o["gpus"] == 4) option = &o;
+  REQUIRE(option);
+  REQUIRE((*option)["parts"].size() == 4);
+  double slowest = 0, sum = 0, samples = 0;
+  for (const auto& p : (*option)["parts"]) {
+    const double ms = p["predicted_ms"]["pocl-cpu"];
+    CHECK(ms > 0);
+    slowest = std::max(slowest, ms), sum += ms;
+    samples += p["samples"].get<double>();
+  }
+  CHECK(samples > 0);
+  const Json* cpu = nullptr;
+  for (const auto& r : j["rows"])
+    if (r["source"] == "measured") cpu = &r;
+  REQUIRE(cpu);
+  CHECK((*cpu)["gpus"] == 4);
+  CHECK((*cpu)["part_ms"].get<double>() == Approx(slowest).epsilon(1e-9));
+  CHECK((*option)["imbalance_median"].get<double>() == Approx(slowest / (sum / 4)).epsilon(1e-9));
+  CHECK((*cpu)["predicted_ms"].get<double>() == Approx(slowest + (*cpu)["composite_ms"].get<double>()).epsilon(1e-9));
+  // The interval is never narrower than the one-GPU row's.
+  for (const auto& r : one["rows"])
+    if (r["source"] == "measured" && r["low_ms"].is_number())
+      CHECK((*cpu)["high_ms"].get<double>() / (*cpu)["low_ms"].get<double>() >=
+            r["high_ms"].get<double>() / r["low_ms"].get<double>() * (1 - 1e-12));
+}

@@ -1,0 +1,142 @@
+#include "plan/split_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace volperf::plan {
+namespace {
+
+// The shape the split cuts: the file's or --dims; with --file-size alone, the cube of the most voxels the
+// size allows (as the memory check assumes).
+std::array<std::uint32_t, 3> split_dims(const VolumeShape& shape, std::string& basis) {
+  if (shape.dims) {
+    basis = "the volume's dimensions";
+    return *shape.dims;
+  }
+  const double side = std::floor(std::cbrt(shape.file_bytes * 8.0 / shape.bits.value_or(8)) + 1e-6);
+  if (side < 2 || side > 4294967295.0) fail_usage("--gpus: a volume of " + format_size(shape.file_bytes) + " cannot be split");
+  basis = "size only: a " + std::to_string(std::uint64_t(side)) + "^3 cube of " + std::to_string(shape.bits.value_or(8)) +
+          "-bit voxels (give --dims and --bits for the real shape)";
+  const auto s = std::uint32_t(side);
+  return {s, s, s};
+}
+
+// The sub-request of one N: the largest part's shape; the part work when the file's is estimated.
+PlanRequest part_request(const PlanRequest& req, const SplitOption& o, const scene::SplitWorkEstimate* work) {
+  PlanRequest r = req;
+  r.max_price.reset();  // the price filter applies to N x the price
+  r.top.reset();
+  if (o.gpus == 1) return r;  // the one-GPU plan exactly as without --gpus
+  const auto d = o.split.parts[o.largest].voxel_dims();
+  r.shape.dims = d;
+  r.shape.file_bytes = o.part_file_bytes;
+  r.content_hash.reset();  // a part was never collected
+  r.work.reset();
+  if (work)
+    for (std::size_t p = 0; p < work->parts.size(); ++p)
+      r.part_work.push_back({work->parts[p], double(o.split.parts[p].voxels()) * req.shape.bits.value_or(8) / 8,
+                             double(o.split.parts[p].voxels())});
+  return r;
+}
+
+double largest_usable(const std::vector<CatalogGpu>& catalog) {
+  double best = 0;
+  for (const auto& g : catalog) best = std::max(best, usable_vram_share * g.vram_gb * 1e9);
+  return best;
+}
+
+}  // namespace
+
+const PlanResult* SplitPlanResult::first_plan() const {
+  // The requested N's plan; with auto the first split one answered (its volume step is a split's), else N = 1.
+  for (const auto& o : options)
+    if (o.plan && (gpus ? o.gpus == *gpus : o.gpus > 1)) return &*o.plan;
+  for (const auto& o : options)
+    if (o.plan) return &*o.plan;
+  return nullptr;
+}
+
+SplitPlanResult plan_split(const store::Database& db, bool writable, const std::vector<CatalogGpu>& catalog,
+                           const PlanRequest& req, const SplitRequest& split) {
+  SplitPlanResult out;
+  out.request = req;
+  out.gpus = split.gpus;
+  out.resident = split.resident;
+  out.dims = split_dims(req.shape, out.shape_basis);
+  std::vector<int> counts;
+  if (split.gpus) {
+    if (*split.gpus != 1) counts.push_back(1);  // the one-GPU band is the interval's floor
+    counts.push_back(*split.gpus);
+  } else {
+    for (int n = 1; n <= max_split_gpus; n *= 2) counts.push_back(n);
+  }
+  const double bytes_per_voxel = req.shape.bits.value_or(8) / 8.0;
+  const double usable = largest_usable(catalog);
+  for (int n : counts) {
+    SplitOption o;
+    o.gpus = n;
+    try {
+      o.split = scene::kd_split(out.dims, n);
+    } catch (const std::invalid_argument& e) {
+      if (split.gpus && n == *split.gpus) fail_usage(std::string("--gpus ") + std::to_string(n) + ": " + e.what());
+      o.refused = e.what();
+      out.options.push_back(std::move(o));
+      continue;
+    }
+    for (std::size_t p = 1; p < o.split.parts.size(); ++p)
+      if (o.split.parts[p].voxels() > o.split.parts[o.largest].voxels()) o.largest = p;
+    const auto& largest = o.split.parts[o.largest];
+    o.part_file_bytes = n == 1 ? req.shape.file_bytes : double(largest.voxels()) * bytes_per_voxel;
+    VolumeShape shape = req.shape;
+    if (n > 1) shape = {o.part_file_bytes, largest.voxel_dims(), req.shape.bits};
+    o.need = memory_need(shape, req.width, req.height);
+    if (n > 1) o.need.image += composite_bytes_per_pixel * double(req.width) * req.height;
+    // N = 1 is always planned: its band is the split rows' floor. Auto skips an N no catalog GPU holds.
+    const bool needed = split.gpus || n == 1 || o.need.total() <= usable;
+    if (!needed) {
+      o.refused = "no catalog GPU holds a part (" + format_size(o.need.total()) + " per GPU)";
+      out.options.push_back(std::move(o));
+      continue;
+    }
+    std::optional<scene::SplitWorkEstimate> work;
+    if (split.part_work && n > 1) {
+      work = split.part_work(o.split);
+      o.estimate_ms = work->estimate_ms;
+      for (const auto& w : work->parts) o.part_work.push_back(w.work);
+    }
+    try {
+      o.plan = plan(db, writable, catalog, part_request(req, o, work ? &*work : nullptr));
+    } catch (const Error& e) {
+      // A size no collected trend reaches: this N is not answered, a larger one may be.
+      if (e.kind() != ErrorKind::Usage || (split.gpus && n == *split.gpus)) throw;
+      o.refused = e.what();
+    }
+    out.options.push_back(std::move(o));
+  }
+
+  const PlanResult* single = out.options.front().gpus == 1 && out.options.front().plan ? &*out.options.front().plan : nullptr;
+  std::map<std::string, std::vector<SplitRow>> by_gpu;  // every answered N of each GPU, in N order
+  std::vector<std::string> order;
+  for (const auto& o : out.options) {
+    if (split.gpus && o.gpus != *split.gpus) continue;
+    for (auto& s : split_rows(o, single, catalog, req, split.resident)) {
+      const std::string key = s.row.source + "/" + s.row.name;
+      if (!by_gpu.count(key)) order.push_back(key);
+      by_gpu[key].push_back(std::move(s));
+    }
+  }
+  std::set<std::string> seen;
+  for (const auto& o : out.options)
+    if (o.plan)
+      for (const auto& w : o.plan->warnings)
+        if (seen.insert(w).second) out.warnings.push_back(w);
+  finish_split(out, by_gpu, order, catalog);
+  return out;
+}
+
+}  // namespace volperf::plan
