@@ -16,6 +16,12 @@ std::string ms(double v) {
   return format_fixed(v, v >= 100 ? 0 : v >= 10 ? 1 : v >= 1 ? 2 : 3);
 }
 
+std::string fps_per_dollar(double v) {  // three significant digits: N x a price makes it small
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 json part_json(const plan::SplitOption& o, std::size_t p, double bytes_per_voxel) {
   const auto& part = o.split.parts[p];
   json j = {{"index", p}, {"lo", part.lo}, {"hi", part.hi}, {"voxels", part.voxels()},
@@ -131,7 +137,7 @@ void print_split_plan(const plan::SplitPlanResult& r) {
            answered ? format_fixed(1000.0 / row.predicted_ms, 1) : "-",
            q.budget_ms ? (row.meets_target ? "yes" : "no") : "-", format_fixed(row.memory.needed_bytes / 1e9, 2),
            row.memory.fits ? "yes" : "NO", row.price_usd ? format_fixed(*row.price_usd, 0) : "-",
-           std::isfinite(row.fps_per_dollar) ? format_fixed(row.fps_per_dollar, 3) : "-",
+           std::isfinite(row.fps_per_dollar) ? fps_per_dollar(row.fps_per_dollar) : "-",
            s.dominant.empty() ? "-" : s.dominant, ms(s.composite_ms), s.link.name});
   }
   if (!t.empty()) t.print();

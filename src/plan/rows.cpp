@@ -9,12 +9,6 @@
 namespace volperf::plan {
 namespace {
 
-std::string ms_text(double ms) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ms >= 100 ? "%.0f ms" : ms >= 1 ? "%.1f ms" : "%.3f ms", ms);
-  return buf;
-}
-
 std::string fps_text(double fps) {
   char buf[32];
   std::snprintf(buf, sizeof buf, fps >= 100 ? "%.0f fps" : "%.3g fps", fps);
@@ -52,6 +46,12 @@ void set_time(PlanRow& row, const RowContext& c, double ms_reference, const Erro
 }
 
 }  // namespace
+
+std::string ms_text(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ms >= 100 ? "%.0f ms" : ms >= 1 ? "%.1f ms" : "%.3f ms", ms);
+  return buf;
+}
 
 std::string image_text(double pixels) {
   const double side = std::sqrt(pixels);

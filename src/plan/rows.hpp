@@ -24,6 +24,8 @@ struct RowContext {
 
 // "256x256" for a square image's pixel count, else "N pixels".
 std::string image_text(double pixels);
+// "12.3 ms", "150 ms", "0.250 ms": a frame time in the one-line answer.
+std::string ms_text(double ms);
 
 std::vector<PlanRow> catalog_rows(const RowContext& context, const std::vector<CatalogGpu>& catalog);
 std::vector<PlanRow> measured_rows(const RowContext& context);

@@ -4,16 +4,11 @@
 #include <cstdio>
 
 #include "core/util.hpp"
+#include "plan/rows.hpp"
 #include "plan/split_plan.hpp"
 
 namespace volperf::plan {
 namespace {
-
-std::string ms_text(double ms) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ms >= 100 ? "%.0f ms" : ms >= 1 ? "%.1f ms" : "%.3f ms", ms);
-  return buf;
-}
 
 const SplitRow* choose(const std::vector<SplitRow>& rows, bool automatic, bool has_target) {
   if (rows.empty()) return nullptr;

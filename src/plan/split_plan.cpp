@@ -133,8 +133,10 @@ SplitPlanResult plan_split(const store::Database& db, bool writable, const std::
   std::set<std::string> seen;
   for (const auto& o : out.options)
     if (o.plan)
-      for (const auto& w : o.plan->warnings)
-        if (seen.insert(w).second) out.warnings.push_back(w);
+      for (const auto& w : o.plan->warnings) {
+        const std::string text = o.gpus > 1 ? "N = " + std::to_string(o.gpus) + ": " + w : w;
+        if (seen.insert(w).second) out.warnings.push_back(text);  // the same words at another N once
+      }
   finish_split(out, by_gpu, order, catalog);
   return out;
 }
