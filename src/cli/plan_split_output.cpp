@@ -72,6 +72,8 @@ json split_plan_json(const plan::SplitPlanResult& r) {
   doc["request"]["max_price"] = q.max_price ? json(*q.max_price) : json(nullptr);
   doc["request"]["top"] = q.top ? json(*q.top) : json(nullptr);
   doc["request"]["gpus"] = r.gpus ? json(*r.gpus) : json("auto");
+  if (!doc.contains("basis")) doc["basis"] = json::object();
+  doc["basis"]["split_shape"] = r.shape_basis;  // "size only: ..." when --file-size gave no dimensions
   doc["request"]["resident"] = r.resident;
   const double bytes_per_voxel = q.shape.bits.value_or(8) / 8.0;
   json options = json::array();
