@@ -105,6 +105,7 @@ json split_plan_json(const plan::SplitPlanResult& r) {
     row["upload_ms"] = json_number(s.upload_ms);
     row["dominant"] = s.dominant.empty() ? json(nullptr) : json(s.dominant);
     row["interconnect"] = {{"name", s.link.name}, {"gbs", s.link.gbs}, {"latency_us", s.link.latency_us},
+                           {"host_gbs", s.link.host_gbs},
                            {"basis", s.link.basis}};
     rows.push_back(row);
   }

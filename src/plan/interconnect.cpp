@@ -10,7 +10,7 @@ namespace {
 // Effective x16 figures: about 80 % of the raw rate after encoding and packet overhead.
 Interconnect pcie(int generation, const std::string& basis) {
   const double gbs = generation >= 5 ? 50 : generation == 4 ? 25 : 12;
-  return {"PCIe " + std::to_string(generation) + ".0 x16", gbs, 10, basis};
+  return {"PCIe " + std::to_string(generation) + ".0 x16", gbs, 10, gbs, basis};
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -24,15 +24,19 @@ Interconnect assumed_interconnect() { return pcie(4, "assumed: a measured device
 Interconnect interconnect_of(const CatalogGpu& g) {
   const std::string& a = g.architecture;
   if (g.vendor == "NVIDIA" && contains(g.name, "SXM")) {
-    // Per GPU and direction, 80 % of the vendor's aggregate NVLink figure / 2.
-    if (contains(a, "Volta")) return {"NVLink 2", 120, 5, "SXM part, Volta: NVLink 2 (300 GB/s aggregate)"};
-    if (contains(a, "Ampere")) return {"NVLink 3", 240, 5, "SXM part, Ampere: NVLink 3 (600 GB/s aggregate)"};
-    if (contains(a, "Hopper")) return {"NVLink 4", 360, 5, "SXM part, Hopper: NVLink 4 (900 GB/s aggregate)"};
-    return {"NVLink 5", 720, 5, "SXM part, Blackwell or later: NVLink 5 (1800 GB/s aggregate)"};
+    // Per GPU and direction, 80 % of the vendor's aggregate NVLink figure / 2; the host link is PCIe
+    // (Volta 3.0, Ampere 4.0, later 5.0).
+    if (contains(a, "Volta")) return {"NVLink 2", 120, 5, 12, "SXM part, Volta: NVLink 2 (300 GB/s aggregate); host PCIe 3.0"};
+    if (contains(a, "Ampere")) return {"NVLink 3", 240, 5, 25, "SXM part, Ampere: NVLink 3 (600 GB/s aggregate); host PCIe 4.0"};
+    if (contains(a, "Hopper")) return {"NVLink 4", 360, 5, 50, "SXM part, Hopper: NVLink 4 (900 GB/s aggregate); host PCIe 5.0"};
+    return {"NVLink 5", 720, 5, 50, "SXM part, Blackwell or later: NVLink 5 (1800 GB/s aggregate); host PCIe 5.0"};
   }
-  if (g.vendor == "AMD" && contains(a, "CDNA") && !contains(a, "CDNA 1") && g.vram_gb >= 128)
-    return {"Infinity Fabric", contains(a, "CDNA 2") ? 40.0 : 50.0, 5,
-            "OAM Instinct part: one Infinity Fabric link to the partner (50-64 GB/s per direction)"};
+  if (g.vendor == "AMD" && contains(a, "CDNA") && !contains(a, "CDNA 1") && g.vram_gb >= 128) {
+    const bool cdna2 = contains(a, "CDNA 2");
+    return {"Infinity Fabric", cdna2 ? 40.0 : 50.0, 5, cdna2 ? 25.0 : 50.0,
+            "OAM Instinct part: one Infinity Fabric link to the partner (50-64 GB/s per direction); host PCIe " +
+                std::string(cdna2 ? "4.0" : "5.0")};
+  }
   if (contains(a, "Hopper") || contains(a, "Blackwell") || contains(a, "CDNA 3") || contains(a, "CDNA 4"))
     return pcie(5, "architecture " + a + ": PCIe 5.0");
   const std::string& d = g.release_date;
@@ -52,6 +56,6 @@ CompositingCost compositing_cost(int parts, int width, int height, const Interco
   return c;
 }
 
-double upload_ms(double bytes, const Interconnect& link) { return bytes / (link.gbs * 1e9) * 1e3; }
+double upload_ms(double bytes, const Interconnect& link) { return bytes / (link.host_gbs * 1e9) * 1e3; }
 
 }  // namespace volperf::plan

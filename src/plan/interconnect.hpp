@@ -13,6 +13,7 @@ struct Interconnect {
   std::string name;   // "PCIe 4.0 x16", "NVLink 4", ...
   double gbs = 0;     // effective bandwidth per GPU and direction, GB/s (1e9 bytes)
   double latency_us = 0;  // per message
+  double host_gbs = 0;    // the host link a part is uploaded over (PCIe; NVLink and Infinity Fabric join GPUs only)
   std::string basis;  // why this link, in words
 };
 
@@ -42,7 +43,7 @@ struct CompositingCost {
 // One part costs nothing.
 CompositingCost compositing_cost(int parts, int width, int height, const Interconnect& link);
 
-// Uploading `bytes` of a part over the link, in ms.
+// Uploading `bytes` of a part from the host (Interconnect::host_gbs), in ms.
 double upload_ms(double bytes, const Interconnect& link);
 
 }  // namespace volperf::plan

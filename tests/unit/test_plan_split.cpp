@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "plan/interconnect.hpp"
 #include "plan/memory.hpp"
 #include "plan_support.hpp"
 #include "scene/split.hpp"
@@ -134,4 +135,27 @@ TEST_CASE("plan --gpus: a count that is not a power of two up to 64, or --not-re
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.err, Catch::Contains(std::string(bad).find("resident") != std::string::npos ? "--not-resident" : "--gpus"));
   }
+}
+
+TEST_CASE("split compositing: binary-swap bytes and messages over the link inferred from the catalog row", "[plan][split]") {
+  plan::CatalogGpu pcie3{.vendor = "NVIDIA", .name = "Old", .architecture = "Pascal", .vram_gb = 8, .release_date = "2017-05-01"};
+  plan::CatalogGpu pcie4 = pcie3, sxm = pcie3, oam = pcie3;
+  pcie4.release_date = "2022-10-12";
+  sxm.name = "H100 SXM5 80 GB", sxm.architecture = "Hopper";
+  oam.vendor = "AMD", oam.name = "MI300X", oam.architecture = "CDNA 3.0", oam.vram_gb = 192;
+  CHECK(plan::interconnect_of(pcie3).name == "PCIe 3.0 x16");
+  CHECK(plan::interconnect_of(pcie4).name == "PCIe 4.0 x16");
+  CHECK(plan::interconnect_of(sxm).name == "NVLink 4");
+  CHECK(plan::interconnect_of(oam).name == "Infinity Fabric");
+  const auto link = plan::interconnect_of(pcie4);
+  CHECK(plan::compositing_cost(1, 512, 512, link).ms == 0);
+  // N = 4: 2 rounds, then 3 tiles gathered; 2 (1 - 1/4) x 16 x 512^2 bytes at 25 GB/s plus 5 messages of 10 us.
+  const auto c = plan::compositing_cost(4, 512, 512, link);
+  CHECK(c.rounds == 2);
+  CHECK(c.bytes_per_gpu == 2 * 0.75 * 16 * 512 * 512);
+  CHECK(c.ms == Approx(c.bytes_per_gpu / 25e9 * 1e3 + 5 * 0.010).epsilon(1e-12));
+  // An NVLink part is uploaded over its PCIe host link, not over NVLink.
+  const auto nv = plan::interconnect_of(sxm);
+  CHECK(plan::upload_ms(1e9, nv) == Approx(1e9 / (nv.host_gbs * 1e9) * 1e3));
+  CHECK(nv.host_gbs < nv.gbs);
 }
