@@ -159,3 +159,17 @@ TEST_CASE("split compositing: binary-swap bytes and messages over the link infer
   CHECK(plan::upload_ms(1e9, nv) == Approx(1e9 / (nv.host_gbs * 1e9) * 1e3));
   CHECK(nv.host_gbs < nv.gbs);
 }
+
+TEST_CASE("plan --gpus prints a table with N, memory per GPU, the total price and the dominant term", "[plan][split]") {
+  BigVolumes b;
+  const auto r = run_volperf("--db " + b.db + " plan --image 512x512 --catalog " + b.catalog +
+                             " --file-size 137438953472 --dims 4096 4096 4096 --bits 16 --gpus 8 --fps 1");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("kd-split of 4096x4096x4096"));
+  CHECK_THAT(r.out, Catch::Contains("GB/GPU"));
+  CHECK_THAT(r.out, Catch::Contains("USD total"));
+  CHECK_THAT(r.out, Catch::Contains("dominant"));
+  CHECK_THAT(r.out, Catch::Contains("8000"));  // 8 x Test A's $1000
+  CHECK_THAT(r.out, Catch::Contains("with 8 GPUs each"));
+}
