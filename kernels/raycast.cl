@@ -12,7 +12,10 @@ typedef uchar voxel_t;
 #define VOLUME_PARAM __read_only image3d_t
 __constant sampler_t volume_linear = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_LINEAR;
 __constant sampler_t volume_nearest = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
-inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
+inline float sample_volume(VOL_ARGS(VOLUME_PARAM), float3 p) {
+#ifdef SPLIT
+  p -= convert_float3(org.xyz);  // exact: p and org are multiples of p's last place
+#endif
 #ifdef SAMPLE_NEAREST
   const int3 i = clamp(convert_int3(p + 0.5f), (int3)(0), dims.xyz - 1);
   return read_imagef(vol, volume_nearest, (int4)(i, 0)).x;
@@ -23,15 +26,21 @@ inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
 #else
 #define VOLUME_PARAM __global const voxel_t*
 // Value at p (voxel coordinates inside the box), normalised to 0..1.
-inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
+#ifdef SPLIT
+#define VOXEL_LO org.xyz  // the part's voxels in whole coordinates
+#else
+#define VOXEL_LO (int3)(0)
+#endif
+inline float sample_volume(VOL_ARGS(VOLUME_PARAM), float3 p) {
 #ifdef SAMPLE_NEAREST
-  const int3 i = clamp(convert_int3(p + 0.5f), (int3)(0), dims.xyz - 1);
+  const int3 i = clamp(convert_int3(p + 0.5f), VOXEL_LO, VOXEL_LO + dims.xyz - 1) - VOXEL_LO;
   return (float)vol[(i.z * dims.y + i.y) * dims.x + i.x] * VOXEL_SCALE;
 #else
-  const int3 i = clamp(convert_int3(p), (int3)(0), dims.xyz - 2);  // p >= 0 up to rounding: truncation is floor
+  const int3 i = clamp(convert_int3(p), VOXEL_LO, VOXEL_LO + dims.xyz - 2);  // p >= 0 up to rounding: truncation is floor
   const float3 f = p - convert_float3(i);
   const int sy = dims.x, sz = dims.x * dims.y;
-  __global const voxel_t* c = vol + (i.z * sz + i.y * sy + i.x);
+  const int3 li = i - VOXEL_LO;
+  __global const voxel_t* c = vol + (li.z * sz + li.y * sy + li.x);
   const float c00 = mix((float)c[0], (float)c[1], f.x);
   const float c10 = mix((float)c[sy], (float)c[sy + 1], f.x);
   const float c01 = mix((float)c[sz], (float)c[sz + 1], f.x);
@@ -43,12 +52,17 @@ inline float sample_volume(VOLUME_PARAM vol, int4 dims, float3 p) {
 
 #if defined(SHADING) || defined(MODE_ISO)
 // Central differences one voxel apart, clamped to the box; the gradient in world units.
-inline float3 gradient(VOLUME_PARAM vol, int4 dims, float3 p, float3 inv_spacing) {
-  const float3 hi = convert_float3(dims.xyz - 1);
+inline float3 gradient(VOL_ARGS(VOLUME_PARAM), float3 p, float3 inv_spacing) {
+#ifdef SPLIT
+  // The part's voxels (its ghost margin holds the neighbours the unsplit gradient reads).
+  const float3 lo = convert_float3(org.xyz), hi = convert_float3(org.xyz + dims.xyz - 1);
+#else
+  const float3 lo = (float3)(0.0f), hi = convert_float3(dims.xyz - 1);
+#endif
   const float3 e = (float3)(1.0f, 0.0f, 0.0f);
-  const float gx = sample_volume(vol, dims, fmin(p + e.xyz, hi)) - sample_volume(vol, dims, fmax(p - e.xyz, 0.0f));
-  const float gy = sample_volume(vol, dims, fmin(p + e.yxz, hi)) - sample_volume(vol, dims, fmax(p - e.yxz, 0.0f));
-  const float gz = sample_volume(vol, dims, fmin(p + e.yzx, hi)) - sample_volume(vol, dims, fmax(p - e.yzx, 0.0f));
+  const float gx = sample_volume(VOL, fmin(p + e.xyz, hi)) - sample_volume(VOL, fmax(p - e.xyz, lo));
+  const float gy = sample_volume(VOL, fmin(p + e.yxz, hi)) - sample_volume(VOL, fmax(p - e.yxz, lo));
+  const float gz = sample_volume(VOL, fmin(p + e.yzx, hi)) - sample_volume(VOL, fmax(p - e.yzx, lo));
   return (float3)(gx, gy, gz) * 0.5f * inv_spacing;
 }
 
@@ -67,11 +81,40 @@ inline float2 blinn_phong(float3 grad, float3 ray_dir) {
 }
 #endif
 
+#ifdef SPLIT
+inline bool in_part(float3 p, float4 clip_lo, float4 clip_hi) {
+  return all(p >= clip_lo.xyz) && all(p < clip_hi.xyz);
+}
+
+// The samples k0..k1 of the ray (0..kmax on entry) that lie in the part's clip region: first estimated
+// from where the ray crosses the region's box, widened by one sample each way, then narrowed by the exact
+// test at the sample positions the loop computes (the same expression), so each sample has one owner.
+inline void part_range(float3 o, float3 d, float3 inv_d, float t_enter, float t_exit, float dt, float3 box_hi,
+                       float4 clip_lo, float4 clip_hi, int* k0, int* k1) {
+  const float3 lo = fmax(clip_lo.xyz, 0.0f), hi = fmin(clip_hi.xyz, box_hi);
+  const float3 ta = (lo - o) * inv_d, tb = (hi - o) * inv_d;
+  const float3 tmin3 = fmin(ta, tb), tmax3 = fmax(ta, tb);
+  const float t0 = fmax(fmax(fmax(tmin3.x, tmin3.y), tmin3.z), t_enter);
+  const float t1 = fmin(fmin(fmin(tmax3.x, tmax3.y), tmax3.z), t_exit);
+  const float kmax = (float)*k1;
+  int a = (int)clamp(ceil((t0 - t_enter) / dt) - 1.0f, 0.0f, kmax + 1.0f);
+  int b = (int)clamp(floor((t1 - t_enter) / dt) + 1.0f, -1.0f, kmax);
+  while (a <= b && !in_part(o + d * (t_enter + a * dt), clip_lo, clip_hi)) ++a;
+  while (b >= a && !in_part(o + d * (t_enter + b * dt), clip_lo, clip_hi)) --b;
+  *k0 = a;
+  *k1 = b;
+}
+#endif
+
 __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* brick_visible,
                       const int4 brick_dims, __global const float4* tf, __global float4* image, const int width,
                       const int height, const float4 eye, const float4 forward, const float4 right,
                       const float4 up, const float4 inv_spacing, const params_t prm, __global uint4* counters,
-                      __global uchar* touched) {
+                      __global uchar* touched
+#ifdef SPLIT
+                      , const int4 org, const int4 whole_dims, const float4 clip_lo, const float4 clip_hi
+#endif
+                      ) {
   const int px = get_global_id(0), py = get_global_id(1);
   if (px >= width || py >= height) return;
 
@@ -84,7 +127,11 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
   const float3 inv_d = 1.0f / d;
   const float3 o = eye.xyz;
 
+#ifdef SPLIT
+  const float3 box_hi = convert_float3(whole_dims.xyz - 1);
+#else
   const float3 box_hi = convert_float3(dims.xyz - 1);
+#endif
   const float3 ta = (0.0f - o) * inv_d, tb = (box_hi - o) * inv_d;
   const float3 tmin3 = fmin(ta, tb), tmax3 = fmax(ta, tb);
   const float t_enter = fmax(fmax(fmax(tmin3.x, tmin3.y), tmin3.z), 0.0f);
@@ -95,7 +142,13 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 
   if (t_enter <= t_exit) {
     const float dt = prm.dt;
+#ifdef SPLIT
+    int k = 0, kmax = (int)((t_exit - t_enter) / dt);
+    part_range(o, d, inv_d, t_enter, t_exit, dt, box_hi, clip_lo, clip_hi, &k, &kmax);
+#else
     const int kmax = (int)((t_exit - t_enter) / dt);  // samples k = 0..kmax lie inside the box
+    int k = 0;
+#endif
 #if defined(MODE_DVR)
     float4 acc = (float4)(0.0f);
 #elif defined(MODE_MIP)
@@ -108,7 +161,6 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
     float t_hit = 0.0f;
 #endif
     bool done = false;
-    int k = 0;
 
 // The work done for sample k; sets done when the ray can stop.
 #if defined(MODE_DVR)
@@ -116,7 +168,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 // The table colour is premultiplied, so the specular term is scaled by the sample's opacity.
 #define SHADE(c, p)                                                               \
   if (c.w > 0.0f) {                                                               \
-    const float2 light = blinn_phong(gradient(vol, dims, p, inv_spacing.xyz), dir_world); \
+    const float2 light = blinn_phong(gradient(VOL, p, inv_spacing.xyz), dir_world); \
     c.xyz = c.xyz * light.x + c.w * light.y;                                      \
   }
 #else
@@ -130,7 +182,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 #define VISIT(k)                                                               \
   {                                                                            \
     const float3 p = o + d * (t_enter + (k) * dt);                             \
-    const float s = sample_volume(vol, dims, p);                               \
+    const float s = sample_volume(VOL, p);                               \
     ++n_samples;                                                               \
     if (s >= prm.noise) {                                                      \
       float4 c = tf[min((int)(s * (TF_SIZE - 1) + 0.5f), TF_SIZE - 1)];        \
@@ -147,7 +199,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 #endif
 #define VISIT(k)                                               \
   {                                                            \
-    const float s = sample_volume(vol, dims, o + d * (t_enter + (k) * dt)); \
+    const float s = sample_volume(VOL, o + d * (t_enter + (k) * dt)); \
     ++n_samples;                                               \
     if (s >= prm.noise) vmax = fmax(vmax, s);                  \
     STOP_MIP                                                   \
@@ -160,7 +212,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 #endif
 #define VISIT(k)                                               \
   {                                                            \
-    const float s = sample_volume(vol, dims, o + d * (t_enter + (k) * dt)); \
+    const float s = sample_volume(VOL, o + d * (t_enter + (k) * dt)); \
     ++n_samples;                                               \
     if (s >= prm.noise) sum += s;                              \
     STOP_LOS                                                   \
@@ -170,7 +222,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 // point is found by linear interpolation between them. The ray always stops at its first crossing.
 #define VISIT(k)                                                                       \
   {                                                                                    \
-    const float s = sample_volume(vol, dims, o + d * (t_enter + (k) * dt));            \
+    const float s = sample_volume(VOL, o + d * (t_enter + (k) * dt));            \
     ++n_samples;                                                                       \
     if (have_prev && (prev - prm.iso) * (s - prm.iso) < 0.0f) {                        \
       t_hit = t_enter + ((k) - 1 + (prm.iso - prev) / (s - prev)) * dt;                \
@@ -184,11 +236,19 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
 
 #ifdef ESS
     // 3D DDA over the brick grid from the entry point; samples are assigned to bricks by their t.
+#ifdef SPLIT
+    // The part's brick grid starts at its first voxel, and the walk at its first sample.
+    const float3 og = o - convert_float3(org.xyz);
+    const float3 p_enter = clamp(og + d * (t_enter + k * dt), 0.0f, convert_float3(dims.xyz - 1));
+    done = k > kmax;  // the ray takes no sample of this part
+#else
+    const float3 og = o;
     const float3 p_enter = clamp(o + d * t_enter, 0.0f, box_hi);
+#endif
     int3 b = clamp(convert_int3(p_enter * (1.0f / BRICK)), (int3)(0), brick_dims.xyz - 1);
     const int3 bstep = select((int3)(-1), (int3)(1), d > 0.0f);
     const float3 tdelta = fabs(BRICK * inv_d);
-    float3 tnext = (convert_float3(b + select((int3)(0), (int3)(1), d > 0.0f)) * BRICK - o) * inv_d;
+    float3 tnext = (convert_float3(b + select((int3)(0), (int3)(1), d > 0.0f)) * BRICK - og) * inv_d;
     while (!done) {
       const float tb = fmin(fmin(tnext.x, tnext.y), tnext.z);
       // Last sample before the brick's exit: t_enter + k * dt < tb.
@@ -203,7 +263,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
         // Entering after a gap: take the sample before the brick too, so the pair that straddles the
         // brick boundary is tested as it is without skipping.
         if (!have_prev && k > 0) {
-          prev = sample_volume(vol, dims, o + d * (t_enter + (k - 1) * dt));
+          prev = sample_volume(VOL, o + d * (t_enter + (k - 1) * dt));
           have_prev = true;
           ++n_samples;
         }
@@ -236,6 +296,14 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
       if (any(b < 0) || any(b >= brick_dims.xyz)) break;
     }
 #else
+#if defined(SPLIT) && defined(MODE_ISO)
+    // The pair that straddles the part's entry plane is this part's: take the sample before it too.
+    if (k > 0 && k <= kmax) {
+      prev = sample_volume(VOL, o + d * (t_enter + (k - 1) * dt));
+      have_prev = true;
+      ++n_samples;
+    }
+#endif
     for (; k <= kmax && !done; ++k) VISIT(k)
 #endif
     terminated = done;
@@ -251,7 +319,7 @@ __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* bri
     terminated = 0;  // stopping at the surface is what iso rendering does, not an early termination
     if (hit) {
       const float3 p = o + d * t_hit;
-      const float2 light = blinn_phong(gradient(vol, dims, p, inv_spacing.xyz), dir_world);
+      const float2 light = blinn_phong(gradient(VOL, p, inv_spacing.xyz), dir_world);
       out = (float4)((float3)(ISO_R, ISO_G, ISO_B) * light.x + light.y, 1.0f);
     }
 #endif

@@ -9,9 +9,16 @@
 //   ERT, ESS, SHADING, COUNTERS                   early ray termination, brick skipping, DVR shading,
 //                                                 per-pixel counters
 //   BRICK=n, TF_SIZE=n, PACKET=8|16               brick edge, transfer-function entries, lanes
+//   SPLIT                                          one part of a sort-last split (below)
 // Conventions (src/render/camera.hpp): voxel coordinates with voxel centres on integers, the box
 // [0, dims - 1]; rays are parametrised by world length t; samples sit at t_enter + k * dt for
 // k = 0..kmax whether or not bricks are skipped, so skipping changes which samples are taken, never where.
+// SPLIT: the buffer holds a sub-volume of a whole volume, its voxels org..org + dims - 1 in the whole
+// volume's coordinates; the ray, its box [0, whole_dims - 1] and its sample phase (t_enter, dt) are the
+// whole volume's, so a sample sits where the unsplit ray has it, and the part takes the samples k whose
+// position p lies in its clip region clip_lo <= p < clip_hi (a face of the whole box is open: +-1e30), so
+// that each sample of the unsplit ray falls in exactly one part. Positions stay in whole coordinates;
+// only the voxel index subtracts org, so the interpolation weights are the unsplit ones, bit for bit.
 // The transfer function is a table of TF_SIZE premultiplied, opacity-corrected RGBA entries at values
 // i / (TF_SIZE - 1), read at the nearest entry.
 
@@ -47,3 +54,12 @@ typedef struct {
 #define ISO_R 0.9f
 #define ISO_G 0.85f
 #define ISO_B 0.75f
+
+// The volume a sampling function reads: a part's also carries its origin org (SPLIT).
+#ifdef SPLIT
+#define VOL_ARGS(T) T vol, int4 dims, int4 org
+#define VOL vol, dims, org
+#else
+#define VOL_ARGS(T) T vol, int4 dims
+#define VOL vol, dims
+#endif

@@ -4,11 +4,53 @@
 //
 // Types, layouts and sampling: raycast_packet_sample.h.
 
+#ifdef SPLIT
+INLINE vi in_part_packet(vf x, vf y, vf z, float4 lo, float4 hi) {
+  return (x >= lo.x) & (y >= lo.y) & (z >= lo.z) & (x < hi.x) & (y < hi.y) & (z < hi.z);
+}
+
+// Per lane, the samples k0..k1 (0..kmax on entry) in the part's clip region: estimated from the region's
+// box, widened by one sample each way, narrowed by the exact test at the loop's own sample positions (as
+// part_range in raycast.cl).
+INLINE void part_range_packet(float ox, float oy, float oz, vf dx, vf dy, vf dz, vf ix, vf iy, vf iz, vf t_enter,
+                              vf t_exit, float dt, float3 box_hi, float4 clip_lo, float4 clip_hi, vi hit, vi* k0,
+                              vi* k1) {
+  const float3 lo = fmax(clip_lo.xyz, 0.0f), hi = fmin(clip_hi.xyz, box_hi);
+  const vf ax = (lo.x - ox) * ix, bx = (hi.x - ox) * ix, ay = (lo.y - oy) * iy, by = (hi.y - oy) * iy,
+           az = (lo.z - oz) * iz, bz = (hi.z - oz) * iz;
+  const vf t0 = fmax(fmax(fmax(fmin(ax, bx), fmin(ay, by)), fmin(az, bz)), t_enter);
+  const vf t1 = fmin(fmin(fmin(fmax(ax, bx), fmax(ay, by)), fmax(az, bz)), t_exit);
+  const vf kmax = VF(*k1);
+  vi a = VI(clamp(ceil((t0 - t_enter) / dt) - 1.0f, (vf)(0.0f), kmax + 1.0f));
+  vi b = VI(clamp(floor((t1 - t_enter) / dt) + 1.0f, (vf)(-1.0f), kmax));
+#define OUTSIDE(kk)                                                                                          \
+  (~in_part_packet(fma(dx, fma(VF(kk), (vf)(dt), t_enter), (vf)(ox)), fma(dy, fma(VF(kk), (vf)(dt), t_enter), (vf)(oy)), \
+                   fma(dz, fma(VF(kk), (vf)(dt), t_enter), (vf)(oz)), clip_lo, clip_hi))
+  vi m = hit & (a <= b) & OUTSIDE(a);
+  while (ANY(m)) {
+    a -= m;  // true lanes are -1
+    m &= (a <= b) & OUTSIDE(a);
+  }
+  m = hit & (b >= a) & OUTSIDE(b);
+  while (ANY(m)) {
+    b += m;
+    m &= (b >= a) & OUTSIDE(b);
+  }
+#undef OUTSIDE
+  *k0 = select(a, (vi)(0), ~hit);
+  *k1 = select(b, (vi)(-1), ~hit);
+}
+#endif
+
 __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __global const int* brick_visible,
                              const int4 brick_dims, __global const tf_entry_t* tf, __global float4* image,
                              const int width, const int height, const float4 eye, const float4 forward,
                              const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
-                             __global uint4* counters, __global uchar* touched) {
+                             __global uint4* counters, __global uchar* touched
+#ifdef SPLIT
+                             , const int4 org, const int4 whole_dims, const float4 clip_lo, const float4 clip_hi
+#endif
+                             ) {
   const vi lane = LANES;
   const vi px = (int)get_global_id(0) * TILE_W + (lane & (TILE_W - 1));
   const vi py = (int)get_global_id(1) * TILE_H + lane / TILE_W;
@@ -29,7 +71,14 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   dz = select(dz, copysign((vf)(1e-20f), dz), isless(fabs(dz), (vf)(1e-20f)));
   const vf ix = 1.0f / dx, iy = 1.0f / dy, iz = 1.0f / dz;
   const float ox = eye.x, oy = eye.y, oz = eye.z;
+#ifdef SPLIT
+  const float hx = whole_dims.x - 1, hy = whole_dims.y - 1, hz = whole_dims.z - 1;  // the whole volume's box
+  const float ogx = ox - org.x, ogy = oy - org.y, ogz = oz - org.z;  // the eye in the part's grid
+  const float gx = dims.x - 1, gy = dims.y - 1, gz = dims.z - 1;
+#else
   const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
+  const float ogx = ox, ogy = oy, ogz = oz, gx = hx, gy = hy, gz = hz;
+#endif
 
   const vf ax = -ox * ix, bx_ = (hx - ox) * ix, ay = -oy * iy, by_ = (hy - oy) * iy, az = -oz * iz, bz_ = (hz - oz) * iz;
   const vf t_enter = fmax(fmax(fmax(fmin(ax, bx_), fmin(ay, by_)), fmin(az, bz_)), 0.0f);
@@ -39,6 +88,15 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   const vi kmax = VI(fmax(t_exit - t_enter, 0.0f) / dt);
 
   vi active = hit, k = 0;
+#ifdef SPLIT
+  vi kmax_part = kmax;
+  part_range_packet(ox, oy, oz, dx, dy, dz, ix, iy, iz, t_enter, t_exit, dt, (float3)(hx, hy, hz), clip_lo, clip_hi,
+                    hit, &k, &kmax_part);
+#define KMAX kmax_part
+  active &= k <= KMAX;
+#else
+#define KMAX kmax
+#endif
   vi n_samples = 0, n_skipped = 0, n_visited = 0, stopped = 0;
 #if defined(MODE_DVR)
   vf acc_r = 0.0f, acc_g = 0.0f, acc_b = 0.0f, acc_a = 0.0f;
@@ -51,18 +109,23 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
 #ifdef ESS
   // Per-lane 3D DDA over the brick grid from the entry point; samples are assigned to bricks by their t.
   const float inv_brick = 1.0f / BRICK;
-  vi bx = clamp(VI(clamp(ox + dx * t_enter, 0.0f, hx) * inv_brick), 0, brick_dims.x - 1);
-  vi by = clamp(VI(clamp(oy + dy * t_enter, 0.0f, hy) * inv_brick), 0, brick_dims.y - 1);
-  vi bz = clamp(VI(clamp(oz + dz * t_enter, 0.0f, hz) * inv_brick), 0, brick_dims.z - 1);
+#ifdef SPLIT
+  const vf t_walk = fma(VF(k), (vf)(dt), t_enter);  // the walk starts at the part's first sample
+#else
+  const vf t_walk = t_enter;
+#endif
+  vi bx = clamp(VI(clamp(ogx + dx * t_walk, 0.0f, gx) * inv_brick), 0, brick_dims.x - 1);
+  vi by = clamp(VI(clamp(ogy + dy * t_walk, 0.0f, gy) * inv_brick), 0, brick_dims.y - 1);
+  vi bz = clamp(VI(clamp(ogz + dz * t_walk, 0.0f, gz) * inv_brick), 0, brick_dims.z - 1);
   const vi pos_x = dx > 0.0f, pos_y = dy > 0.0f, pos_z = dz > 0.0f;  // -1 where the ray goes up the axis
   const vi sx = select((vi)(-1), (vi)(1), pos_x), sy = select((vi)(-1), (vi)(1), pos_y),
            sz = select((vi)(-1), (vi)(1), pos_z);
   const vf tdx = fabs(BRICK * ix), tdy = fabs(BRICK * iy), tdz = fabs(BRICK * iz);
-  vf tnx = (VF(bx - pos_x) * BRICK - ox) * ix;  // t where the ray leaves the brick along x
-  vf tny = (VF(by - pos_y) * BRICK - oy) * iy;
-  vf tnz = (VF(bz - pos_z) * BRICK - oz) * iz;
+  vf tnx = (VF(bx - pos_x) * BRICK - ogx) * ix;  // t where the ray leaves the brick along x
+  vf tny = (VF(by - pos_y) * BRICK - ogy) * iy;
+  vf tnz = (VF(bz - pos_z) * BRICK - ogz) * iz;
   // Last sample index inside the current brick (t_enter + k * dt < brick exit), and its visibility.
-#define BRICK_END() VI(fmin(ceil((fmin(fmin(tnx, tny), tnz) - t_enter) / dt) - 1.0f, VF(kmax)))
+#define BRICK_END() VI(fmin(ceil((fmin(fmin(tnx, tny), tnz) - t_enter) / dt) - 1.0f, VF(KMAX)))
 #define BRICK_INDEX()                                                                                       \
   ((clamp(bz, 0, brick_dims.z - 1) * brick_dims.y + clamp(by, 0, brick_dims.y - 1)) * brick_dims.x + \
    clamp(bx, 0, brick_dims.x - 1))
@@ -83,15 +146,19 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   vi kend = BRICK_END();
   {
     const vi skip = active & ~BRICK_VISIBLE();
+#ifdef SPLIT
+    k = select(k, max(k, kend + 1), skip);
+#else
     k = select(k, kend + 1, skip);
+#endif
     n_skipped -= skip;
     n_visited -= active;
-    MARK_TOUCHED(active & ~skip & (k <= kend) & (k <= kmax))
+    MARK_TOUCHED(active & ~skip & (k <= kend) & (k <= KMAX))
   }
 #endif
 
   while (true) {
-    active &= k <= kmax;
+    active &= k <= KMAX;
 #ifdef ESS
     // Lanes past their brick move on until they stand in a visible brick with a sample left, or leave.
     vi need = active & (k > kend);
@@ -114,7 +181,7 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
       k = select(k, max(k, kend + 1), skip);
       n_skipped -= skip;
       n_visited -= need;
-      active &= ~(need & (k > kmax));
+      active &= ~(need & (k > KMAX));
       const vi stepped = need;
       need &= active & (k > kend);
       MARK_TOUCHED(stepped & active & ~need)
@@ -124,7 +191,7 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
 
     const vf t = fma(VF(k), (vf)(dt), t_enter);
     const vf x = fma(dx, t, (vf)(ox)), y = fma(dy, t, (vf)(oy)), z = fma(dz, t, (vf)(oz));
-    const vf s = sample_packet(vol, dims, x, y, z);
+    const vf s = sample_packet(VOL, x, y, z);
     n_samples -= active;
     const vi counts = active & (s >= prm.noise);
 #if defined(MODE_DVR)
@@ -150,7 +217,7 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
 #endif
 #ifdef SHADING
       vf lit, spec;
-      shade_packet(vol, dims, inv_spacing, x, y, z, rx, ry, rz, &lit, &spec);
+      shade_packet(VOL, inv_spacing, x, y, z, rx, ry, rz, &lit, &spec);
       cr = fma(cr, lit, a * spec);
       cg = fma(cg, lit, a * spec);
       cb = fma(cb, lit, a * spec);

@@ -96,10 +96,16 @@ INLINE vf byte_at(vu w, int shift) { return VF((w >> shift) & 0xffu); }
 #endif
 
 // Values at (x, y, z) (voxel coordinates inside the box), normalised to 0..1, for every lane.
-INLINE vf sample_packet(__global const uchar* vol, int4 dims, vf x, vf y, vf z) {
+// SPLIT: positions in whole coordinates, the buffer's voxels from org (raycast_common.h).
+INLINE vf sample_packet(VOL_ARGS(__global const uchar*), vf x, vf y, vf z) {
+#ifdef SPLIT
+  const int lx = org.x, ly = org.y, lz = org.z;
+#else
+  const int lx = 0, ly = 0, lz = 0;
+#endif
 #ifdef SAMPLE_NEAREST
-  const vi i = voxel_index(dims, clamp(VI(x + 0.5f), 0, dims.x - 1), clamp(VI(y + 0.5f), 0, dims.y - 1),
-                           clamp(VI(z + 0.5f), 0, dims.z - 1));
+  const vi i = voxel_index(dims, clamp(VI(x + 0.5f), lx, lx + dims.x - 1) - lx, clamp(VI(y + 0.5f), ly, ly + dims.y - 1) - ly,
+                           clamp(VI(z + 0.5f), lz, lz + dims.z - 1) - lz);
   const vu w = GATHER_WORD(vol, i * VOXEL_BYTES);
 #ifdef VOXEL_USHORT
   return VF(w & 0xffffu) * VOXEL_SCALE;
@@ -107,9 +113,10 @@ INLINE vf sample_packet(__global const uchar* vol, int4 dims, vf x, vf y, vf z) 
   return VF(w & 0xffu) * VOXEL_SCALE;
 #endif
 #else
-  const vi ix = clamp(VI(x), 0, dims.x - 2), iy = clamp(VI(y), 0, dims.y - 2), iz = clamp(VI(z), 0, dims.z - 2);
+  const vi ix = clamp(VI(x), lx, lx + dims.x - 2), iy = clamp(VI(y), ly, ly + dims.y - 2),
+           iz = clamp(VI(z), lz, lz + dims.z - 2);
   const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
-  const vi base = voxel_index(dims, ix, iy, iz) * VOXEL_BYTES;
+  const vi base = voxel_index(dims, ix - lx, iy - ly, iz - lz) * VOXEL_BYTES;
   const int sy = dims.x * VOXEL_BYTES, sz = dims.x * dims.y * VOXEL_BYTES;  // row and slice strides in bytes
 #ifdef LAYOUT_PAIRS
   // Bytes of a word: (x, y), (x, y+1), (x+1, y), (x+1, y+1).
@@ -138,14 +145,21 @@ INLINE vf sample_packet(__global const uchar* vol, int4 dims, vf x, vf y, vf z) 
 #ifdef SHADING
 // Blinn-Phong with a headlight from central differences, as in raycast.cl; writes the colour factor and
 // the specular term per lane.
-INLINE void shade_packet(__global const uchar* vol, int4 dims, float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
+INLINE void shade_packet(VOL_ARGS(__global const uchar*), float4 inv_spacing, vf x, vf y, vf z, vf rx, vf ry,
                          vf rz, vf* lit, vf* spec) {
+#ifdef SPLIT
+  // The part's voxels (its ghost margin holds the neighbours the unsplit gradient reads).
+  const float lx = org.x, ly = org.y, lz = org.z;
+  const float hx = org.x + dims.x - 1, hy = org.y + dims.y - 1, hz = org.z + dims.z - 1;
+#else
+  const float lx = 0.0f, ly = 0.0f, lz = 0.0f;
   const float hx = dims.x - 1, hy = dims.y - 1, hz = dims.z - 1;
-  const vf gx = (sample_packet(vol, dims, fmin(x + 1.0f, hx), y, z) - sample_packet(vol, dims, fmax(x - 1.0f, 0.0f), y, z)) *
+#endif
+  const vf gx = (sample_packet(VOL, fmin(x + 1.0f, hx), y, z) - sample_packet(VOL, fmax(x - 1.0f, lx), y, z)) *
                 (0.5f * inv_spacing.x);
-  const vf gy = (sample_packet(vol, dims, x, fmin(y + 1.0f, hy), z) - sample_packet(vol, dims, x, fmax(y - 1.0f, 0.0f), z)) *
+  const vf gy = (sample_packet(VOL, x, fmin(y + 1.0f, hy), z) - sample_packet(VOL, x, fmax(y - 1.0f, ly), z)) *
                 (0.5f * inv_spacing.y);
-  const vf gz = (sample_packet(vol, dims, x, y, fmin(z + 1.0f, hz)) - sample_packet(vol, dims, x, y, fmax(z - 1.0f, 0.0f))) *
+  const vf gz = (sample_packet(VOL, x, y, fmin(z + 1.0f, hz)) - sample_packet(VOL, x, y, fmax(z - 1.0f, lz))) *
                 (0.5f * inv_spacing.z);
   const vf len = sqrt(gx * gx + gy * gy + gz * gz);
   // Light and viewer at the eye: the half vector is the view direction, and two-sided means |n . v|.

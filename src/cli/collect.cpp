@@ -35,7 +35,7 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
   if (o.resume)
     for (const char* name : {"--volumes", "--configs", "--seed", "--image", "--budget-ms", "--min-reps", "--max-reps",
-                             "--warmup", "--rounds", "--noise-threshold", "--quick", "--no-bench"})
+                             "--warmup", "--rounds", "--noise-threshold", "--quick", "--no-bench", "--split"})
       if (cmd->count(name)) o.settings_given.push_back(name);
   if (g.json) log::set_level(log::Level::Quiet);
 
@@ -97,6 +97,9 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--noise-threshold", o.noise_threshold, "for the stored volume statistics")->capture_default_str();
   cmd->add_flag("--quick", c->quick, "8 configurations at 256x256 for 100 ms each, quick micro-benchmarks");
   cmd->add_flag("--no-bench", c->no_bench, "skip the micro-benchmarks");
+  cmd->add_option("--split", o.split,
+                  "also render each configuration kd-split into N parts (a power of two) and store the per-part "
+                  "times and work beside the whole frame's");
   cmd->add_option("--resume", o.resume, "continue an unfinished run: its UUID, or 'latest' on this host");
   cmd->callback([&g, c, cmd] { run_collect(g, *c, cmd); });
 }

@@ -7,6 +7,7 @@
 #include "cli/command.hpp"
 #include "cli/numbers.hpp"
 #include "cli/raw_options.hpp"
+#include "cli/render_split.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -29,7 +30,7 @@ struct RenderOptions {
   RawOptions raw;
   scene::RenderConfig config;
   bool no_ert = false, no_ess = false, compare_reference = false;
-  int frames = 20, warmup = 1, packet = -1, tile_width = 4;
+  int frames = 20, warmup = 1, packet = -1, tile_width = 4, split = 0;
 };
 
 // The command line on top of the defaults (the comparison settings).
@@ -84,6 +85,9 @@ void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& rende
 
 void run_render(const Globals& g, RenderOptions& o) {
   if (o.frames < 1) fail_usage("--frames must be at least 1");
+  if (o.split < 0 || o.split > 4096 || (o.split & (o.split - 1)))
+    fail_usage("--split: expected a power of two from 1 to 4096, got " + std::to_string(o.split));
+  if (o.split && !o.sweep.empty()) fail_usage("--split and --sweep cannot be combined");
   scene::RenderConfig config = build_config(o);  // bad options and files fail before any device work
   const volume::Volume vol = volume::load(o.volume, raw_spec(o.raw));
   const auto selected = device::select(device::discover(), o.device);
@@ -154,6 +158,8 @@ void run_render(const Globals& g, RenderOptions& o) {
   const json counts = counters_json(s);
   for (const auto& [key, value] : counts.items()) doc[key] = value;
   if (!o.out.empty()) doc["out"] = o.out;
+  if (o.split)
+    doc["split"] = render_split(renderer, vol, config, {o.split, o.frames, o.warmup, o.compare_reference}, s.first.image);
   if (o.compare_reference) {
     log::progress("rendering the CPU reference");
     const auto ref = render::render_reference(renderer.rendered_volume(config.downsample), config);
@@ -182,6 +188,7 @@ void run_render(const Globals& g, RenderOptions& o) {
     std::printf("image RMSE against the CPU reference: %.5f (max %.4f)\n", doc["image_rmse"].get<double>(),
                 doc["image_max_abs"].get<double>());
   if (!o.out.empty()) std::printf("image written to %s\n", o.out.c_str());
+  if (o.split) print_split(doc["split"]);
 }
 
 void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& renderer, const scene::RenderConfig& base) {
@@ -251,6 +258,9 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_option("--warmup", o->warmup, "untimed frames first")->capture_default_str();
   cmd->add_option("--out", o->out, "write frame 0 as .png or .ppm");
   cmd->add_flag("--compare-reference", o->compare_reference, "also report image_rmse against the CPU reference");
+  cmd->add_option("--split", o->split,
+                  "also render the volume kd-split into N parts (a power of two), each on its own in the whole "
+                  "camera, composited front to back; JSON: split");
   cmd->add_option("--sweep", o->sweep, "'step': frame time and error against the finest step for --sweep-steps");
   cmd->add_option("--sweep-steps", o->sweep_steps, "step sizes for --sweep step")->capture_default_str();
   cmd->add_option("--packet", o->packet, "rays per work-item: 0, 8 or 16 (default: 16 on CPUs, else 0)")

@@ -35,6 +35,7 @@ nlohmann::json CollectionRun::parameters() const {
           {"rounds", timing.rounds},
           {"bench", bench},
           {"bench_quick", bench_quick},
+          {"split", split},
           {"noise_threshold", noise_threshold},
           {"pocl_affinity", affinity ? affinity : ""},
           {"volumes", vols}};
@@ -63,6 +64,8 @@ void check_options(const CollectOptions& o) {
   if (o.min_reps < 1 || o.max_reps < o.min_reps) fail_usage("--min-reps must be at least 1 and at most --max-reps");
   if (o.rounds < 1 || o.rounds > o.max_reps) fail_usage("--rounds must be at least 1 and at most --max-reps");
   if (o.warmup < 0) fail_usage("--warmup must not be negative");
+  if (o.split < 0 || o.split > 4096 || (o.split & (o.split - 1)))
+    fail_usage("--split: expected a power of two from 1 to 4096, got " + std::to_string(o.split));
   if (o.volume_paths.empty()) fail_usage("no volumes to collect (give --volumes DIR|FILE...)");
 }
 
@@ -105,6 +108,7 @@ std::vector<CollectionRun> new_runs(const store::Database& db, const CollectOpti
     p.timing = {o.budget_ms, o.min_reps, o.max_reps, o.warmup, o.rounds};
     p.bench = o.bench;
     p.bench_quick = o.bench_quick;
+    p.split = o.split;
     p.noise_threshold = o.noise_threshold;
     runs.push_back(std::move(p));
   }
@@ -167,6 +171,7 @@ CollectionRun resume_run(const store::Database& db, const std::string& ref, cons
               j.at("warmup").get<int>(), j.value("rounds", 1)};  // runs before rounds existed: one
   p.bench = j.at("bench").get<bool>();
   p.bench_quick = j.at("bench_quick").get<bool>();
+  p.split = j.value("split", 0);  // runs before schema 13: no split
   p.noise_threshold = j.at("noise_threshold").get<double>();
   for (const auto& v : j.at("volumes")) {
     CollectionVolume pv{v.at("path"), v.at("name"), v.at("content_hash"), 0};

@@ -30,6 +30,7 @@ struct CollectionRun {
   std::vector<scene::RenderConfig> sequence;
   TimingOptions timing;
   bool bench = true, bench_quick = false;
+  int split = 0;  // CollectOptions::split
   double noise_threshold = 0.1;
 
   nlohmann::json parameters() const;

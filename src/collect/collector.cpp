@@ -8,6 +8,7 @@
 #include "collect/interrupt.hpp"
 #include "collect/records.hpp"
 #include "collect/collection_run.hpp"
+#include "collect/split_timing.hpp"
 #include "collect/timing.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -88,6 +89,9 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
                               std::max(1, o.max_reps / rounds), 1, 1};
     std::vector<ConfigTiming> timings(run.sequence.size());
+    // With --split, each configuration is also rendered split right after its last slice (schema 13).
+    std::unique_ptr<SplitTimer> splitter;
+    if (run.split > 0) splitter = std::make_unique<SplitTimer>(renderer, volume, run.split, run.sequence);
     render::run_rounds(rounds, pending.size(), {.slice = [&](int round, std::size_t k) {
         const std::size_t seq = pending[k];
         // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
@@ -105,7 +109,9 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
         time_slice(renderer, run.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
         if (round + 1 < rounds) return;
         finish_timing(renderer, run.sequence[seq], t);
-        store_configuration(db, *run.run_id, pv.volume_id, int(seq), run.sequence[seq], t);
+        std::optional<store::SplitResult> split;
+        if (splitter && t.ok) split = splitter->time(run.sequence[seq], std::max(1, o.min_reps));
+        store_configuration(db, *run.run_id, pv.volume_id, int(seq), run.sequence[seq], t, split);
         if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
         // With one round, drift probes between configurations (with more, after each round below).
         if (rounds == 1 && anchor_after(int(seq), int(run.sequence.size())) && seq > 0) {

@@ -27,6 +27,7 @@ struct CollectOptions {
   int rounds = 5;          // the budget in this many slices, interleaved over the volume's configurations
   bool bench = true;       // micro-benchmarks first
   bool bench_quick = false;
+  int split = 0;  // > 0: also render every configuration kd-split into this many parts (schema 13)
   double noise_threshold = 0.1;  // for the volume statistics stored with the volumes
   std::optional<std::string> resume;  // run UUID, or "latest"
   // Settings options given on the command line ("--image", ...): with resume they are refused, since a

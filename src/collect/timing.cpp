@@ -85,7 +85,8 @@ ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderC
 }
 
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
-                         const scene::RenderConfig& config, const ConfigTiming& t) {
+                         const scene::RenderConfig& config, const ConfigTiming& t,
+                         const std::optional<store::SplitResult>& split) {
   store::Transaction tx(db);
   store::ConfigResultRow r;
   r.run_id = run_id;
@@ -115,6 +116,13 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   r.samples_ms = t.samples_ms;
   r.sample_outliers = t.outliers;
   store::insert_config_result(db, r);
+  if (split) {
+    store::SplitResult s = *split;
+    s.run_id = run_id;
+    s.volume_id = volume_id;
+    s.seq = seq;
+    store::insert_split_result(db, s);
+  }
   tx.commit();
 }
 

@@ -11,6 +11,7 @@
 #include "scene/config.hpp"
 #include "render/renderer.hpp"
 #include "store/database.hpp"
+#include "store/splits.hpp"
 
 namespace volperf::collect {
 
@@ -44,9 +45,10 @@ void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, d
                 int max_reps, ConfigTiming& timing);
 void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config, ConfigTiming& timing);
 
-// The configuration, its result and its samples in one transaction.
+// The configuration, its result and its samples (and its split frame, when given) in one transaction.
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,
-                         const scene::RenderConfig& config, const ConfigTiming& timing);
+                         const scene::RenderConfig& config, const ConfigTiming& timing,
+                         const std::optional<store::SplitResult>& split = std::nullopt);
 
 // A drift probe: the volume's first configuration timed again after sequence position `after_seq`.
 void store_anchor(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int after_seq,

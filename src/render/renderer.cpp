@@ -184,7 +184,9 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   const volume::Volume& v = *lv.volume;
   const BrickGrid& grid = brick_grid(c.downsample, c.brick_size);
   visibility(c);
-  const Camera cam = make_camera(c, v.dims, v.spacing);
+  const PartView* part = options.part;
+  const std::array<std::uint32_t, 3> whole_dims = part ? part->whole_dims : v.dims;
+  const Camera cam = make_camera(c, whole_dims, v.spacing);
   const std::size_t pixels = std::size_t(c.width) * c.height;
   cl::Context& ctx = session_.context();
 
@@ -224,13 +226,14 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   const Vec3 up = {cam.up[0] * tan_y, cam.up[1] * tan_y, cam.up[2] * tan_y};
   const Vec3 inv_spacing = {1 / v.spacing[0], 1 / v.spacing[1], 1 / v.spacing[2]};
   const double mip_max = *std::max_element(grid.max.begin(), grid.max.end());
-  const double largest_dim = std::max({v.dims[0], v.dims[1], v.dims[2]});
+  const double largest_dim = std::max({whole_dims[0], whole_dims[1], whole_dims[2]});
   const KernelParams prm = {cl_float(cam.step_world(c.step)), cl_float(c.ert_threshold), cl_float(c.noise_threshold),
                             cl_float(c.iso_value), cl_float(c.los_scale * c.step / largest_dim), cl_float(mip_max),
                             cl_float(tf_floor_), 0.0f};
 
   std::string opts = build_options(c);
   if (options.counters) opts += " -D COUNTERS";
+  if (part) opts += " -D SPLIT";
   const std::vector<std::string> packet_files = {"kernels/raycast_common.h", "kernels/raycast_packet_sample.h",
                                                  "kernels/raycast_packet.cl"};
   cl::Kernel kernel = lanes ? cl::Kernel(session_.program(packet_files, opts), "raycast_packet")
@@ -253,6 +256,13 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   kernel.setArg(arg++, sizeof(prm), &prm);
   kernel.setArg(arg++, counter_buffer_);
   kernel.setArg(arg++, touched_buffer_);
+  if (part) {
+    const auto& [w, o, lo, hi] = *part;
+    kernel.setArg(arg++, cl_int4{{cl_int(o[0]), cl_int(o[1]), cl_int(o[2]), 0}});
+    kernel.setArg(arg++, cl_int4{{cl_int(w[0]), cl_int(w[1]), cl_int(w[2]), 0}});
+    kernel.setArg(arg++, cl_float4{{lo[0], lo[1], lo[2], 0.0f}});
+    kernel.setArg(arg++, cl_float4{{hi[0], hi[1], hi[2], 0.0f}});
+  }
 
   // Work-items cover 1x1 pixels (scalar) or 4 x lanes/4 (packet); the grid is rounded up to work-groups.
   const std::size_t tile_w = lanes ? tile_width(lanes) : 1, tile_h = lanes ? lanes / tile_w : 1;

@@ -17,8 +17,17 @@
 
 namespace volperf::render {
 
+// A renderer that holds one part of a sort-last split (render/split.hpp) renders it in the whole volume's
+// camera: the whole box, the whole ray's sample positions, only the samples in the clip region.
+struct PartView {
+  std::array<std::uint32_t, 3> whole_dims{0, 0, 0};  // the whole (rendered) volume: camera, box, LOS scale
+  std::array<std::uint32_t, 3> origin{0, 0, 0};      // the renderer's first voxel in whole coordinates
+  std::array<float, 3> clip_lo{0, 0, 0}, clip_hi{0, 0, 0};  // lo <= p < hi; +-1e30 on a face of the whole box
+};
+
 struct RenderOptions {
   bool counters = false;  // per-pixel counters (costs a little kernel time; timing runs leave it off)
+  const PartView* part = nullptr;  // render as one part of a split (kernel built with SPLIT)
 };
 
 struct FrameCounters {

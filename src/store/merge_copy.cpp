@@ -109,6 +109,13 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
           JOIN main.config_result m ON m.run_id = map.dst_id AND m.volume_id = mv.volume_id AND m.seq = s.seq)");
   copy({"sample", "", {{"result_id", "map.dst_id"}}, "JOIN temp.result_map map ON map.src_id = x.result_id"});
   copy({"anchor_result", "", {{"run_id", "map.dst_id"}, {"volume_id", "mv.volume_id"}}, run_map + volume_map});
+  // Split frames of those results (schema 13): a split's key is (result, parts): UNIQUE (result_id, parts).
+  copy({"split_result", "split_id", {{"result_id", "map.dst_id"}},
+        "JOIN temp.result_map map ON map.src_id = x.result_id ORDER BY x.split_id"});
+  id_map("split_map", R"(SELECT s.split_id, m.split_id FROM src.split_result s
+          JOIN temp.result_map map ON map.src_id = s.result_id
+          JOIN main.split_result m ON m.result_id = map.dst_id AND m.parts = s.parts)");
+  copy({"split_part", "", {{"split_id", "map.dst_id"}}, "JOIN temp.split_map map ON map.src_id = x.split_id"});
 
   // Frame runs (schema 8): a frame's key within its run is (role, seq): UNIQUE (run_id, role, seq).
   copy({"frame", "frame_id",
@@ -120,7 +127,7 @@ MergeCounts merge_one(const Database& db, const std::string& alias) {
   copy({"frame_feature", "", {{"frame_id", "map.dst_id"}}, "JOIN temp.frame_map map ON map.src_id = x.frame_id"});
   copy({"frame_model", "model_id", {{"run_id", "map.dst_id"}}, run_map});
 
-  for (const char* t : {"run_map", "result_map", "frame_map"}) exec(std::string("DROP TABLE temp.") + t);
+  for (const char* t : {"run_map", "result_map", "split_map", "frame_map"}) exec(std::string("DROP TABLE temp.") + t);
   return c;
 }
 

@@ -1,0 +1,141 @@
+#include "render/split.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "scene/downsample.hpp"
+
+namespace volperf::render {
+
+std::uint32_t ghost_margin(const RenderConfig& c) {
+  if (c.mode == Mode::Iso) return std::uint32_t(std::ceil(c.step)) + 1;
+  return c.mode == Mode::Dvr && c.shading ? 1 : 0;
+}
+
+namespace {
+
+std::unique_ptr<volume::Volume> extract(const volume::Volume& v, const std::array<std::uint32_t, 3>& lo,
+                                        const std::array<std::uint32_t, 3>& hi, int index) {
+  auto part = std::make_unique<volume::Volume>();
+  part->name = v.name + " part " + std::to_string(index);
+  part->format = v.format;
+  part->spacing = v.spacing;
+  part->source_type = v.source_type;
+  part->storage = v.storage;
+  part->value_min = v.value_min;
+  part->value_max = v.value_max;
+  for (int a = 0; a < 3; ++a) part->dims[a] = hi[a] - lo[a] + 1;
+  const bool bytes = v.storage == volume::ValueType::UInt8;
+  (bytes ? part->data8.resize(part->voxel_count()) : part->data16.resize(part->voxel_count()));
+  std::size_t at = 0;
+  for (std::uint32_t z = lo[2]; z <= hi[2]; ++z)
+    for (std::uint32_t y = lo[1]; y <= hi[1]; ++y) {
+      const std::uint64_t from = v.index(lo[0], y, z);
+      if (bytes)
+        std::copy_n(v.data8.begin() + std::ptrdiff_t(from), part->dims[0], part->data8.begin() + std::ptrdiff_t(at));
+      else
+        std::copy_n(v.data16.begin() + std::ptrdiff_t(from), part->dims[0], part->data16.begin() + std::ptrdiff_t(at));
+      at += part->dims[0];
+    }
+  part->file_bytes = part->storage_bytes();
+  return part;
+}
+
+}  // namespace
+
+SplitRenderer::SplitRenderer(device::Session& session, const volume::Volume& volume, int parts,
+                             const RenderConfig& config, std::uint32_t margin, const Renderer* like)
+    : downsample_(config.downsample), margin_(margin) {
+  if (downsample_ != 1) downsampled_ = std::make_unique<volume::Volume>(scene::downsample(volume, downsample_));
+  whole_ = downsampled_ ? downsampled_.get() : &volume;
+  split_ = scene::kd_split(whole_->dims, parts);
+  constexpr float open = 1e30f;  // a face of the whole box: no bound (fast-math kernels assume no infinity)
+  for (std::size_t i = 0; i < split_.parts.size(); ++i) {
+    RenderedPart p;
+    p.region = split_.parts[i];
+    PartView& view = p.view;
+    view.whole_dims = whole_->dims;
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t last = whole_->dims[a] - 1;
+      p.held_lo[a] = p.region.lo[a] > margin ? p.region.lo[a] - margin : 0;
+      p.held_hi[a] = std::min(last, p.region.hi[a] + margin);
+      view.clip_lo[a] = p.region.lo[a] > 0 ? float(p.region.lo[a]) : -open;
+      view.clip_hi[a] = p.region.hi[a] < last ? float(p.region.hi[a]) : open;
+    }
+    view.origin = p.held_lo;
+    p.volume = extract(*whole_, p.held_lo, p.held_hi, int(i));
+    p.renderer = std::make_unique<Renderer>(session, *p.volume);
+    if (like) {
+      p.renderer->packet = like->packet;
+      p.renderer->path = like->path;
+      p.renderer->packet_tile_width = like->packet_tile_width;
+      p.renderer->work_group = like->work_group;
+    }
+    RenderConfig part_config = config;
+    part_config.downsample = 1;
+    p.renderer->release_other_paths(p.renderer->volume_path(part_config));
+    parts_.push_back(std::move(p));
+  }
+}
+
+SplitRenderer::~SplitRenderer() = default;
+
+SplitRenderer::Frame SplitRenderer::render(const RenderConfig& config, const RenderOptions& options) {
+  if (config.downsample != downsample_)
+    throw std::invalid_argument("this split was made at down-sampling " + std::to_string(downsample_));
+  if (ghost_margin(config) > margin_)
+    throw std::invalid_argument("the configuration needs a ghost margin of " + std::to_string(ghost_margin(config)) +
+                                " voxels, the split holds " + std::to_string(margin_));
+  RenderConfig c = config;
+  c.downsample = 1;  // the parts are cut from the down-sampled volume
+  Frame f;
+  for (RenderedPart& p : parts_) {
+    RenderOptions o = options;
+    o.part = &p.view;
+    f.parts.push_back(p.renderer->render(c, o));
+  }
+  const Camera cam = make_camera(c, whole_->dims, whole_->spacing);
+  f.order = scene::front_to_back(split_, cam.world_to_voxel(cam.eye_world));
+  std::vector<const Image*> images;
+  for (int i : f.order) images.push_back(&f.parts[std::size_t(i)].image);
+  const auto start = std::chrono::steady_clock::now();
+  f.image = composite(images, c.mode);
+  f.composite_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return f;
+}
+
+Image composite(const std::vector<const Image*>& images, Mode mode) {
+  if (images.empty()) throw std::invalid_argument("nothing to composite");
+  Image out(images.front()->width, images.front()->height);
+  const std::size_t pixels = out.rgba.size() / 4;
+  float* acc = out.rgba.data();
+  for (const Image* image : images) {
+    const float* c = image->rgba.data();
+    for (std::size_t i = 0; i < pixels; ++i) {
+      float* a = acc + 4 * i;
+      const float* s = c + 4 * i;
+      switch (mode) {
+        case Mode::Dvr: {
+          const float w = 1.0f - a[3];
+          for (int ch = 0; ch < 4; ++ch) a[ch] += w * s[ch];
+          break;
+        }
+        case Mode::Mip:
+          for (int ch = 0; ch < 4; ++ch) a[ch] = std::max(a[ch], s[ch]);
+          break;
+        case Mode::Los:
+          for (int ch = 0; ch < 3; ++ch) a[ch] = std::min(a[ch] + s[ch], 1.0f);
+          a[3] = std::max(a[3], s[3]);
+          break;
+        case Mode::Iso:
+          if (a[3] == 0.0f && s[3] > 0.0f) std::copy_n(s, 4, a);
+          break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace volperf::render
