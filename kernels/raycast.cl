@@ -81,31 +81,6 @@ inline float2 blinn_phong(float3 grad, float3 ray_dir) {
 }
 #endif
 
-#ifdef SPLIT
-inline bool in_part(float3 p, float4 clip_lo, float4 clip_hi) {
-  return all(p >= clip_lo.xyz) && all(p < clip_hi.xyz);
-}
-
-// The samples k0..k1 of the ray (0..kmax on entry) that lie in the part's clip region: first estimated
-// from where the ray crosses the region's box, widened by one sample each way, then narrowed by the exact
-// test at the sample positions the loop computes (the same expression), so each sample has one owner.
-inline void part_range(float3 o, float3 d, float3 inv_d, float t_enter, float t_exit, float dt, float3 box_hi,
-                       float4 clip_lo, float4 clip_hi, int* k0, int* k1) {
-  const float3 lo = fmax(clip_lo.xyz, 0.0f), hi = fmin(clip_hi.xyz, box_hi);
-  const float3 ta = (lo - o) * inv_d, tb = (hi - o) * inv_d;
-  const float3 tmin3 = fmin(ta, tb), tmax3 = fmax(ta, tb);
-  const float t0 = fmax(fmax(fmax(tmin3.x, tmin3.y), tmin3.z), t_enter);
-  const float t1 = fmin(fmin(fmin(tmax3.x, tmax3.y), tmax3.z), t_exit);
-  const float kmax = (float)*k1;
-  int a = (int)clamp(ceil((t0 - t_enter) / dt) - 1.0f, 0.0f, kmax + 1.0f);
-  int b = (int)clamp(floor((t1 - t_enter) / dt) + 1.0f, -1.0f, kmax);
-  while (a <= b && !in_part(o + d * (t_enter + a * dt), clip_lo, clip_hi)) ++a;
-  while (b >= a && !in_part(o + d * (t_enter + b * dt), clip_lo, clip_hi)) --b;
-  *k0 = a;
-  *k1 = b;
-}
-#endif
-
 __kernel void raycast(VOLUME_PARAM vol, const int4 dims, __global const int* brick_visible,
                       const int4 brick_dims, __global const float4* tf, __global float4* image, const int width,
                       const int height, const float4 eye, const float4 forward, const float4 right,

@@ -108,31 +108,32 @@ SplitRenderer::Frame SplitRenderer::render(const RenderConfig& config, const Ren
 
 Image composite(const std::vector<const Image*>& images, Mode mode) {
   if (images.empty()) throw std::invalid_argument("nothing to composite");
-  Image out(images.front()->width, images.front()->height);
-  const std::size_t pixels = out.rgba.size() / 4;
-  float* acc = out.rgba.data();
-  for (const Image* image : images) {
-    const float* c = image->rgba.data();
-    for (std::size_t i = 0; i < pixels; ++i) {
-      float* a = acc + 4 * i;
-      const float* s = c + 4 * i;
-      switch (mode) {
-        case Mode::Dvr: {
-          const float w = 1.0f - a[3];
-          for (int ch = 0; ch < 4; ++ch) a[ch] += w * s[ch];
-          break;
+  Image out = *images.front();  // the front image over nothing is itself
+  const std::size_t n = out.rgba.size();
+  float* a = out.rgba.data();
+  // One loop per mode, so that each is a plain pass over the pixels the compiler can vectorise.
+  for (std::size_t k = 1; k < images.size(); ++k) {
+    const float* s = images[k]->rgba.data();
+    switch (mode) {
+      case Mode::Dvr:
+        for (std::size_t i = 0; i < n; i += 4) {
+          const float w = 1.0f - a[i + 3];
+          for (int ch = 0; ch < 4; ++ch) a[i + ch] += w * s[i + ch];
         }
-        case Mode::Mip:
-          for (int ch = 0; ch < 4; ++ch) a[ch] = std::max(a[ch], s[ch]);
-          break;
-        case Mode::Los:
-          for (int ch = 0; ch < 3; ++ch) a[ch] = std::min(a[ch] + s[ch], 1.0f);
-          a[3] = std::max(a[3], s[3]);
-          break;
-        case Mode::Iso:
-          if (a[3] == 0.0f && s[3] > 0.0f) std::copy_n(s, 4, a);
-          break;
-      }
+        break;
+      case Mode::Mip:
+        for (std::size_t i = 0; i < n; ++i) a[i] = std::max(a[i], s[i]);
+        break;
+      case Mode::Los:
+        for (std::size_t i = 0; i < n; i += 4) {
+          for (int ch = 0; ch < 3; ++ch) a[i + ch] = std::min(a[i + ch] + s[i + ch], 1.0f);
+          a[i + 3] = std::max(a[i + 3], s[i + 3]);
+        }
+        break;
+      case Mode::Iso:
+        for (std::size_t i = 0; i < n; i += 4)
+          if (a[i + 3] == 0.0f && s[i + 3] > 0.0f) std::copy_n(s + i, 4, a + i);
+        break;
     }
   }
   return out;

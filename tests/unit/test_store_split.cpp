@@ -1,6 +1,7 @@
 // Split frames in the store (schema 13): written and read back through store/splits.hpp, written by a real
 // `collect --split`, kept by the migration of an older database, and carried by merge.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -164,6 +165,8 @@ TEST_CASE("split rows: merge carries them, merging twice adds nothing", "[store]
 
 TEST_CASE("collect --split stores each configuration's split beside its whole-frame result", "[collect][split]") {
   test::TempDir dir;
+  // The collector's device lock in the test's own directory (ctest runs tests in parallel; see test_collect).
+  setenv("VOLPERF_LOCK_DIR", dir.path().c_str(), 1);
   const auto vol = volume::write_volume_set(volume::generate("phantom", {24, 24, 20}, 3), dir.path().string(), "phantom").nhdr;
   const auto db_path = dir.file("c.sqlite");
   const auto r = test::run_volperf("--json --db " + db_path + " collect --volumes " + vol +
