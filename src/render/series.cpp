@@ -16,13 +16,15 @@ double Series::samples_per_second() const {
   return ms > 0 && !counters.empty() ? mean_samples() * double(counters.size()) / (ms * 1e-3) : 0;
 }
 
+RenderConfig series_frame(const RenderConfig& base, const SeriesOptions& o, int f) {
+  RenderConfig c = base;
+  c.rotate_y_deg = base.rotate_y_deg + f * o.degrees_per_frame;
+  return c;
+}
+
 Series run_series(Renderer& renderer, const RenderConfig& base, const SeriesOptions& o) {
   Series s;
-  auto frame_config = [&](int f) {
-    RenderConfig c = base;
-    c.rotate_y_deg = base.rotate_y_deg + f * o.degrees_per_frame;
-    return c;
-  };
+  auto frame_config = [&](int f) { return series_frame(base, o, f); };
   for (int w = 0; w < o.warmup; ++w) renderer.render(frame_config(0));
   for (int f = 0; f < o.frames; ++f) {
     FrameResult r = renderer.render(frame_config(f));

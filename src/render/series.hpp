@@ -27,5 +27,7 @@ struct Series {
 };
 
 Series run_series(Renderer& renderer, const RenderConfig& base, const SeriesOptions& options);
+// Frame f of the protocol: `base` orbited f * degrees_per_frame further about y.
+RenderConfig series_frame(const RenderConfig& base, const SeriesOptions& options, int f);
 
 }  // namespace volperf::render

@@ -11,11 +11,7 @@ SplitSeries run_split_series(SplitRenderer& renderer, const RenderConfig& base, 
   const std::size_t n = renderer.parts().size();
   s.part_ms.resize(n);
   s.counters.resize(n);
-  auto frame_config = [&](int f) {
-    RenderConfig c = base;
-    c.rotate_y_deg = base.rotate_y_deg + f * o.degrees_per_frame;
-    return c;
-  };
+  auto frame_config = [&](int f) { return series_frame(base, o, f); };
   for (int w = 0; w < o.warmup; ++w) renderer.render(frame_config(0));
   for (int f = 0; f < o.frames; ++f) {
     SplitRenderer::Frame frame = renderer.render(frame_config(f));
@@ -41,7 +37,10 @@ SplitSummary summarize(const SplitRenderer& renderer, const SplitSeries& s) {
   SplitSummary out;
   out.parts = int(renderer.parts().size());
   out.ghost_margin = renderer.margin();
-  out.composite_ms = s.composite_ms.empty() ? 0 : stats::median(s.composite_ms);
+  if (!s.composite_ms.empty()) {
+    out.composite_ms = stats::median(s.composite_ms);
+    out.composite_min_ms = *std::min_element(s.composite_ms.begin(), s.composite_ms.end());
+  }
   for (int i = 0; i < out.parts; ++i) {
     const RenderedPart& rp = renderer.parts()[std::size_t(i)];
     PartSummary p;
@@ -90,6 +89,7 @@ nlohmann::json to_json(const SplitSummary& s) {
                      {"samples", p.samples}, {"bricks_visited", p.bricks_visited},
                      {"working_set_bytes", p.working_set_bytes ? nlohmann::json(*p.working_set_bytes) : nlohmann::json()}});
   return {{"parts", s.parts},          {"ghost_margin", s.ghost_margin}, {"composite_ms", s.composite_ms},
+          {"composite_min_ms", s.composite_min_ms},
           {"slowest_part", s.slowest_part}, {"slowest_ms", s.slowest_ms}, {"mean_part_ms", s.mean_part_ms},
           {"imbalance", s.imbalance},  {"frame_ms", s.frame_ms},         {"part", parts}};
 }

@@ -41,6 +41,9 @@ struct SplitSummary {
   int parts = 0;
   std::uint32_t ghost_margin = 0;
   double composite_ms = 0;  // median over the timed frames
+  // The fastest frame's: host time on a shared CPU swings with other load (and, on PoCL, with the device's
+  // worker threads still running right after the last part's kernel), so the minimum is reported beside it.
+  double composite_min_ms = 0;
   int slowest_part = 0;
   double slowest_ms = 0, mean_part_ms = 0, imbalance = 0, frame_ms = 0;
   std::vector<PartSummary> part;
