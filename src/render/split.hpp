@@ -58,11 +58,14 @@ class SplitRenderer {
   std::uint32_t margin_ = 0;
   scene::Split split_;
   std::vector<RenderedPart> parts_;
+  Image target_;  // the composite, kept between frames
 };
 
 // The composite of premultiplied part images in front-to-back order: DVR C = C_front + (1 - A_front) C_back,
 // MIP the maximum, LOS the sum clamped to 1 (each part's image is its clamped share of the normalised sum),
 // iso the front-most image with a hit (alpha > 0).
 Image composite(const std::vector<const Image*>& front_to_back, Mode mode);
+// The same into `out`, whose storage is reused when it has the size already.
+void composite_into(Image& out, const std::vector<const Image*>& front_to_back, Mode mode);
 
 }  // namespace volperf::render
