@@ -205,3 +205,47 @@ TEST_CASE("split series: per-part medians, the slowest part, imbalance and frame
                           "working_set_bytes"})
     CHECK(j["part"][0].contains(key));
 }
+
+TEST_CASE("split: down-sampling, 16-bit voxels, nearest sampling and the image path split alike", "[render][split]") {
+  const auto vol8 = test_volume();
+  const auto wavy16 = test::wavy_volume({34, 30, 26}, true);
+  struct Variant {
+    const char* what;
+    const volume::Volume* vol;
+    int packet;
+    std::optional<render::VolumePath> path;
+    int downsample;
+    Sampling sampling;
+  };
+  const bool images = test::render_session().info().image_support;
+  std::vector<Variant> variants = {{"down-sampled by 2", &vol8, 16, std::nullopt, 2, Sampling::Trilinear},
+                                   {"16-bit, packet", &wavy16, 16, std::nullopt, 1, Sampling::Trilinear},
+                                   {"16-bit, scalar", &wavy16, 0, std::nullopt, 1, Sampling::Trilinear},
+                                   {"nearest, packet", &vol8, 16, std::nullopt, 1, Sampling::Nearest},
+                                   {"nearest, scalar", &vol8, 0, std::nullopt, 1, Sampling::Nearest}};
+  if (images) variants.push_back({"image path", &vol8, 0, render::VolumePath::Image, 1, Sampling::Trilinear});
+  for (const auto& v : variants) {
+    INFO(v.what);
+    render::Renderer whole(test::render_session(), *v.vol);
+    whole.packet = v.packet;
+    whole.path = v.path;
+    auto c = case_config({Mode::Dvr, v.packet, true});
+    c.downsample = v.downsample;
+    c.sampling = v.sampling;
+    const auto unsplit = whole.render(c);
+    render::SplitRenderer split(test::render_session(), *v.vol, 4, c, render::ghost_margin(c), &whole);
+    CHECK(split.parts()[0].renderer->volume_path(c) == whole.volume_path(c));
+    const auto frame = split.render(c);
+    const auto d = test::diff(frame.image, unsplit.image);
+    INFO(d.describe());
+    CHECK(test::coverage(unsplit.image) > 0.05);  // the ball, half as many voxels across when down-sampled
+    CHECK(d.rmse < kRmse);
+    // A configuration needing more ghost voxels than the split holds, or another down-sampling, is refused.
+    auto iso = c;
+    iso.mode = Mode::Iso;
+    CHECK_THROWS_AS(split.render(iso), std::invalid_argument);
+    auto other = c;
+    other.downsample = v.downsample == 1 ? 2 : 1;
+    CHECK_THROWS_AS(split.render(other), std::invalid_argument);
+  }
+}

@@ -75,7 +75,7 @@ void check_same(const std::vector<store::SplitResult>& a, const std::vector<stor
 
 }  // namespace
 
-TEST_CASE("split rows: written and read back field for field; a split of no stored result is refused", "[store][split]") {
+TEST_CASE("split rows: written and read back field for field, a split of no stored result is refused", "[store][split]") {
   test::TempDir dir;
   auto db = store::Database::open(dir.file("split.sqlite"));
   test::insert_collection(db, {{"gpu-a"}}, {{"a"}}, [](std::size_t, std::size_t) { return 10.0; });

@@ -104,7 +104,9 @@ TEST_CASE("work: counted work is stored per configuration and read per volume, a
     test::insert_collection(db, {{"pocl-cpu", "AuthenticAMD", "cpu"}}, {{"a"}, {"b", "", 128, 128, 128}},
                             [](std::size_t, std::size_t v) { return v == 0 ? 10.0 : 30.0; });
     // What a database written before schema 9 looks like: no work (or later, schema 12's path) columns, no
-    // view, version 8.
+    // view, no split tables (schema 13), version 8.
+    db.exec("DROP TABLE split_part");
+    db.exec("DROP TABLE split_result");
     db.exec("DROP VIEW volume_work");
     for (const char* column : {"rays", "bricks_visited", "working_set_bytes", "kernel_variant", "volume_path"})
       db.exec(std::string("ALTER TABLE config_result DROP COLUMN ") + column);
