@@ -48,7 +48,7 @@ void print_split(const nlohmann::json& split) {
               split["slowest_part"].get<int>(), split["slowest_ms"].get<double>(), split["mean_part_ms"].get<double>(),
               split["imbalance"].get<double>(), split["composite_ms"].get<double>(), split["frame_ms"].get<double>());
   if (split.contains("image_rmse_vs_unsplit"))
-    std::printf("composite against the unsplit image: RMSE %.6f (max %.5f)\n",
+    std::printf("composite against the unsplit image: RMSE %.3g (max %.3g)\n",
                 split["image_rmse_vs_unsplit"].get<double>(), split["image_max_abs_vs_unsplit"].get<double>());
 }
 
