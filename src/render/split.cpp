@@ -92,6 +92,9 @@ SplitRenderer::Frame SplitRenderer::render(const RenderConfig& config, const Ren
   c.downsample = 1;  // the parts are cut from the down-sampled volume
   Frame f;
   for (RenderedPart& p : parts_) {
+    // A part holds only the layout this configuration reads (iso uses another kernel and layout than the
+    // packet kernel's DVR), so that its memory is the part's device bytes for this configuration.
+    p.renderer->release_other_paths(p.renderer->volume_path(c));
     RenderOptions o = options;
     o.part = &p.view;
     f.parts.push_back(p.renderer->render(c, o));

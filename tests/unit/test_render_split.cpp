@@ -249,3 +249,20 @@ TEST_CASE("split: down-sampling, 16-bit voxels, nearest sampling and the image p
     CHECK_THROWS_AS(split.render(other), std::invalid_argument);
   }
 }
+
+TEST_CASE("split: a part holds the one layout its configuration reads", "[render][split]") {
+  const auto vol = test_volume();
+  auto dvr = case_config({Mode::Dvr, 16});
+  auto iso = case_config({Mode::Iso, 0});
+  render::Renderer whole(test::render_session(), vol);
+  whole.packet = 16;
+  render::SplitRenderer split(test::render_session(), vol, 2, dvr, render::ghost_margin(iso), &whole);
+  const auto& part = split.parts()[0];
+  split.render(dvr);
+  const std::uint64_t voxels = part.volume->voxel_count();
+  CHECK(part.renderer->volume_path(dvr) == render::VolumePath::Pairs);  // uint8 on the packet kernel
+  CHECK(part.renderer->memory().volume >= 2 * voxels);
+  split.render(iso);  // the one-ray kernel reads the plain layout: the pairs are dropped
+  CHECK(part.renderer->memory().volume >= voxels);
+  CHECK(part.renderer->memory().volume < 2 * voxels);
+}
