@@ -118,6 +118,7 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
       s.lovo.push_back(model::cross_validate(name, s.data, model::Scheme::UnseenVolume));
     }
   }
+  s.splits = split_checks(db, s.data, s.split_note);
   log::progress_done();
   return s;
 }

@@ -83,6 +83,11 @@ std::string summary_html(const Summary& r) {
            "Median over the device's volumes, each model fitted without the volume it predicts.");
   if (r.logo.empty() && r.lovo.empty()) s << "<p>No model could be cross-validated on this collection.</p>\n";
 
+  if (!r.splits.empty()) {
+    s << "<h2>Split frames: measured vs. predicted</h2>\n<p>" << escape(split_guide()) << "</p>\n";
+    if (!r.split_note.empty()) s << "<p class=warn>" << escape(r.split_note) << "</p>\n";
+    table(s, split_table(r));
+  }
   s << "<h2>Speed vs. error of the models</h2>\n";
   table(s, speed_vs_error_table(r));
   s << "<h2>Provenance</h2>\n<h3>Runs</h3>\n";

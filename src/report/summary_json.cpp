@@ -50,6 +50,14 @@ nlohmann::json summary_json(const Summary& s) {
     devices.push_back({{"name", d.name}, {"type", d.type}, {"vendor", d.vendor}, {"fingerprint", d.fingerprint},
                        {"measured_bandwidth_gbs", json_number(d.measured_bandwidth_gbs)},
                        {"measured_fp32_gflops", json_number(d.measured_fp32_gflops)}});
+  nlohmann::json splits = nlohmann::json::array();
+  for (const auto& c : s.splits)
+    splits.push_back({{"device", c.device}, {"volume", c.volume}, {"parts", c.parts}, {"configurations", c.configs},
+                      {"unsplit_ms", json_number(c.unsplit_ms)}, {"slowest_part_ms", json_number(c.measured_slowest_ms)},
+                      {"predicted_slowest_part_ms", json_number(c.predicted_slowest_ms)},
+                      {"imbalance", json_number(c.measured_imbalance)},
+                      {"predicted_imbalance", json_number(c.predicted_imbalance)},
+                      {"composite_ms", json_number(c.composite_ms)}});
   const auto* best_logo = s.best(model::Scheme::UnseenGpu);
   const auto* best_lovo = s.best(model::Scheme::UnseenVolume);
   return {{"database", s.database},
@@ -61,6 +69,8 @@ nlohmann::json summary_json(const Summary& s) {
           {"lovo", validations(s, s.lovo)},
           {"logo_note", s.logo_note},
           {"lovo_note", s.lovo_note},
+          {"splits", splits},
+          {"split_note", s.split_note},
           {"best_logo", best_logo ? nlohmann::json(best_logo->summary.model) : nlohmann::json(nullptr)},
           {"best_lovo", best_lovo ? nlohmann::json(best_lovo->summary.model) : nlohmann::json(nullptr)},
           {"provenance", {{"runs", runs}, {"devices", devices}, {"first", s.provenance.first}, {"last", s.provenance.last}}}};

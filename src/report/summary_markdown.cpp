@@ -48,6 +48,11 @@ std::string summary_markdown(const Summary& r) {
     s << "## Relative error per GPU, " << best->summary.model << ", GPU held out (thesis Fig. 4.11)\n\n";
     table(s, error_table(r, *best));
   }
+  if (!r.splits.empty()) {
+    s << "## Split frames: measured vs. predicted\n\n" << split_guide() << "\n\n";
+    if (!r.split_note.empty()) s << "> " << r.split_note << "\n\n";
+    table(s, split_table(r));
+  }
   s << "## Speed vs. error of the models\n\n";
   table(s, speed_vs_error_table(r));
   s << "## Provenance\n\n### Runs\n\n";

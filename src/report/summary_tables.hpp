@@ -20,9 +20,11 @@ TextTable sources_table(const Summary& s);
 TextTable average_times_table(const Summary& s);   // Fig. 4.8 as numbers
 TextTable comparison_table(const Summary& s, int workload);  // Fig. 4.9 as numbers
 TextTable error_table(const Summary& s, const model::Validation& v);  // Fig. 4.11 as numbers
+TextTable split_table(const Summary& s);  // split frames: measured vs predicted slowest part and imbalance
 
 // The report's opening paragraph: what was collected and what the figures can and cannot say.
 std::string collection_summary(const Summary& s);
 std::string summary_guide();
+std::string split_guide();  // what the split table compares
 
 }  // namespace volperf::report

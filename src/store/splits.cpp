@@ -51,8 +51,9 @@ std::vector<SplitResult> split_results(const Database& db) {
   auto s = db.prepare(R"(
     SELECT sr.split_id, cr.run_id, cr.volume_id, cr.seq, r.uuid, v.content_hash, c.config_hash, sr.parts,
            sr.ghost_margin, sr.n, sr.composite_ms, sr.slowest_part, sr.slowest_ms, sr.mean_part_ms, sr.frame_ms,
-           sr.image_rmse, cr.median_ms
+           sr.image_rmse, cr.median_ms, coalesce(d.fingerprint, ''), v.name
     FROM split_result sr JOIN config_result cr USING (result_id) JOIN run r ON r.run_id = cr.run_id
+         LEFT JOIN device d ON d.device_id = r.device_id
          JOIN volume v ON v.volume_id = cr.volume_id JOIN configuration c ON c.configuration_id = cr.configuration_id
     ORDER BY cr.run_id, cr.volume_id, cr.seq, sr.parts)");
   std::vector<SplitResult> out;
@@ -76,6 +77,8 @@ std::vector<SplitResult> split_results(const Database& db) {
     r.frame_ms = s.real(14);
     r.image_rmse = s.real_or_null(15);
     r.unsplit_ms = s.real_or_null(16);
+    r.device_fingerprint = s.text(17);
+    r.volume_name = s.text(18);
     out.push_back(std::move(r));
   }
   auto p = db.prepare(R"(SELECT part, lo_x, lo_y, lo_z, hi_x, hi_y, hi_z, voxels, bytes, kernel_ms, rays, samples,

@@ -24,6 +24,7 @@ struct SplitResult {
   std::int64_t run_id = 0, volume_id = 0;
   int seq = 0;
   std::string run_uuid, volume_hash, config_hash;  // filled when read
+  std::string device_fingerprint, volume_name;     // filled when read (the run's device, the volume)
   int parts = 0;
   int ghost_margin = 0;
   std::int64_t n = 0;

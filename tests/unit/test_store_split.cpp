@@ -196,3 +196,36 @@ TEST_CASE("collect --split stores each configuration's split beside its whole-fr
   const auto bad = test::run_volperf("--db " + db_path + " collect --volumes " + vol + " --split 3 --no-bench");
   CHECK(bad.exit_code == 2);
 }
+
+// report summary's split section: every (device, volume, N) of a real collection, measured beside the work
+// model's prediction from each part's counted work, fitted on the other volumes only.
+TEST_CASE("report summary compares each volume's split frames with the work model's prediction", "[collect][split][report]") {
+  test::TempDir dir;
+  setenv("VOLPERF_LOCK_DIR", dir.path().c_str(), 1);
+  std::string vols;
+  int seed = 1;
+  for (const char* kind : {"phantom", "sphere", "cloud"})
+    vols += " " + volume::write_volume_set(volume::generate(kind, {24, 24, 20}, std::uint64_t(seed++)),
+                                           dir.path().string(), kind).nhdr;
+  const auto db_path = dir.file("c.sqlite");
+  const auto r = test::run_volperf("--db " + db_path + " collect --volumes" + vols +
+                                   " --configs 4 --image 24x24 --budget-ms 0 --min-reps 2 --max-reps 2 --rounds 1"
+                                   " --warmup 0 --no-bench --split 2");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(test::run_volperf("--db " + db_path + " report summary --format json --out " + dir.file("out")).exit_code == 0);
+  const auto j = nlohmann::json::parse(test::read_file(dir.file("out/summary.json")));
+  REQUIRE(j["splits"].size() == 3);  // one per volume: one device, one N
+  CHECK(j["split_note"] == "");
+  for (const auto& c : j["splits"]) {
+    INFO(c.dump());
+    CHECK(c["parts"] == 2);
+    CHECK(c["configurations"] == 4);
+    CHECK(c["slowest_part_ms"].get<double>() > 0);
+    CHECK(c["predicted_slowest_part_ms"].get<double>() > 0);
+    CHECK(c["imbalance"].get<double>() >= 1);
+    CHECK(c["predicted_imbalance"].get<double>() >= 1);
+  }
+  REQUIRE(test::run_volperf("--db " + db_path + " report summary --format md --out " + dir.file("out")).exit_code == 0);
+  CHECK_THAT(test::read_file(dir.file("out/summary.md")), Catch::Contains("## Split frames: measured vs. predicted"));
+}
