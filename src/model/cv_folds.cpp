@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/log.hpp"
+#include "core/progress.hpp"
 #include "core/stats.hpp"
 #include "model/predictor.hpp"
 #include "model/selection.hpp"
@@ -124,13 +125,6 @@ double median_of_finite(std::vector<double> v) {
   return v.empty() ? missing : stats::median(std::move(v));
 }
 
-std::string duration_text(double seconds) {
-  char buf[32];
-  if (seconds < 90) std::snprintf(buf, sizeof buf, "%.0f s", seconds);
-  else std::snprintf(buf, sizeof buf, "%.1f min", seconds / 60);
-  return buf;
-}
-
 }  // namespace
 
 double held_out_r2(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs) {
@@ -141,6 +135,13 @@ double held_out_r2(const std::vector<double>& predicted, const std::vector<doubl
     p.push_back(logs ? std::log(predicted[i]) : predicted[i]);
   }
   return m.size() < 2 ? missing : stats::r_squared(m, p);
+}
+
+std::size_t fold_count(const Dataset& data, const FitContext& context) {
+  std::vector<std::size_t> rows;
+  for (std::size_t r = 0; r < data.rows.size(); ++r)
+    if (takes_part(data, r, context)) rows.push_back(r);
+  return make_folds(data, rows, context).size();
 }
 
 FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,
@@ -162,6 +163,7 @@ FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContex
   std::mutex failure_mutex;
   std::exception_ptr failure;
   const auto start = Clock::now();
+  const bool report_wide = progress::active();
   auto worker = [&] {
     for (std::size_t i; (i = next++) < folds.size();) {
       try {
@@ -173,10 +175,15 @@ FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContex
         return;
       }
       const std::size_t finished = ++done;
+      const std::string count = "fold " + std::to_string(finished) + "/" + std::to_string(folds.size());
+      if (report_wide) {  // the job's line, with its own estimate
+        progress::advance(count);
+        continue;
+      }
       const double elapsed = ms_since(start) / 1000;
       if (elapsed > 1 && finished < folds.size())
-        shown = true, log::progress(label + ": fold " + std::to_string(finished) + "/" + std::to_string(folds.size()) + ", about " +
-                      duration_text(elapsed / double(finished) * double(folds.size() - finished)) + " left");
+        shown = true, log::progress(label + ": " + count + ", about " +
+                                    progress::duration_text(elapsed / double(finished) * double(folds.size() - finished)) + " left");
     }
   };
   const std::size_t threads =

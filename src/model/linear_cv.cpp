@@ -18,12 +18,16 @@ namespace volperf::model {
 namespace {
 
 // One feature set fitted on all rows of the cross-validation: a PairLoo per part (per workload for
-// per-workload models, one otherwise).
+// per-workload models, one otherwise), and what each outer fold's call would otherwise recompute
+// from the rows: their groups, parts and order.
 struct PairParts {
-  std::map<int, std::optional<PairLoo>> parts;  // by workload, or -1; nullopt where no fit exists
-  std::vector<int> index;                        // dataset row -> its row in its part's fit, or -1
+  std::vector<std::optional<PairLoo>> parts;  // by part in key order; nullopt where no fit exists
+  std::vector<int> index;                     // dataset row -> its row in its part's fit, or -1
+  std::vector<int> part;                      // dataset row -> its part
+  std::vector<std::size_t> ordered;           // the scored rows of the cross-validation by part, then as given
+  std::vector<int> group;                     // dataset row -> group_of
+  std::map<int, std::size_t> group_rows;      // rows of each group
 };
-
 std::string memo_key(const std::string& model, const std::vector<std::string>& features) {
   std::string key = "pair-loo\x1f" + model;
   for (const auto& f : features) key += '\x1f' + f;
@@ -58,50 +62,57 @@ std::optional<LinearModel::Held> LinearModel::pair_predictions(const Dataset& da
                                                               const FitContext& context) const {
   if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0) return std::nullopt;
   const auto& all = *context.cv_rows;
-  // The rows must be the outer fold's training rows: all rows but those of the held-out group.
-  std::size_t held_out = 0;
-  for (std::size_t r : all) held_out += group_of(data, r, context) == context.outer_group;
-  if (rows.size() + held_out != all.size()) return std::nullopt;
   const bool per_workload = spec_.pool == LinearSpec::Pool::PerWorkload;
   const auto shared = context.memo->get<PairParts>(memo_key(spec_.name, features), [&] {
     auto columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
     auto pp = std::make_shared<PairParts>();
     pp->index.assign(data.rows.size(), -1);
+    pp->part.assign(data.rows.size(), -1);
+    pp->group.assign(data.rows.size(), -1);
     std::map<int, std::vector<std::size_t>> by_part;
-    for (std::size_t r : all) by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
+    for (std::size_t r : all) {
+      by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
+      ++pp->group_rows[pp->group[r] = group_of(data, r, context)];
+    }
     for (const auto& [key, part_rows] : by_part) {
-      auto& slot = pp->parts[key];
+      const int ordinal = int(pp->parts.size());
+      auto& slot = pp->parts.emplace_back();
+      for (std::size_t r : part_rows) {
+        pp->part[r] = ordinal;
+        if (pp->group[r] >= 0) pp->ordered.push_back(r);  // never held out, so never scored
+      }
       const Design design(features, data, part_rows);
       const DesignData dd = build(design, data, part_rows, spec_.log_time, *columns);
       if (dd.rows.empty() || (design.width() == 0 && absorbing())) continue;
       OlsOptions options;
       if (absorbing()) options.absorb = absorbed_ids(data, dd.rows);
       std::vector<int> fold;
-      for (std::size_t k = 0; k < dd.rows.size(); ++k) fold.push_back(group_of(data, dd.rows[k], context)), pp->index[dd.rows[k]] = int(k);
+      for (std::size_t k = 0; k < dd.rows.size(); ++k) fold.push_back(pp->group[dd.rows[k]]), pp->index[dd.rows[k]] = int(k);
       slot.emplace(dd.x, dd.y, fold, options);
     }
     return std::shared_ptr<const PairParts>(std::move(pp));
   });
-  std::map<int, Eigen::VectorXd> predicted;  // by part, indexed like its fit's rows
-  for (const auto& [key, loo] : shared->parts) {
+  // The rows must be the outer fold's training rows: all rows but those of the held-out group.
+  const auto out = shared->group_rows.find(context.outer_group);
+  if (rows.size() + (out == shared->group_rows.end() ? 0 : out->second) != all.size()) return std::nullopt;
+  std::vector<Eigen::VectorXd> predicted(shared->parts.size());  // by part, indexed like its fit's rows
+  for (std::size_t k = 0; k < shared->parts.size(); ++k) {
+    const auto& loo = shared->parts[k];
     if (!loo) continue;
-    auto& p = predicted[key];
-    p = Eigen::VectorXd::Constant(loo->rows(), missing);
-    if (!loo->predict_all(context.outer_group, p)) return std::nullopt;
+    predicted[k] = Eigen::VectorXd::Constant(loo->rows(), missing);
+    if (!loo->predict_all(context.outer_group, predicted[k])) return std::nullopt;
   }
   Held held;
-  // Row order as cv_predictions: by part, then as given.
-  std::map<int, std::vector<std::size_t>> by_part;
-  for (std::size_t r : rows) by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
-  for (const auto& [key, part_rows] : by_part) {
-    const auto it = predicted.find(key);
-    for (std::size_t r : part_rows) {
-      if (group_of(data, r, context) < 0) continue;  // never held out, so never scored
-      const int k = shared->index[r];
-      const double value = it != predicted.end() && k >= 0 ? it->second[k] : missing;
-      held.measured.push_back(data.rows[r].time_ms);
-      held.predicted.push_back(spec_.log_time ? std::exp(value) : value);
-    }
+  held.measured.reserve(shared->ordered.size());
+  held.predicted.reserve(shared->ordered.size());
+  // Row order as cv_predictions: by part, then as given (rows are `all` less the outer group's).
+  for (std::size_t r : shared->ordered) {
+    if (shared->group[r] == context.outer_group) continue;
+    const Eigen::VectorXd& p = predicted[std::size_t(shared->part[r])];
+    const int k = shared->index[r];
+    const double value = p.size() && k >= 0 ? p[k] : missing;
+    held.measured.push_back(data.rows[r].time_ms);
+    held.predicted.push_back(spec_.log_time ? std::exp(value) : value);
   }
   return held;
 }

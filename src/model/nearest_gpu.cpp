@@ -40,13 +40,17 @@ struct Training {
 
 Training collect(const Dataset& data, const std::vector<std::size_t>& rows) {
   Training t;
+  std::vector<const std::string*> wkey(data.workloads.size(), nullptr);  // workload keys, made once each
+  std::vector<std::map<std::string, double>*> times(data.devices.size(), nullptr);
   for (std::size_t r : rows) {
     const auto& o = data.rows[r];
     const Device& d = data.devices[std::size_t(o.device)];
-    const Workload& w = data.workloads[std::size_t(o.workload)];
-    t.devices[d.key] = d;
-    t.workloads[workload_key(w)] = w;
-    t.log_time[d.key][workload_key(w)] = std::log(o.time_ms);
+    auto& key = wkey[std::size_t(o.workload)];
+    if (!key) key = &t.workloads.try_emplace(workload_key(data.workloads[std::size_t(o.workload)]),
+                                             data.workloads[std::size_t(o.workload)]).first->first;
+    auto& log_time = times[std::size_t(o.device)];
+    if (!log_time) t.devices.try_emplace(d.key, d), log_time = &t.log_time[d.key];
+    (*log_time)[*key] = std::log(o.time_ms);
   }
   return t;
 }
@@ -123,6 +127,13 @@ Eigen::VectorXd fit_correction(const Training& t, const std::vector<std::string>
   return fit_ols(x, y, correction, options).coefficients;
 }
 
+// Rows of the cross-validation that the outer fold holds out.
+std::size_t held_out_rows(const Dataset& data, const std::vector<std::size_t>& cv_rows, const FitContext& context) {
+  std::size_t n = 0;
+  for (std::size_t r : cv_rows) n += group_of(data, r, context) == context.outer_group;
+  return n;
+}
+
 class NearestGpu : public Model {
  public:
   std::string name() const override { return "nearest-gpu"; }
@@ -160,9 +171,26 @@ class NearestGpu : public Model {
         out.push_back(int(std::find(correction_pool.begin(), correction_pool.end(), f) - correction_pool.begin()));
       return out;
     };
+    // Inside an outer fold of a cross-validation, its inner folds come from one pair table of all GPUs.
+    std::shared_ptr<const nearest::Table> all;
+    if (context.memo && context.cv_rows && context.outer_group >= 0 &&
+        rows.size() + held_out_rows(data, *context.cv_rows, context) == context.cv_rows->size())
+      all = context.memo->get<nearest::Table>("nearest-gpu-table", [&] {
+        return std::make_shared<const nearest::Table>(nearest::make_table(data, *context.cv_rows));
+      });
     correction_ = forward_select({}, correction_pool,
                                  [&](const std::vector<std::string>& c) {
-                                   const auto held = nearest::fast_score(table, *shared, indices(c));
+                                   nearest::Held held;
+                                   if (all) {
+                                     std::string key = "nearest-gpu-two-out";
+                                     for (int j : indices(c)) key += ' ' + std::to_string(j);
+                                     const auto two = context.memo->get<nearest::TwoOut>(key, [&] {
+                                       return std::make_shared<const nearest::TwoOut>(all, shared, indices(c));
+                                     });
+                                     held = two->held(context.outer_group);
+                                   } else {
+                                     held = nearest::fast_score(table, *shared, indices(c));
+                                   }
                                    return median_relative_error(held.predicted, held.measured);
                                  },
                                  3)

@@ -67,65 +67,48 @@ Table make_table(const Dataset& data, const std::vector<std::size_t>& rows) {
   return t;
 }
 
-namespace {
+int Pairs::anchor(int b, int skip) const {
+  for (int a : s.order[std::size_t(b)])
+    if (t.in_train[std::size_t(a)] && a != skip) return a;
+  return -1;
+}
 
-struct Pair {
-  int b, a, w;  // device, its anchor, table workload column
-};
+void Pairs::add(int b, int a, std::vector<Pair>& out) const {
+  if (a < 0) return;
+  for (int w = 0; w < int(t.workloads.size()); ++w) {
+    if (!present(b, w) || !present(a, w)) continue;
+    bool finite = true;
+    for (std::size_t j = 0; j < corr.size(); ++j) finite = finite && std::isfinite(feature(j, b, w) - feature(j, a, w));
+    if (finite) out.push_back({b, a, w});
+  }
+}
 
-struct Pairs {
-  const Table& t;
-  const Shared& s;
-  const std::vector<int>& corr;
+void Pairs::row(const Pair& p, Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> x, double& y) const {
+  for (std::size_t j = 0; j < corr.size(); ++j) x[Index(j)] = feature(j, p.b, p.w) - feature(j, p.a, p.w);
+  y = t.log_ms(p.b, p.w) - t.log_ms(p.a, p.w);
+}
 
-  bool present(int d, int w) const { return std::isfinite(t.log_ms(d, w)); }
-  double feature(std::size_t j, int d, int w) const { return s.feature[std::size_t(corr[j])](d, t.workloads[std::size_t(w)]); }
-  // The first training device in b's order other than `skip`, or -1.
-  int anchor(int b, int skip) const {
-    for (int a : s.order[std::size_t(b)])
-      if (t.in_train[std::size_t(a)] && a != skip) return a;
-    return -1;
-  }
-  // b's pairs with anchor a over their shared workloads, where every correction difference is finite.
-  void add(int b, int a, std::vector<Pair>& out) const {
-    if (a < 0) return;
-    for (int w = 0; w < int(t.workloads.size()); ++w) {
-      if (!present(b, w) || !present(a, w)) continue;
-      bool finite = true;
-      for (std::size_t j = 0; j < corr.size(); ++j) finite = finite && std::isfinite(feature(j, b, w) - feature(j, a, w));
-      if (finite) out.push_back({b, a, w});
-    }
-  }
-  void row(const Pair& p, Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> x, double& y) const {
-    for (std::size_t j = 0; j < corr.size(); ++j) x[Index(j)] = feature(j, p.b, p.w) - feature(j, p.a, p.w);
-    y = t.log_ms(p.b, p.w) - t.log_ms(p.a, p.w);
-  }
-  // fit_ols on exactly these pairs, zero with fewer pairs than terms (what nearest-gpu always did).
-  Eigen::VectorXd refit(const std::vector<const Pair*>& pairs) const {
-    const Index k = Index(corr.size());
-    if (Index(pairs.size()) < k) return Eigen::VectorXd::Zero(k);
-    Eigen::MatrixXd x(Index(pairs.size()), k);
-    Eigen::VectorXd y(x.rows());
-    for (Index i = 0; i < x.rows(); ++i) row(*pairs[std::size_t(i)], x.row(i), y[i]);
-    OlsOptions o;
-    o.intercept = false;
-    o.diagnostics = false;  // the coefficients only
-    return fit_ols(x, y, std::vector<std::string>(std::size_t(k), "c"), o).coefficients;
-  }
-  // log-time prediction of training device e on workload w from its nearest other training device
-  // that ran w; NaN when none did.
-  double predict(int e, int w, const Eigen::VectorXd& theta) const {
-    for (int a : s.order[std::size_t(e)]) {
-      if (!t.in_train[std::size_t(a)] || !present(a, w)) continue;
-      double value = t.log_ms(a, w);
-      for (std::size_t j = 0; j < corr.size(); ++j) value += (feature(j, e, w) - feature(j, a, w)) * theta[Index(j)];
-      return value;
-    }
-    return missing;
-  }
-};
+Eigen::VectorXd Pairs::refit(const std::vector<const Pair*>& pairs) const {
+  const Index k = Index(corr.size());
+  if (Index(pairs.size()) < k) return Eigen::VectorXd::Zero(k);
+  Eigen::MatrixXd x(Index(pairs.size()), k);
+  Eigen::VectorXd y(x.rows());
+  for (Index i = 0; i < x.rows(); ++i) row(*pairs[std::size_t(i)], x.row(i), y[i]);
+  OlsOptions o;
+  o.intercept = false;
+  o.diagnostics = false;  // the coefficients only
+  return fit_ols(x, y, std::vector<std::string>(std::size_t(k), "c"), o).coefficients;
+}
 
-}  // namespace
+double Pairs::predict(int e, int w, const Eigen::VectorXd& theta, int skip) const {
+  for (int a : s.order[std::size_t(e)]) {
+    if (!t.in_train[std::size_t(a)] || a == skip || !present(a, w)) continue;
+    double value = t.log_ms(a, w);
+    for (std::size_t j = 0; j < corr.size(); ++j) value += (feature(j, e, w) - feature(j, a, w)) * theta[Index(j)];
+    return value;
+  }
+  return missing;
+}
 
 Held fast_score(const Table& t, const Shared& s, const std::vector<int>& corr, Eigen::VectorXd* theta_out,
                 double* r2) {

@@ -12,7 +12,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-// Reciprocal condition of the changed r x r system below which its digits are not trusted.
+// Reciprocal condition of a changed system wider than PairLoo's below which its digits are not
+// trusted (narrower ones: detail::solve_spd's test).
 constexpr double singular = 1e-10;
 }  // namespace
 
@@ -36,30 +37,59 @@ UpdatableLs::UpdatableLs(const MatrixXd& x, const VectorXd& y) : y_(y) {
   beta_ = s.beta.cwiseQuotient(p.scale);
 }
 
-std::optional<VectorXd> UpdatableLs::changed(const std::vector<Index>& removed, const MatrixXd& added_x,
-                                             const VectorXd& added_y) const {
-  const Index r = Index(kept_.size());
-  MatrixXd m = MatrixXd::Identity(r, r);
-  VectorXd rhs = z_;
-  for (Index i : removed) {
-    m.noalias() -= q1_.row(i).transpose() * q1_.row(i);
-    rhs -= q1_.row(i).transpose() * y_[i];
+UpdatableLs::Change UpdatableLs::base_rows(const std::vector<Index>& rows) const {
+  const Index r = rank();
+  Change c{MatrixXd::Zero(r, r), VectorXd::Zero(r), Index(rows.size())};
+  for (Index i : rows) {
+    c.gram.noalias() += q1_.row(i).transpose() * q1_.row(i);
+    c.rhs += q1_.row(i).transpose() * y_[i];
   }
-  if (added_x.rows()) {
-    MatrixXd a(added_x.rows(), r);  // kept, scaled columns in pivot order
-    for (Index j = 0; j < r; ++j) a.col(j) = added_x.col(kept_[std::size_t(j)]) / scale_[kept_[std::size_t(j)]];
-    // V^T = R^-T A^T
-    const MatrixXd vt = r11_.transpose().triangularView<Eigen::Lower>().solve(a.transpose());
-    m.noalias() += vt * vt.transpose();
-    rhs.noalias() += vt * added_y;
-  }
+  return c;
+}
+
+UpdatableLs::Change UpdatableLs::new_rows(const MatrixXd& x, const VectorXd& y) const {
+  const Index r = rank();
+  Change c{MatrixXd::Zero(r, r), VectorXd::Zero(r), x.rows()};
+  if (!x.rows()) return c;
+  MatrixXd a(x.rows(), r);  // kept, scaled columns in pivot order
+  for (Index j = 0; j < r; ++j) a.col(j) = x.col(kept_[std::size_t(j)]) / scale_[kept_[std::size_t(j)]];
+  // V^T = R^-T A^T
+  const MatrixXd vt = r11_.transpose().triangularView<Eigen::Lower>().solve(a.transpose());
+  c.gram.noalias() = vt * vt.transpose();
+  c.rhs.noalias() = vt * y;
+  return c;
+}
+
+std::optional<VectorXd> UpdatableLs::solve(const MatrixXd& m, const VectorXd& rhs) const {
+  const Index r = rank();
+  if (r <= detail::pair_max_rank) return solve(m.data(), rhs.data());
   const Eigen::LLT<MatrixXd> llt(m);
-  if (llt.info() != Eigen::Success || (r > 0 && llt.rcond() < singular)) return std::nullopt;
-  const VectorXd z = llt.solve(rhs);
+  if (llt.info() != Eigen::Success || llt.rcond() < singular) return std::nullopt;
+  return from_z(llt.solve(rhs));
+}
+
+std::optional<VectorXd> UpdatableLs::solve(const double* m, const double* rhs) const {
+  const Index r = rank();
+  if (r > detail::pair_max_rank) {
+    return solve(Eigen::Map<const MatrixXd>(m, r, r), Eigen::Map<const VectorXd>(rhs, r));
+  }
+  double z[detail::pair_max_rank];
+  if (!detail::solve_spd(int(r), m, rhs, z)) return std::nullopt;
+  return from_z(Eigen::Map<const VectorXd>(z, r));
+}
+
+VectorXd UpdatableLs::from_z(const VectorXd& z) const {
+  const Index r = rank();
   const VectorXd kept_beta = r11_.triangularView<Eigen::Upper>().solve(z);
   VectorXd beta = VectorXd::Zero(scale_.size());
   for (Index i = 0; i < r; ++i) beta[kept_[std::size_t(i)]] = kept_beta[i] / scale_[kept_[std::size_t(i)]];
   return beta;
+}
+
+std::optional<VectorXd> UpdatableLs::changed(const std::vector<Index>& removed, const MatrixXd& added_x,
+                                             const VectorXd& added_y) const {
+  const Change gone = base_rows(removed), extra = new_rows(added_x, added_y);
+  return solve(MatrixXd::Identity(rank(), rank()) - gone.gram + extra.gram, z_ - gone.rhs + extra.rhs);
 }
 
 }  // namespace volperf::model

@@ -22,7 +22,25 @@ class UpdatableLs {
   std::optional<Eigen::VectorXd> changed(const std::vector<Eigen::Index>& removed, const Eigen::MatrixXd& added_x,
                                          const Eigen::VectorXd& added_y) const;
 
+  // changed() in parts, for callers that sum the same changes many times over (nearest-gpu's pairs of
+  // left-out GPUs): a change in z coordinates, summed into I - removed + added and Q^T y.
+  struct Change {
+    Eigen::MatrixXd gram;  // r x r: sum of u u^T over the rows
+    Eigen::VectorXd rhs;   // r: sum of u y
+    Eigen::Index rows = 0;
+  };
+  Change base_rows(const std::vector<Eigen::Index>& rows) const;                    // u: rows of the thin Q
+  Change new_rows(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) const;       // u = R^-T x (scaled, kept)
+  Eigen::Index rank() const { return Eigen::Index(kept_.size()); }
+  const Eigen::VectorXd& z() const { return z_; }
+  // The coefficients of the system m z = rhs (m = I - removed grams + added grams, rhs = z() - removed
+  // + added; r x r, column-major); nullopt when it is (nearly) singular.
+  std::optional<Eigen::VectorXd> solve(const Eigen::MatrixXd& m, const Eigen::VectorXd& rhs) const;
+  std::optional<Eigen::VectorXd> solve(const double* m, const double* rhs) const;
+
  private:
+  Eigen::VectorXd from_z(const Eigen::VectorXd& z) const;  // coefficients in original units
+
   Eigen::VectorXd y_, scale_, z_, beta_;
   Eigen::MatrixXd q1_, r11_;
   std::vector<Eigen::Index> kept_;  // natural column index of each pivoted, kept coordinate

@@ -74,7 +74,10 @@ Validation cross_validate(const std::string& model, const Dataset& data, Scheme 
   return cross_validate(model, data, FitContext{scheme});
 }
 
-std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
+namespace {
+
+// The ablation's feature choices that the data have (every feature present in at least one row).
+std::vector<std::vector<std::string>> ablation_choices(const Dataset& data, Scheme scheme) {
   std::vector<std::vector<std::string>> choices;
   if (scheme == Scheme::UnseenVolume) {
     for (const char* volume : {"res", "size", "log_size", "log_res", "fill"})  // Table 4.7 (and fill, 4.8)
@@ -91,18 +94,29 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
              {"bw", "cores", "flops"}, {"log_bw", "log_cores"}, {"log_bw", "log_flops"}, {"log_bw", "log_cores_clock"}})
       choices.push_back(c);
   }
+  std::vector<std::vector<std::string>> available;
+  for (const auto& features : choices) {
+    bool ok = true;
+    for (const auto& f : features) {
+      bool any = false;
+      for (const auto& o : data.rows)
+        any = any || std::isfinite(numeric_feature(f, data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]));
+      ok = ok && any;
+    }
+    if (ok) available.push_back(features);
+  }
+  return available;
+}
+
+}  // namespace
+
+std::size_t ablation_size(const Dataset& data, Scheme scheme) { return 2 * ablation_choices(data, scheme).size(); }
+
+std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
+  const auto choices = ablation_choices(data, scheme);
   std::vector<AblationRow> out;
   for (bool log_time : {false, true})
     for (const auto& features : choices) {
-      bool available = true;  // every feature must exist for at least one row
-      for (const auto& f : features) {
-        bool any = false;
-        for (const auto& o : data.rows)
-          any = any || std::isfinite(numeric_feature(f, data.devices[std::size_t(o.device)],
-                                                     data.workloads[std::size_t(o.workload)]));
-        available = available && any;
-      }
-      if (!available) continue;
       LinearSpec spec{"ablation", "", log_time,
                       scheme == Scheme::UnseenVolume ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
       FitContext context{scheme};

@@ -89,5 +89,9 @@ struct AblationRow {
 // time; UnseenGpu: the unseen-GPU model's device feature choices. Choices whose features the data lack
 // (e.g. resolution and fill for imported kernels) are left out.
 std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme);
+// The cross-validations ablation() runs, and the folds of each cross-validation of this context:
+// a report's units of work for its progress line.
+std::size_t ablation_size(const Dataset& data, Scheme scheme);
+std::size_t fold_count(const Dataset& data, const FitContext& context);
 
 }  // namespace volperf::model

@@ -1,10 +1,11 @@
 #include "report/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "build_info.hpp"
-#include "core/log.hpp"
+#include "core/progress.hpp"
 #include "core/util.hpp"
 
 namespace volperf::report {
@@ -74,19 +75,22 @@ Report build(const model::Dataset& data, const model::FitContext& context, const
   r.data = &data;
   r.generated_at = util::utc_now_iso8601();
   r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
-  for (const auto& name : models) {
-    if (!model::make_model(name)->handles(scheme)) {
-      r.not_applicable.push_back(name);
-      continue;
-    }
-    log::progress("cross-validating " + name);
-    r.validations.push_back(model::cross_validate(name, data, context));
+  std::vector<std::string> run;
+  for (const auto& name : models)
+    (model::make_model(name)->handles(scheme) ? run : r.not_applicable).push_back(name);
+  const bool ablation = with_ablation && scheme != model::Scheme::Transfer;
+  // One line for the whole report: a model's folds are its units of work, and the ablation's many
+  // fixed-feature cross-validations count as one model (they cost about as much as one).
+  const std::size_t folds = model::fold_count(data, context), ablations = ablation ? model::ablation_size(data, scheme) : 0;
+  progress::Task task("report " + model::to_string(scheme), double((run.size() + (ablations ? 1 : 0)) * folds));
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    task.stage(run[i] + " (model " + std::to_string(i + 1) + "/" + std::to_string(run.size()) + ")");
+    r.validations.push_back(model::cross_validate(run[i], data, context));
   }
-  if (with_ablation && scheme != model::Scheme::Transfer) {
-    log::progress("ablation");
+  if (ablation) {
+    task.stage("ablation", 1.0 / double(std::max<std::size_t>(ablations, 1)));
     r.ablation = model::ablation(data, scheme);
   }
-  log::progress_done();
   return r;
 }
 

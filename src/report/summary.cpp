@@ -7,7 +7,7 @@
 
 #include "build_info.hpp"
 #include "core/error.hpp"
-#include "core/log.hpp"
+#include "core/progress.hpp"
 #include "core/util.hpp"
 #include "model/model.hpp"
 #include "plan/catalog.hpp"
@@ -107,18 +107,22 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
   if (workloads < 2)
     s.lovo_note = "Leaving one volume out needs at least two collected volumes; this collection has " +
                   std::to_string(workloads) + ".";
+  std::vector<std::pair<std::string, model::Scheme>> runs;  // one line for all of their folds
+  double units = 0;
   for (const auto& name : o.models) {
     const auto m = model::make_model(name);
-    if (s.logo_note.empty() && m->handles(model::Scheme::UnseenGpu)) {
-      log::progress("leave one GPU out: " + name);
-      s.logo.push_back(model::cross_validate(name, s.data, model::Scheme::UnseenGpu));
-    }
-    if (s.lovo_note.empty() && m->handles(model::Scheme::UnseenVolume)) {
-      log::progress("leave one volume out: " + name);
-      s.lovo.push_back(model::cross_validate(name, s.data, model::Scheme::UnseenVolume));
-    }
+    for (model::Scheme scheme : {model::Scheme::UnseenGpu, model::Scheme::UnseenVolume})
+      if ((scheme == model::Scheme::UnseenGpu ? s.logo_note : s.lovo_note).empty() && m->handles(scheme)) {
+        runs.emplace_back(name, scheme);
+        units += double(model::fold_count(s.data, scheme));
+      }
   }
-  log::progress_done();
+  progress::Task task("summary", units);
+  for (const auto& [name, scheme] : runs) {
+    const bool logo = scheme == model::Scheme::UnseenGpu;
+    task.stage(std::string(logo ? "leave one GPU out: " : "leave one volume out: ") + name);
+    (logo ? s.logo : s.lovo).push_back(model::cross_validate(name, s.data, scheme));
+  }
   return s;
 }
 

@@ -2,9 +2,11 @@
 // orders, folds on every core) against brute force (every inner fold refitted from scratch), and the
 // inner-fold intervals: for every model and scheme, every fold's prediction and interval agree to 1e-9
 // and the features kept are identical; intervals never see the row they are for.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "model/nearest_gpu.hpp"
 #include "model/validate.hpp"
 
 using namespace volperf::model;
@@ -147,4 +149,51 @@ TEST_CASE("the transfer scheme holds out target-type rows of one workload and pr
   CHECK(v.predictions.size() == 7u * 6u);  // the 7 GPUs on each workload
   for (const auto& p : v.predictions) CHECK(d.devices[std::size_t(d.rows[p.row].device)].device_type == "gpu");
   CHECK(std::isfinite(v.summary.coverage_80));
+}
+
+TEST_CASE("nearest-gpu's inner folds from one pair table of all GPUs equal refits without both GPUs", "[model][cv]") {
+  // Every (outer, inner) pair of GPUs and correction sets of 0 to 3 terms, one of them collinear
+  // (log_cores_clock = log_cores + log_clock): TwoOut against a pair table built and fitted without
+  // the two GPUs, with timings missing here and there (re-anchored GPUs, unequal pair counts).
+  Dataset d = small_fleet();
+  std::vector<Observation> kept;
+  for (std::size_t r = 0; r < d.rows.size(); ++r)
+    if (r % 7 != 3) kept.push_back(d.rows[r]);
+  d.rows = kept;
+  std::vector<std::size_t> all(d.rows.size());
+  for (std::size_t r = 0; r < all.size(); ++r) all[r] = r;
+  const auto shared = nearest::make_shared_part(d);
+  const auto table = std::make_shared<const nearest::Table>(nearest::make_table(d, all));
+  int compared = 0;
+  for (const std::vector<int>& corr : std::vector<std::vector<int>>{{}, {0}, {2, 6}, {2, 3, 4}, {0, 5, 7}}) {
+    const nearest::TwoOut two(table, shared, corr);
+    for (int outer = 0; outer < int(d.devices.size()); ++outer) {
+      const nearest::Held fast = two.held(outer);
+      std::vector<double> brute;  // in TwoOut's order: inner GPU by key, then workload by key
+      for (int inner : table->devices) {
+        if (inner == outer) continue;
+        std::vector<std::size_t> rows;
+        for (std::size_t r : all)
+          if (d.rows[r].device != outer && d.rows[r].device != inner) rows.push_back(r);
+        const nearest::Table t = nearest::make_table(d, rows);
+        const nearest::Pairs p{t, *shared, corr};
+        std::vector<nearest::Pair> pairs;
+        for (int b : t.devices) p.add(b, p.anchor(b, -1), pairs);
+        std::vector<const nearest::Pair*> refs;
+        for (const auto& q : pairs) refs.push_back(&q);
+        const Eigen::VectorXd theta = corr.empty() ? Eigen::VectorXd() : p.refit(refs);
+        for (std::size_t column = 0; column < table->workloads.size(); ++column) {
+          if (!std::isfinite(table->log_ms(inner, Eigen::Index(column)))) continue;
+          const int w = table->workloads[column];
+          // The same workload as a column of the smaller table (it may lack one only the two ran).
+          const auto at = std::find(t.workloads.begin(), t.workloads.end(), w);
+          brute.push_back(at == t.workloads.end() ? missing : std::exp(p.predict(inner, int(at - t.workloads.begin()), theta)));
+        }
+      }
+      REQUIRE(fast.predicted.size() == brute.size());
+      for (std::size_t i = 0; i < brute.size(); ++i) CHECK(close(fast.predicted[i], brute[i]));
+      ++compared;
+    }
+  }
+  CHECK(compared == 5 * 10);
 }

@@ -1,5 +1,6 @@
-// The progress line of long cross-validations: on a terminal it shows the folds done and an estimate
-// of the time left; under -q (log level Quiet) and when stderr is not a terminal it writes nothing.
+// The progress line of long cross-validations and of whole reports: on a terminal it shows the folds
+// done and an estimate of the time left; under -q (log level Quiet) and when stderr is not a terminal
+// it writes nothing.
 // stderr is pointed at a real pseudo-terminal (or a pipe) for the duration of each check.
 #include <fcntl.h>
 #include <unistd.h>
@@ -9,9 +10,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "core/log.hpp"
+#include "core/progress.hpp"
 #include "model/validate.hpp"
+#include "report/report.hpp"
 
 using namespace volperf;
 
@@ -140,4 +144,80 @@ TEST_CASE("a cross-validation longer than a second shows its folds and the time 
   REQUIRE(seconds >= 2);
   CHECK(seen.find("nearest-gpu: fold ") != std::string::npos);
   CHECK(seen.find(" left") != std::string::npos);
+}
+
+TEST_CASE("a report shows one line for all its models, with the stage and the time left", "[progress]") {
+  Pty pty;
+  REQUIRE(pty.slave >= 0);
+  const auto level = log::level();
+  log::set_level(log::Level::Normal);
+  // As above: brute-force nearest-gpu, grown until the report takes over two seconds.
+  std::string seen;
+  double seconds = 0;
+  for (int n = 14; n <= 64 && seconds < 2; n = n * 3 / 2) {
+    model::FitContext c{model::Scheme::UnseenGpu};
+    c.exact_refits = true;
+    const auto data = fleet(n);
+    const auto start = std::chrono::steady_clock::now();
+    {
+      StderrTo to(pty.slave);
+      report::build(data, c, {"thesis-unseen-gpu", "nearest-gpu"}, true);
+    }
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    seen += drain(pty.master);
+  }
+  log::set_level(level);
+  REQUIRE(seconds >= 2);
+  // The report's line, not one per cross-validation: its stage, the stage's folds, the report's share.
+  CHECK(seen.find("report logo: nearest-gpu (model 2/2), fold ") != std::string::npos);
+  CHECK(seen.find("% done, about ") != std::string::npos);
+  CHECK(seen.find("nearest-gpu: fold ") == std::string::npos);
+}
+
+TEST_CASE("a job's progress line is quiet under -q and on a pipe and shows after a second", "[progress]") {
+  Pty pty;
+  REQUIRE(pty.slave >= 0);
+  int pipe_fds[2];
+  REQUIRE(pipe(pipe_fds) == 0);
+  const auto level = log::level();
+  {
+    progress::Task task("job", 4);
+    task.stage("step one");
+    {
+      StderrTo to(pty.slave);
+      log::set_level(log::Level::Normal);
+      progress::advance("first");  // under a second: nothing yet
+    }
+    CHECK(drain(pty.master).find("job") == std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    {
+      StderrTo to(pty.slave);
+      log::set_level(log::Level::Quiet);
+      progress::advance("quiet");
+    }
+    CHECK(drain(pty.master).find("job") == std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));  // the line redraws at most ten times a second
+    {
+      StderrTo to(pipe_fds[1]);
+      log::set_level(log::Level::Normal);
+      progress::advance("piped");
+    }
+    CHECK(drain(pipe_fds[0]).empty());
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    {
+      StderrTo to(pty.slave);
+      progress::advance("shown");
+    }
+    // 4 units, all 4 done now: the share and an estimate of what is left.
+    CHECK(drain(pty.master).find("job: step one, shown; 100 % done, about 0 s left") != std::string::npos);
+    {
+      progress::Task nested("inner", 1);  // leaves the open job in charge
+      CHECK(progress::active());
+    }
+    CHECK(progress::active());
+  }
+  CHECK_FALSE(progress::active());
+  close(pipe_fds[0]);
+  close(pipe_fds[1]);
+  log::set_level(level);
 }
