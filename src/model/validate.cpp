@@ -6,7 +6,9 @@
 #include <numeric>
 #include <set>
 
+#include "core/progress.hpp"
 #include "core/stats.hpp"
+#include "model/ablation_loo.hpp"
 #include "model/features.hpp"
 #include "model/linear_model.hpp"
 #include "model/selection.hpp"
@@ -112,7 +114,7 @@ std::vector<std::vector<std::string>> ablation_choices(const Dataset& data, Sche
 
 std::size_t ablation_size(const Dataset& data, Scheme scheme) { return 2 * ablation_choices(data, scheme).size(); }
 
-std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
+std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme, bool exact_refits) {
   const auto choices = ablation_choices(data, scheme);
   std::vector<AblationRow> out;
   for (bool log_time : {false, true})
@@ -121,17 +123,26 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
                       scheme == Scheme::UnseenVolume ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
       FitContext context{scheme};
       context.intervals = false;  // the ablation reports errors, not intervals
-      const auto v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);
+      // Unseen-GPU folds from one fit per workload; the folds refitted where that does not apply.
+      std::optional<FoldRun> run;
+      if (scheme == Scheme::UnseenGpu && !exact_refits) run = unseen_gpu_ablation_folds(data, spec);
+      if (!run) {
+        Validation v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);
+        run = FoldRun{std::move(v.predictions), std::move(v.folds)};
+      } else {
+        for (std::size_t i = 0; i < run->folds.size(); ++i) progress::advance("");  // its folds, done at once
+      }
       AblationRow row;
       for (const auto& f : features) row.label += (row.label.empty() ? "" : ", ") + f;
       row.features = features;
       row.log_time = log_time;
-      row.folds = v.folds;
-      std::vector<double> train, test;
-      for (const auto& f : v.folds) train.push_back(f.train_r2), test.push_back(f.test_r2);
+      row.folds = run->folds;
+      std::vector<double> train, test, errors;
+      for (const auto& f : run->folds) train.push_back(f.train_r2), test.push_back(f.test_r2);
+      for (const auto& p : run->predictions) errors.push_back(p.rel_error);
       row.train_r2 = median_of_finite(train);
       row.test_r2 = median_of_finite(test);
-      row.median_rel_error = v.summary.median_rel_error;
+      row.median_rel_error = median_of_finite(errors);  // as cross_validate's summary: the finite errors
       out.push_back(std::move(row));
     }
   return out;

@@ -87,8 +87,9 @@ struct AblationRow {
 
 // UnseenVolume: the unseen-volume model's volume and device feature choices (Tables 4.7, 4.8) in linear and log
 // time; UnseenGpu: the unseen-GPU model's device feature choices. Choices whose features the data lack
-// (e.g. resolution and fill for imported kernels) are left out.
-std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme);
+// (e.g. resolution and fill for imported kernels) are left out. UnseenGpu folds come from one fit per
+// workload (row-deletion identities) unless exact_refits asks for a fit per fold (the tests' reference).
+std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme, bool exact_refits = false);
 // The cross-validations ablation() runs, and the folds of each cross-validation of this context:
 // a report's units of work for its progress line.
 std::size_t ablation_size(const Dataset& data, Scheme scheme);

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "model/ablation_loo.hpp"
 #include "model/nearest_gpu.hpp"
 #include "model/validate.hpp"
 
@@ -196,4 +197,53 @@ TEST_CASE("nearest-gpu's inner folds from one pair table of all GPUs equal refit
     }
   }
   CHECK(compared == 5 * 10);
+}
+
+TEST_CASE("the unseen-GPU ablation from one fit per workload equals a fit per fold", "[model][cv]") {
+  // The whole fleet, and one with timings missing here and there (GPUs without a row of some
+  // workloads, workload fits of unequal size).
+  Dataset sparse = small_fleet();
+  std::vector<Observation> kept;
+  for (std::size_t r = 0; r < sparse.rows.size(); ++r)
+    if (r % 7 != 3) kept.push_back(sparse.rows[r]);
+  sparse.rows = kept;
+  for (const Dataset& d : {small_fleet(), sparse}) {
+    for (bool log_time : {false, true})
+      for (const std::vector<std::string>& features :
+           std::vector<std::vector<std::string>>{{"bw"}, {"bw", "cores", "flops"}, {"log_bw", "log_cores_clock"}}) {
+        const LinearSpec spec{"ablation", "", log_time, LinearSpec::Pool::PerWorkload, features, {}};
+        FitContext context{Scheme::UnseenGpu};
+        context.intervals = false;
+        const auto fast = unseen_gpu_ablation_folds(d, spec);
+        REQUIRE(fast);
+        const Validation exact = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, d, context);
+        REQUIRE(fast->predictions.size() == exact.predictions.size());
+        for (std::size_t i = 0; i < exact.predictions.size(); ++i) {
+          CHECK(fast->predictions[i].row == exact.predictions[i].row);
+          CHECK(close(fast->predictions[i].predicted_ms, exact.predictions[i].predicted_ms));
+          CHECK(close(fast->predictions[i].rel_error, exact.predictions[i].rel_error));
+        }
+        REQUIRE(fast->folds.size() == exact.folds.size());
+        for (std::size_t i = 0; i < exact.folds.size(); ++i) {
+          CHECK(fast->folds[i].held_out == exact.folds[i].held_out);
+          CHECK(fast->folds[i].kept == exact.folds[i].kept);
+          CHECK(close(fast->folds[i].train_r2, exact.folds[i].train_r2));
+          CHECK(close(fast->folds[i].test_r2, exact.folds[i].test_r2));
+          CHECK(close(fast->folds[i].median_rel_error, exact.folds[i].median_rel_error));
+        }
+      }
+    const auto a = ablation(d, Scheme::UnseenGpu), b = ablation(d, Scheme::UnseenGpu, true);
+    REQUIRE(a.size() == b.size());
+    REQUIRE(a.size() >= 10);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a[i].label == b[i].label);
+      CHECK(close(a[i].train_r2, b[i].train_r2));
+      CHECK(close(a[i].test_r2, b[i].test_r2));
+      CHECK(close(a[i].median_rel_error, b[i].median_rel_error));
+    }
+  }
+  // A GPU with two timings of one workload: no single-row identity, so the folds are refitted.
+  Dataset twice = small_fleet();
+  twice.rows.push_back(twice.rows.front());
+  CHECK_FALSE(unseen_gpu_ablation_folds(twice, {"ablation", "", false, LinearSpec::Pool::PerWorkload, {"bw"}, {}}));
 }
