@@ -56,6 +56,17 @@ Dataset small_fleet() {
   return d;
 }
 
+// The same with every 7th timing (from the 4th) missing: GPUs without some workloads, groups and
+// workload fits of unequal size.
+Dataset sparse_fleet() {
+  Dataset d = small_fleet();
+  std::vector<Observation> kept;
+  for (std::size_t r = 0; r < d.rows.size(); ++r)
+    if (r % 7 != 3) kept.push_back(d.rows[r]);
+  d.rows = kept;
+  return d;
+}
+
 bool close(double a, double b) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
@@ -105,12 +116,8 @@ TEST_CASE("fast cross-validation equals brute-force refits where the shortcut mu
   // An architecture only one device has (without it the column is unidentified, so every inner fold of
   // its outer fold falls back to refits) and timings missing here and there (groups of unequal size,
   // absorbed effects with fewer rows: the general pair path, not the complete-design one).
-  Dataset d = small_fleet();
+  Dataset d = sparse_fleet();
   d.devices[7].architecture = "arch-c";
-  std::vector<Observation> kept;
-  for (std::size_t r = 0; r < d.rows.size(); ++r)
-    if (r % 7 != 3) kept.push_back(d.rows[r]);
-  d.rows = kept;
   CHECK(compare_fast_and_exact(d) >= 10);
 }
 
@@ -156,11 +163,7 @@ TEST_CASE("nearest-gpu's inner folds from one pair table of all GPUs equal refit
   // Every (outer, inner) pair of GPUs and correction sets of 0 to 3 terms, one of them collinear
   // (log_cores_clock = log_cores + log_clock): TwoOut against a pair table built and fitted without
   // the two GPUs, with timings missing here and there (re-anchored GPUs, unequal pair counts).
-  Dataset d = small_fleet();
-  std::vector<Observation> kept;
-  for (std::size_t r = 0; r < d.rows.size(); ++r)
-    if (r % 7 != 3) kept.push_back(d.rows[r]);
-  d.rows = kept;
+  const Dataset d = sparse_fleet();
   std::vector<std::size_t> all(d.rows.size());
   for (std::size_t r = 0; r < all.size(); ++r) all[r] = r;
   const auto shared = nearest::make_shared_part(d);
@@ -202,12 +205,7 @@ TEST_CASE("nearest-gpu's inner folds from one pair table of all GPUs equal refit
 TEST_CASE("the unseen-GPU ablation from one fit per workload equals a fit per fold", "[model][cv]") {
   // The whole fleet, and one with timings missing here and there (GPUs without a row of some
   // workloads, workload fits of unequal size).
-  Dataset sparse = small_fleet();
-  std::vector<Observation> kept;
-  for (std::size_t r = 0; r < sparse.rows.size(); ++r)
-    if (r % 7 != 3) kept.push_back(sparse.rows[r]);
-  sparse.rows = kept;
-  for (const Dataset& d : {small_fleet(), sparse}) {
+  for (const Dataset& d : {small_fleet(), sparse_fleet()}) {
     for (bool log_time : {false, true})
       for (const std::vector<std::string>& features :
            std::vector<std::vector<std::string>>{{"bw"}, {"bw", "cores", "flops"}, {"log_bw", "log_cores_clock"}}) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -119,41 +120,16 @@ TEST_CASE("a progress line reaches a terminal, but not under -q and not a pipe",
   log::set_level(level);
 }
 
-TEST_CASE("a cross-validation longer than a second shows its folds and the time left", "[progress]") {
+// Runs `job` (brute-force nearest-gpu: every inner fold refitted, O(n^4)) on growing fleets with
+// stderr on a pseudo-terminal until a run takes over two seconds, so that folds finish after the first
+// second with others still to run; what the terminal received, and the last run's seconds.
+std::string until_slow(const std::function<void(const model::Dataset&, const model::FitContext&)>& job, double& seconds) {
   Pty pty;
   REQUIRE(pty.slave >= 0);
   const auto level = log::level();
   log::set_level(log::Level::Normal);
-  // Brute-force nearest-gpu (every inner fold refitted, O(n^4)): grow the fleet until a run takes
-  // over two seconds, so that folds finish after the first second with others still to run.
   std::string seen;
-  double seconds = 0;
-  for (int n = 14; n <= 64 && seconds < 2; n = n * 3 / 2) {
-    model::FitContext c{model::Scheme::UnseenGpu};
-    c.exact_refits = true;
-    const auto start = std::chrono::steady_clock::now();
-    {
-      StderrTo to(pty.slave);
-      model::cross_validate("nearest-gpu", fleet(n), c);
-    }
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    seen += drain(pty.master);
-    if (seconds < 1) CHECK(seen.find("left") == std::string::npos);  // quiet for a short run
-  }
-  log::set_level(level);
-  REQUIRE(seconds >= 2);
-  CHECK(seen.find("nearest-gpu: fold ") != std::string::npos);
-  CHECK(seen.find(" left") != std::string::npos);
-}
-
-TEST_CASE("a report shows one line for all its models, with the stage and the time left", "[progress]") {
-  Pty pty;
-  REQUIRE(pty.slave >= 0);
-  const auto level = log::level();
-  log::set_level(log::Level::Normal);
-  // As above: brute-force nearest-gpu, grown until the report takes over two seconds.
-  std::string seen;
-  double seconds = 0;
+  seconds = 0;
   for (int n = 14; n <= 64 && seconds < 2; n = n * 3 / 2) {
     model::FitContext c{model::Scheme::UnseenGpu};
     c.exact_refits = true;
@@ -161,12 +137,32 @@ TEST_CASE("a report shows one line for all its models, with the stage and the ti
     const auto start = std::chrono::steady_clock::now();
     {
       StderrTo to(pty.slave);
-      report::build(data, c, {"thesis-unseen-gpu", "nearest-gpu"}, true);
+      job(data, c);
     }
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     seen += drain(pty.master);
+    if (seconds < 1) CHECK(seen.find("left") == std::string::npos);  // quiet for a short run
   }
   log::set_level(level);
+  return seen;
+}
+
+TEST_CASE("a cross-validation longer than a second shows its folds and the time left", "[progress]") {
+  double seconds = 0;
+  const std::string seen = until_slow(
+      [](const model::Dataset& d, const model::FitContext& c) { model::cross_validate("nearest-gpu", d, c); }, seconds);
+  REQUIRE(seconds >= 2);
+  CHECK(seen.find("nearest-gpu: fold ") != std::string::npos);
+  CHECK(seen.find(" left") != std::string::npos);
+}
+
+TEST_CASE("a report shows one line for all its models, with the stage and the time left", "[progress]") {
+  double seconds = 0;
+  const std::string seen = until_slow(
+      [](const model::Dataset& d, const model::FitContext& c) {
+        report::build(d, c, {"thesis-unseen-gpu", "nearest-gpu"}, true);
+      },
+      seconds);
   REQUIRE(seconds >= 2);
   // The report's line, not one per cross-validation: its stage, the stage's folds, the report's share.
   CHECK(seen.find("report logo: nearest-gpu (model 2/2), fold ") != std::string::npos);
