@@ -93,6 +93,8 @@ PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::
     if (fold[std::size_t(i)] >= 0) groups_[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])].rows.push_back(i);
   const Index r = rank_;
   single_rows_ = !absorbing_;
+  hat_.resize(x.rows());
+  for (Index i = 0; i < x.rows(); ++i) hat_[i] = q1_.row(i).squaredNorm();
   for (Group& g : groups_) {
     const Index m = Index(g.rows.size());
     single_rows_ = single_rows_ && m == 1;
@@ -151,18 +153,23 @@ bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
 // One row out of each group, no absorbed effects: (I - H_GG) is 2 x 2 (1 x 1 without an outer row).
 bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predictions) const {
   const Index i = e.rows[0];
-  const double hee = q1_.row(i).squaredNorm();
+  const double hee = hat_[i];
   if (!d) {
     if (!(1 - hee > pinned)) return false;
     predictions[i] = y_[i] - residual_[i] / (1 - hee);
     return true;
   }
   const Index o = d->rows[0];
-  const double hoo = q1_.row(o).squaredNorm(), hoe = q1_.row(o).dot(q1_.row(i));
+  const double hoo = hat_[o], hoe = q1_.row(o).dot(q1_.row(i));
   const double a = 1 - hoo, c = 1 - hee, det = a * c - hoe * hoe;
-  // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here).
-  const double mid = (a + c) / 2, half = std::hypot((a - c) / 2, hoe);
-  if (!(mid - half > pinned * (mid + half)) || !(det > 0)) return false;
+  // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here). The
+  // bound |(a - c) / 2| + |hoe| >= half passes the test for almost every pair without the hypot.
+  const double mid = (a + c) / 2, bound = std::fabs(a - c) / 2 + std::fabs(hoe);
+  if (!(mid - bound > pinned * (mid + bound))) {
+    const double half = std::hypot((a - c) / 2, hoe);
+    if (!(mid - half > pinned * (mid + half))) return false;
+  }
+  if (!(det > 0)) return false;
   predictions[i] = y_[i] - (a * residual_[i] + hoe * residual_[o]) / det;
   return true;
 }

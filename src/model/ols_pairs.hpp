@@ -54,7 +54,7 @@ class PairLoo {
   bool absorbing_ = false;
   bool single_rows_ = true;  // every group one row and no absorbed effects: 2 x 2 systems
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> q1_;  // rows of the thin Q
-  Eigen::VectorXd y_, residual_;
+  Eigen::VectorXd y_, residual_, hat_;  // hat_: each row's hat value (its Q row's squared norm)
   std::vector<int> absorbed_rows_;  // rows of each absorbed effect
   std::vector<int> ids_;
   std::vector<int> dense_;          // group id -> index into groups_, -1 where absent
