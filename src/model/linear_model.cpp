@@ -83,7 +83,8 @@ void LinearModel::fit(const Dataset& data, const std::vector<std::size_t>& rows,
   std::vector<std::string> features = spec_.mandatory;
   if (!spec_.candidates.empty())
     features = forward_select(spec_.mandatory, spec_.candidates,
-                              [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context); })
+                              [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context); }, 6, 0.002,
+                              first_candidate(context, spec_.candidates.size()))
                    .features;
   std::shared_ptr<const FeatureColumns> columns;
   if (context.memo && !context.exact_refits)

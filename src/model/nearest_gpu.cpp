@@ -193,7 +193,7 @@ class NearestGpu : public Model {
                                    }
                                    return median_relative_error(held.predicted, held.measured);
                                  },
-                                 3)
+                                 3, 0.002, first_candidate(context, correction_pool.size()))
                       .features;
     const auto held = nearest::fast_score(table, *shared, indices(correction_), &theta_, &train_r2_);
     if (context.intervals) inner_errors_ = log_errors(held.predicted, held.measured);

@@ -42,17 +42,26 @@ int group_of(const Dataset& data, std::size_t row, const FitContext& context) {
 ForwardPath forward_path(std::size_t candidates, double start_score, std::size_t max_added,
                          const std::function<double(const std::vector<std::size_t>&)>& score,
                          const std::function<bool(const std::vector<std::size_t>&, std::size_t)>& allowed,
-                         double min_gain, double tie_tolerance) {
+                         double min_gain, double tie_tolerance, std::size_t first) {
   ForwardPath path;
   path.score = start_score;
+  std::vector<double> scores(candidates);
+  std::vector<char> scored(candidates);
   while (path.chosen.size() < max_added) {
+    // Every admitted candidate scored (from `first` on, round the end), then picked in index order.
+    for (std::size_t k = 0; k < candidates; ++k) {
+      const std::size_t i = (first + k) % candidates;
+      scored[i] = std::find(path.chosen.begin(), path.chosen.end(), i) == path.chosen.end() && allowed(path.chosen, i);
+      if (!scored[i]) continue;
+      auto trial = path.chosen;
+      trial.push_back(i);
+      scores[i] = score(trial);
+    }
     double round_score = std::numeric_limits<double>::infinity();
     std::size_t pick = candidates;
     for (std::size_t i = 0; i < candidates; ++i) {
-      if (std::find(path.chosen.begin(), path.chosen.end(), i) != path.chosen.end() || !allowed(path.chosen, i)) continue;
-      auto trial = path.chosen;
-      trial.push_back(i);
-      const double s = score(trial);
+      if (!scored[i]) continue;
+      const double s = scores[i];
       if (pick == candidates ? s < round_score : s < round_score - tie_tolerance * std::fabs(round_score))
         round_score = s, pick = i;
     }
@@ -66,7 +75,7 @@ ForwardPath forward_path(std::size_t candidates, double start_score, std::size_t
 
 Selection forward_select(const std::vector<std::string>& mandatory, const std::vector<std::string>& candidates,
                          const std::function<double(const std::vector<std::string>&)>& score,
-                         std::size_t max_features, double min_gain) {
+                         std::size_t max_features, double min_gain, std::size_t first) {
   auto names = [&](const std::vector<std::size_t>& chosen) {
     std::vector<std::string> features = mandatory;
     for (std::size_t i : chosen) features.push_back(candidates[i]);
@@ -78,8 +87,12 @@ Selection forward_select(const std::vector<std::string>& mandatory, const std::v
   const ForwardPath path = forward_path(
       candidates.size(), score(mandatory), max_features > mandatory.size() ? max_features - mandatory.size() : 0,
       [&](const std::vector<std::size_t>& chosen) { return score(names(chosen)); },
-      [](const std::vector<std::size_t>&, std::size_t) { return true; }, min_gain, 1e-9);
+      [](const std::vector<std::size_t>&, std::size_t) { return true; }, min_gain, 1e-9, first);
   return {names(path.chosen), path.score};
+}
+
+std::size_t first_candidate(const FitContext& context, std::size_t candidates) {
+  return context.outer_group < 0 ? 0 : std::size_t(context.outer_group % 2) * (candidates / 2);
 }
 
 }  // namespace volperf::model

@@ -27,7 +27,10 @@ std::vector<double> log_errors(const std::vector<double>& predicted_ms, const st
 // scores are better. Each round scores every candidate that `allowed` admits next to those chosen so far
 // and adds the lowest, while it is below the current score by more than min_gain and fewer than
 // max_added were added. Within a round a score that is lower by no more than tie_tolerance (relative)
-// does not displace an earlier candidate.
+// does not displace an earlier candidate. The candidates of a round are scored starting at `first`
+// (round the end) and then compared in index order, so the path does not depend on it: folds that
+// select side by side start at different candidates and build their shared fits (FoldMemo) in
+// parallel instead of waiting for each other.
 struct ForwardPath {
   std::vector<std::size_t> chosen;  // candidate indices, in the order added
   std::vector<double> scores;       // the score after each addition
@@ -36,7 +39,7 @@ struct ForwardPath {
 ForwardPath forward_path(std::size_t candidates, double start_score, std::size_t max_added,
                          const std::function<double(const std::vector<std::size_t>&)>& score,
                          const std::function<bool(const std::vector<std::size_t>&, std::size_t)>& allowed,
-                         double min_gain, double tie_tolerance = 0);
+                         double min_gain, double tie_tolerance = 0, std::size_t first = 0);
 
 struct Selection {
   std::vector<std::string> features;
@@ -44,9 +47,14 @@ struct Selection {
 };
 
 // Forward selection: from `mandatory`, repeatedly add the candidate that lowers the score most, and
-// stop when no candidate lowers it by at least min_gain (absolute, e.g. 0.002 = 0.2 points).
+// stop when no candidate lowers it by at least min_gain (absolute, e.g. 0.002 = 0.2 points); `first`
+// as for forward_path.
 Selection forward_select(const std::vector<std::string>& mandatory, const std::vector<std::string>& candidates,
                          const std::function<double(const std::vector<std::string>&)>& score,
-                         std::size_t max_features = 6, double min_gain = 0.002);
+                         std::size_t max_features = 6, double min_gain = 0.002, std::size_t first = 0);
+
+// The `first` of forward_select for the fit of an outer fold (FitContext::outer_group): consecutive
+// folds, which run side by side, start half the candidates apart.
+std::size_t first_candidate(const FitContext& context, std::size_t candidates);
 
 }  // namespace volperf::model

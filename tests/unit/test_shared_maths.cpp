@@ -46,6 +46,14 @@ TEST_CASE("forward_path breaks ties within the tolerance for the earlier candida
   const auto score = [](const std::vector<std::size_t>& c) { return c.empty() ? 2.0 : c[0] == 0 ? 1.0 : 1.0 - 1e-12; };
   CHECK(model::forward_path(2, 2, 1, score, all, 0, 1e-9).chosen == std::vector<std::size_t>{0});
   CHECK(model::forward_path(2, 2, 1, score, all, 0, 0).chosen == std::vector<std::size_t>{1});
+  // Scoring from another first candidate (folds side by side) changes the order of the calls only.
+  CHECK(model::forward_path(2, 2, 1, score, all, 0, 1e-9, 1).chosen == std::vector<std::size_t>{0});
+  CHECK(model::forward_path(2, 2, 1, score, all, 0, 0, 1).chosen == std::vector<std::size_t>{1});
+  std::vector<std::size_t> order;
+  const auto logged = [&](const std::vector<std::size_t>& c) { return order.push_back(c.back()), score_of(c); };
+  const model::ForwardPath p = model::forward_path(4, 10, 4, logged, all, 0.01, 0, 3);
+  CHECK(p.chosen == std::vector<std::size_t>{2, 0, 3});
+  CHECK(std::vector<std::size_t>(order.begin(), order.begin() + 4) == std::vector<std::size_t>{3, 0, 1, 2});
 }
 
 TEST_CASE("forward_select keeps the mandatory features first and counts them in max_features", "[model][selection]") {
