@@ -28,7 +28,7 @@ exec 9>/tmp/volperf-bench.lock
 flock 9
 
 # The registry's models (override with MODELS="a b"); a model that does not answer a scheme takes ~0 s.
-models=${MODELS:-"thesis-unseen-volume thesis-unseen-gpu loglog-unseen-gpu pooled-loglog pooled-loglog-size nearest-gpu latency-throughput naive-ratio all"}
+models=${MODELS:-"thesis-unseen-volume thesis-unseen-gpu loglog-unseen-gpu pooled-loglog pooled-loglog-bw pooled-loglog-size nearest-gpu latency-throughput naive-ratio all"}
 
 time_one() {  # binary db scheme model out -> seconds or >limit; CPU seconds in $scratch/cpu
   local s e rc=0
