@@ -6,7 +6,9 @@
 #include <numeric>
 #include <set>
 
+#include "core/progress.hpp"
 #include "core/stats.hpp"
+#include "model/ablation_loo.hpp"
 #include "model/features.hpp"
 #include "model/linear_model.hpp"
 #include "model/selection.hpp"
@@ -74,7 +76,10 @@ Validation cross_validate(const std::string& model, const Dataset& data, Scheme 
   return cross_validate(model, data, FitContext{scheme});
 }
 
-std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
+namespace {
+
+// The ablation's feature choices that the data have (every feature present in at least one row).
+std::vector<std::vector<std::string>> ablation_choices(const Dataset& data, Scheme scheme) {
   std::vector<std::vector<std::string>> choices;
   if (scheme == Scheme::UnseenVolume) {
     for (const char* volume : {"res", "size", "log_size", "log_res", "fill"})  // Table 4.7 (and fill, 4.8)
@@ -91,33 +96,53 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme) {
              {"bw", "cores", "flops"}, {"log_bw", "log_cores"}, {"log_bw", "log_flops"}, {"log_bw", "log_cores_clock"}})
       choices.push_back(c);
   }
+  std::vector<std::vector<std::string>> available;
+  for (const auto& features : choices) {
+    bool ok = true;
+    for (const auto& f : features) {
+      bool any = false;
+      for (const auto& o : data.rows)
+        any = any || std::isfinite(numeric_feature(f, data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]));
+      ok = ok && any;
+    }
+    if (ok) available.push_back(features);
+  }
+  return available;
+}
+
+}  // namespace
+
+std::size_t ablation_size(const Dataset& data, Scheme scheme) { return 2 * ablation_choices(data, scheme).size(); }
+
+std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme, bool exact_refits) {
+  const auto choices = ablation_choices(data, scheme);
   std::vector<AblationRow> out;
   for (bool log_time : {false, true})
     for (const auto& features : choices) {
-      bool available = true;  // every feature must exist for at least one row
-      for (const auto& f : features) {
-        bool any = false;
-        for (const auto& o : data.rows)
-          any = any || std::isfinite(numeric_feature(f, data.devices[std::size_t(o.device)],
-                                                     data.workloads[std::size_t(o.workload)]));
-        available = available && any;
-      }
-      if (!available) continue;
       LinearSpec spec{"ablation", "", log_time,
                       scheme == Scheme::UnseenVolume ? LinearSpec::Pool::All : LinearSpec::Pool::PerWorkload, features, {}};
       FitContext context{scheme};
       context.intervals = false;  // the ablation reports errors, not intervals
-      const auto v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);
+      // Unseen-GPU folds from one fit per workload; the folds refitted where that does not apply.
+      std::optional<FoldRun> run;
+      if (scheme == Scheme::UnseenGpu && !exact_refits) run = unseen_gpu_ablation_folds(data, spec);
+      if (!run) {
+        Validation v = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, data, context);
+        run = FoldRun{std::move(v.predictions), std::move(v.folds)};
+      } else {
+        for (std::size_t i = 0; i < run->folds.size(); ++i) progress::advance("");  // its folds, done at once
+      }
       AblationRow row;
       for (const auto& f : features) row.label += (row.label.empty() ? "" : ", ") + f;
       row.features = features;
       row.log_time = log_time;
-      row.folds = v.folds;
-      std::vector<double> train, test;
-      for (const auto& f : v.folds) train.push_back(f.train_r2), test.push_back(f.test_r2);
+      row.folds = run->folds;
+      std::vector<double> train, test, errors;
+      for (const auto& f : run->folds) train.push_back(f.train_r2), test.push_back(f.test_r2);
+      for (const auto& p : run->predictions) errors.push_back(p.rel_error);
       row.train_r2 = median_of_finite(train);
       row.test_r2 = median_of_finite(test);
-      row.median_rel_error = v.summary.median_rel_error;
+      row.median_rel_error = median_of_finite(errors);  // as cross_validate's summary: the finite errors
       out.push_back(std::move(row));
     }
   return out;

@@ -2,9 +2,12 @@
 // orders, folds on every core) against brute force (every inner fold refitted from scratch), and the
 // inner-fold intervals: for every model and scheme, every fold's prediction and interval agree to 1e-9
 // and the features kept are identical; intervals never see the row they are for.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "model/ablation_loo.hpp"
+#include "model/nearest_gpu.hpp"
 #include "model/validate.hpp"
 
 using namespace volperf::model;
@@ -50,6 +53,17 @@ Dataset small_fleet() {
       const double wobble = std::exp(0.2 * std::sin(3.1 * i + 1.7 * w));
       d.rows.push_back({i, w, d.workloads[std::size_t(w)].bytes * 1e-6 * speed * (1 + 0.2 * (i % 3)) * wobble + 0.01});
     }
+  return d;
+}
+
+// The same with every 7th timing (from the 4th) missing: GPUs without some workloads, groups and
+// workload fits of unequal size.
+Dataset sparse_fleet() {
+  Dataset d = small_fleet();
+  std::vector<Observation> kept;
+  for (std::size_t r = 0; r < d.rows.size(); ++r)
+    if (r % 7 != 3) kept.push_back(d.rows[r]);
+  d.rows = kept;
   return d;
 }
 
@@ -102,12 +116,8 @@ TEST_CASE("fast cross-validation equals brute-force refits where the shortcut mu
   // An architecture only one device has (without it the column is unidentified, so every inner fold of
   // its outer fold falls back to refits) and timings missing here and there (groups of unequal size,
   // absorbed effects with fewer rows: the general pair path, not the complete-design one).
-  Dataset d = small_fleet();
+  Dataset d = sparse_fleet();
   d.devices[7].architecture = "arch-c";
-  std::vector<Observation> kept;
-  for (std::size_t r = 0; r < d.rows.size(); ++r)
-    if (r % 7 != 3) kept.push_back(d.rows[r]);
-  d.rows = kept;
   CHECK(compare_fast_and_exact(d) >= 10);
 }
 
@@ -147,4 +157,91 @@ TEST_CASE("the transfer scheme holds out target-type rows of one workload and pr
   CHECK(v.predictions.size() == 7u * 6u);  // the 7 GPUs on each workload
   for (const auto& p : v.predictions) CHECK(d.devices[std::size_t(d.rows[p.row].device)].device_type == "gpu");
   CHECK(std::isfinite(v.summary.coverage_80));
+}
+
+TEST_CASE("nearest-gpu's inner folds from one pair table of all GPUs equal refits without both GPUs", "[model][cv]") {
+  // Every (outer, inner) pair of GPUs and correction sets of 0 to 3 terms, one of them collinear
+  // (log_cores_clock = log_cores + log_clock): TwoOut against a pair table built and fitted without
+  // the two GPUs, with timings missing here and there (re-anchored GPUs, unequal pair counts).
+  const Dataset d = sparse_fleet();
+  std::vector<std::size_t> all(d.rows.size());
+  for (std::size_t r = 0; r < all.size(); ++r) all[r] = r;
+  const auto shared = nearest::make_shared_part(d);
+  const auto table = std::make_shared<const nearest::Table>(nearest::make_table(d, all));
+  int compared = 0;
+  for (const std::vector<int>& corr : std::vector<std::vector<int>>{{}, {0}, {2, 6}, {2, 3, 4}, {0, 5, 7}}) {
+    const nearest::TwoOut two(table, shared, corr);
+    for (int outer = 0; outer < int(d.devices.size()); ++outer) {
+      const nearest::Held fast = two.held(outer);
+      std::vector<double> brute;  // in TwoOut's order: inner GPU by key, then workload by key
+      for (int inner : table->devices) {
+        if (inner == outer) continue;
+        std::vector<std::size_t> rows;
+        for (std::size_t r : all)
+          if (d.rows[r].device != outer && d.rows[r].device != inner) rows.push_back(r);
+        const nearest::Table t = nearest::make_table(d, rows);
+        const nearest::Pairs p{t, *shared, corr};
+        std::vector<nearest::Pair> pairs;
+        for (int b : t.devices) p.add(b, p.anchor(b, -1), pairs);
+        std::vector<const nearest::Pair*> refs;
+        for (const auto& q : pairs) refs.push_back(&q);
+        const Eigen::VectorXd theta = corr.empty() ? Eigen::VectorXd() : p.refit(refs);
+        for (std::size_t column = 0; column < table->workloads.size(); ++column) {
+          if (!std::isfinite(table->log_ms(inner, Eigen::Index(column)))) continue;
+          const int w = table->workloads[column];
+          // The same workload as a column of the smaller table (it may lack one only the two ran).
+          const auto at = std::find(t.workloads.begin(), t.workloads.end(), w);
+          brute.push_back(at == t.workloads.end() ? missing : std::exp(p.predict(inner, int(at - t.workloads.begin()), theta)));
+        }
+      }
+      REQUIRE(fast.predicted.size() == brute.size());
+      for (std::size_t i = 0; i < brute.size(); ++i) CHECK(close(fast.predicted[i], brute[i]));
+      ++compared;
+    }
+  }
+  CHECK(compared == 5 * 10);
+}
+
+TEST_CASE("the unseen-GPU ablation from one fit per workload equals a fit per fold", "[model][cv]") {
+  // The whole fleet, and one with timings missing here and there (GPUs without a row of some
+  // workloads, workload fits of unequal size).
+  for (const Dataset& d : {small_fleet(), sparse_fleet()}) {
+    for (bool log_time : {false, true})
+      for (const std::vector<std::string>& features :
+           std::vector<std::vector<std::string>>{{"bw"}, {"bw", "cores", "flops"}, {"log_bw", "log_cores_clock"}}) {
+        const LinearSpec spec{"ablation", "", log_time, LinearSpec::Pool::PerWorkload, features, {}};
+        FitContext context{Scheme::UnseenGpu};
+        context.intervals = false;
+        const auto fast = unseen_gpu_ablation_folds(d, spec);
+        REQUIRE(fast);
+        const Validation exact = cross_validate([&] { return std::make_unique<LinearModel>(spec); }, d, context);
+        REQUIRE(fast->predictions.size() == exact.predictions.size());
+        for (std::size_t i = 0; i < exact.predictions.size(); ++i) {
+          CHECK(fast->predictions[i].row == exact.predictions[i].row);
+          CHECK(close(fast->predictions[i].predicted_ms, exact.predictions[i].predicted_ms));
+          CHECK(close(fast->predictions[i].rel_error, exact.predictions[i].rel_error));
+        }
+        REQUIRE(fast->folds.size() == exact.folds.size());
+        for (std::size_t i = 0; i < exact.folds.size(); ++i) {
+          CHECK(fast->folds[i].held_out == exact.folds[i].held_out);
+          CHECK(fast->folds[i].kept == exact.folds[i].kept);
+          CHECK(close(fast->folds[i].train_r2, exact.folds[i].train_r2));
+          CHECK(close(fast->folds[i].test_r2, exact.folds[i].test_r2));
+          CHECK(close(fast->folds[i].median_rel_error, exact.folds[i].median_rel_error));
+        }
+      }
+    const auto a = ablation(d, Scheme::UnseenGpu), b = ablation(d, Scheme::UnseenGpu, true);
+    REQUIRE(a.size() == b.size());
+    REQUIRE(a.size() >= 10);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a[i].label == b[i].label);
+      CHECK(close(a[i].train_r2, b[i].train_r2));
+      CHECK(close(a[i].test_r2, b[i].test_r2));
+      CHECK(close(a[i].median_rel_error, b[i].median_rel_error));
+    }
+  }
+  // A GPU with two timings of one workload: no single-row identity, so the folds are refitted.
+  Dataset twice = small_fleet();
+  twice.rows.push_back(twice.rows.front());
+  CHECK_FALSE(unseen_gpu_ablation_folds(twice, {"ablation", "", false, LinearSpec::Pool::PerWorkload, {"bw"}, {}}));
 }

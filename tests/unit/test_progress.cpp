@@ -1,5 +1,6 @@
-// The progress line of long cross-validations: on a terminal it shows the folds done and an estimate
-// of the time left; under -q (log level Quiet) and when stderr is not a terminal it writes nothing.
+// The progress line of long cross-validations and of whole reports: on a terminal it shows the folds
+// done and an estimate of the time left; under -q (log level Quiet) and when stderr is not a terminal
+// it writes nothing.
 // stderr is pointed at a real pseudo-terminal (or a pipe) for the duration of each check.
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,10 +9,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <string>
+#include <thread>
 
 #include "core/log.hpp"
+#include "core/progress.hpp"
 #include "model/validate.hpp"
+#include "report/report.hpp"
 
 using namespace volperf;
 
@@ -115,29 +120,100 @@ TEST_CASE("a progress line reaches a terminal, but not under -q and not a pipe",
   log::set_level(level);
 }
 
-TEST_CASE("a cross-validation longer than a second shows its folds and the time left", "[progress]") {
+// Runs `job` (brute-force nearest-gpu: every inner fold refitted, O(n^4)) on growing fleets with
+// stderr on a pseudo-terminal until a run takes over two seconds, so that folds finish after the first
+// second with others still to run; what the terminal received, and the last run's seconds.
+std::string until_slow(const std::function<void(const model::Dataset&, const model::FitContext&)>& job, double& seconds) {
   Pty pty;
   REQUIRE(pty.slave >= 0);
   const auto level = log::level();
   log::set_level(log::Level::Normal);
-  // Brute-force nearest-gpu (every inner fold refitted, O(n^4)): grow the fleet until a run takes
-  // over two seconds, so that folds finish after the first second with others still to run.
   std::string seen;
-  double seconds = 0;
+  seconds = 0;
   for (int n = 14; n <= 64 && seconds < 2; n = n * 3 / 2) {
     model::FitContext c{model::Scheme::UnseenGpu};
     c.exact_refits = true;
+    const auto data = fleet(n);
     const auto start = std::chrono::steady_clock::now();
     {
       StderrTo to(pty.slave);
-      model::cross_validate("nearest-gpu", fleet(n), c);
+      job(data, c);
     }
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     seen += drain(pty.master);
     if (seconds < 1) CHECK(seen.find("left") == std::string::npos);  // quiet for a short run
   }
   log::set_level(level);
+  return seen;
+}
+
+TEST_CASE("a cross-validation longer than a second shows its folds and the time left", "[progress]") {
+  double seconds = 0;
+  const std::string seen = until_slow(
+      [](const model::Dataset& d, const model::FitContext& c) { model::cross_validate("nearest-gpu", d, c); }, seconds);
   REQUIRE(seconds >= 2);
   CHECK(seen.find("nearest-gpu: fold ") != std::string::npos);
   CHECK(seen.find(" left") != std::string::npos);
+}
+
+TEST_CASE("a report shows one line for all its models, with the stage and the time left", "[progress]") {
+  double seconds = 0;
+  const std::string seen = until_slow(
+      [](const model::Dataset& d, const model::FitContext& c) {
+        report::build(d, c, {"thesis-unseen-gpu", "nearest-gpu"}, true);
+      },
+      seconds);
+  REQUIRE(seconds >= 2);
+  // The report's line, not one per cross-validation: its stage, the stage's folds, the report's share.
+  CHECK(seen.find("report logo: nearest-gpu (model 2/2), fold ") != std::string::npos);
+  CHECK(seen.find("% done, about ") != std::string::npos);
+  CHECK(seen.find("nearest-gpu: fold ") == std::string::npos);
+}
+
+TEST_CASE("a job's progress line is quiet under -q and on a pipe and shows after a second", "[progress]") {
+  Pty pty;
+  REQUIRE(pty.slave >= 0);
+  int pipe_fds[2];
+  REQUIRE(pipe(pipe_fds) == 0);
+  const auto level = log::level();
+  {
+    progress::Task task("job", 4);
+    task.stage("step one");
+    {
+      StderrTo to(pty.slave);
+      log::set_level(log::Level::Normal);
+      progress::advance("first");  // under a second: nothing yet
+    }
+    CHECK(drain(pty.master).find("job") == std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    {
+      StderrTo to(pty.slave);
+      log::set_level(log::Level::Quiet);
+      progress::advance("quiet");
+    }
+    CHECK(drain(pty.master).find("job") == std::string::npos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));  // the line redraws at most ten times a second
+    {
+      StderrTo to(pipe_fds[1]);
+      log::set_level(log::Level::Normal);
+      progress::advance("piped");
+    }
+    CHECK(drain(pipe_fds[0]).empty());
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));
+    {
+      StderrTo to(pty.slave);
+      progress::advance("shown");
+    }
+    // 4 units, all 4 done now: the share and an estimate of what is left.
+    CHECK(drain(pty.master).find("job: step one, shown; 100 % done, about 0 s left") != std::string::npos);
+    {
+      progress::Task nested("inner", 1);  // leaves the open job in charge
+      CHECK(progress::active());
+    }
+    CHECK(progress::active());
+  }
+  CHECK_FALSE(progress::active());
+  close(pipe_fds[0]);
+  close(pipe_fds[1]);
+  log::set_level(level);
 }
