@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/stats.hpp"
+#include "plan/split_check.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -59,6 +62,43 @@ const PlanResult* SplitPlanResult::first_plan() const {
   for (const auto& o : options)
     if (o.plan) return &*o.plan;
   return nullptr;
+}
+
+// Split frames measured in this database are the only check of the split prediction itself (the one-GPU band
+// is the error of whole frames): where there are some, every N > 1 interval is widened to hold at least the
+// conformal band of their slowest-part errors (plan/split_check.hpp: leave one volume out). Without any,
+// the answer says the split prediction is unchecked.
+void widen_by_split_checks(const store::Database& db, std::map<std::string, std::vector<SplitRow>>& by_gpu,
+                           const PlanRequest& req, std::vector<std::string>& warnings) {
+  const double coverage = req.coverage;
+  const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
+                                             .image_pixels = model::common_collect_pixels(db)});
+  std::string note;
+  const auto errors = split_log_errors(split_checks(db, data, note));
+  if (errors.size() < 3) {
+    warnings.push_back("the split prediction (slowest part, imbalance) is not checked against split frames measured in "
+                       "this database" + std::string(errors.empty() ? "" : " (fewer than 3 volume x N groups)") +
+                       "; 'volperf collect --split N' measures them, and the intervals then include their errors");
+    return;
+  }
+  const auto [lo, hi] = stats::conformal_band(errors, coverage);
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "split frames measured in this database (%zu volume x N groups, leave one volume out): the slowest part "
+                "was %+.0f %% to %+.0f %% off the prediction (%.0f %% band); the N > 1 intervals hold that band",
+                errors.size(), 100 * std::expm1(lo), 100 * std::expm1(hi), 100 * coverage);
+  warnings.push_back(text);
+  for (auto& [key, rows] : by_gpu)
+    for (auto& s : rows) {
+      // A row without an interval (its time is not validated) gets none from these errors alone.
+      if (s.gpus <= 1 || !(s.row.predicted_ms > 0) || !std::isfinite(s.row.low_ms)) continue;
+      PlanRow& r = s.row;
+      r.low_ms = std::min(r.low_ms, r.predicted_ms * std::exp(std::min(0.0, lo)));
+      r.high_ms = std::max(r.high_ms, r.predicted_ms * std::exp(std::max(0.0, hi)));
+      r.wide_interval = r.high_ms > wide_interval_ratio * r.low_ms;
+      // As split_rows decides it, on the widened interval.
+      r.meets_target = req.budget_ms && (r.wide_interval ? r.high_ms : r.predicted_ms) <= *req.budget_ms && r.memory.fits;
+    }
 }
 
 SplitPlanResult plan_split(const store::Database& db, bool writable, const std::vector<CatalogGpu>& catalog,
@@ -130,6 +170,7 @@ SplitPlanResult plan_split(const store::Database& db, bool writable, const std::
       by_gpu[key].push_back(std::move(s));
     }
   }
+  widen_by_split_checks(db, by_gpu, req, out.warnings);
   std::set<std::string> seen;
   for (const auto& o : out.options)
     if (o.plan)

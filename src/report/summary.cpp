@@ -123,7 +123,7 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
     task.stage(std::string(logo ? "leave one GPU out: " : "leave one volume out: ") + name);
     (logo ? s.logo : s.lovo).push_back(model::cross_validate(name, s.data, scheme));
   }
-  s.splits = split_checks(db, s.data, s.split_note);
+  s.splits = plan::split_checks(db, s.data, s.split_note);
   return s;
 }
 

@@ -11,7 +11,7 @@
 
 #include "model/dataset.hpp"
 #include "model/validate.hpp"
-#include "report/summary_split.hpp"
+#include "plan/split_check.hpp"
 #include "store/database.hpp"
 
 namespace volperf::report {
@@ -45,7 +45,7 @@ struct Summary {
   std::vector<model::Validation> logo, lovo;  // every applicable model
   std::string logo_note, lovo_note;           // why a scheme could not run, when it could not
   std::vector<std::string> unmatched;         // GPUs without vendor figures (no catalog match)
-  std::vector<SplitCheck> splits;             // split frames (collect --split), measured vs predicted
+  std::vector<plan::SplitCheck> splits;       // split frames (collect --split), measured vs predicted
   std::string split_note;
 
   // The lowest median error among non-baseline models that predict at least 90 % of the rows.

@@ -1,6 +1,7 @@
 // Split frames in the store (schema 13): written and read back through store/splits.hpp, written by a real
 // `collect --split`, kept by the migration of an older database, and carried by merge.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -228,4 +229,34 @@ TEST_CASE("report summary compares each volume's split frames with the work mode
   }
   REQUIRE(test::run_volperf("--db " + db_path + " report summary --format md --out " + dir.file("out")).exit_code == 0);
   CHECK_THAT(test::read_file(dir.file("out/summary.md")), Catch::Contains("## Split frames: measured vs. predicted"));
+
+  // plan --gpus: every N > 1 interval holds the band of those errors (3 groups: the extremes), and says so.
+  double lowest = 1e300, highest = 0;
+  for (const auto& c : j["splits"]) {
+    const double ratio = c["slowest_part_ms"].get<double>() / c["predicted_slowest_part_ms"].get<double>();
+    lowest = std::min(lowest, ratio), highest = std::max(highest, ratio);
+  }
+  {  // the collection skipped the micro-benchmarks: a bandwidth for the catalog step, as bench would store it
+    auto db = store::Database::open(db_path);
+    db.prepare("INSERT INTO device_measurement (run_id, device_id, metric, width, unit, status, value) "
+               "SELECT run_id, device_id, 'bandwidth_triad', 16, 'GB/s', 'ok', 60 FROM run WHERE kind = 'collect'")
+        .run();
+  }
+  const auto p = test::run_volperf("--db " + db_path + " --json plan --volume " + dir.file("phantom.nhdr") +
+                                   " --gpus 2 --image 24x24");
+  INFO(p.err);
+  REQUIRE(p.exit_code == 0);
+  const auto k = nlohmann::json::parse(p.out);
+  bool said = false;
+  for (const auto& w : k["warnings"]) said = said || w.get<std::string>().find("split frames measured in this database (3 volume x N") != std::string::npos;
+  CHECK(said);
+  int rows = 0;
+  for (const auto& r : k["rows"]) {
+    if (r["gpus"] != 2 || !r["low_ms"].is_number()) continue;
+    ++rows;
+    const double predicted = r["predicted_ms"].get<double>();
+    CHECK(r["high_ms"].get<double>() >= predicted * std::max(1.0, highest) * (1 - 1e-9));
+    CHECK(r["low_ms"].get<double>() <= predicted * std::min(1.0, lowest) * (1 + 1e-9));
+  }
+  CHECK(rows > 0);
 }

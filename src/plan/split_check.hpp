@@ -1,0 +1,28 @@
+#pragma once
+// Split frames measured (`collect --split N`, schema 13) against the planner's prediction of them: per device,
+// volume and N the measured slowest part and imbalance beside what the work model predicts from each part's
+// counted work, fitted on the device's other volumes only (leave one volume out, as an unseen-volume
+// answer). The report shows them; `plan --gpus` widens its split intervals by their errors.
+#include <string>
+#include <vector>
+
+#include "model/dataset.hpp"
+#include "store/database.hpp"
+
+namespace volperf::plan {
+
+struct SplitCheck {
+  std::string device, volume;
+  int parts = 0, configs = 0;  // configurations averaged over
+  double measured_slowest_ms = model::missing, predicted_slowest_ms = model::missing;
+  double measured_imbalance = model::missing, predicted_imbalance = model::missing;
+  double composite_ms = model::missing, unsplit_ms = model::missing;  // means over the configurations
+};
+
+// Empty when the database has no split rows; `note` says which groups could not be predicted.
+std::vector<SplitCheck> split_checks(const store::Database& db, const model::Dataset& data, std::string& note);
+
+// log(measured / predicted) of the slowest part, sorted, over the checks that have both.
+std::vector<double> split_log_errors(const std::vector<SplitCheck>& checks);
+
+}  // namespace volperf::plan
