@@ -1,5 +1,7 @@
 #include "plan/planner.hpp"
 
+#include "store/work.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "plan/subset.hpp"
 #include "plan/work_stage.hpp"
 #include "store/volumes.hpp"
+#include "store/work.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -70,6 +73,16 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     throw Error(ErrorKind::Input, db.path() + ": no ray-caster timings to plan from; run 'volperf collect' first");
   for (const auto& name : enrich_from_catalog(collected, catalog))
     r.warnings.push_back("measured GPU '" + name + "' has no vendor bandwidth and no catalog match");
+  // The probe picks a layout per volume; a device whose volumes differ is fitted as one device all the same.
+  for (const auto& [device, layouts] : store::collected_layouts(db)) {
+    if (layouts.size() < 2) continue;
+    std::string list;
+    for (const auto& [layout, volumes] : layouts)
+      list += (list.empty() ? "" : ", ") + layout + " for " + std::to_string(volumes) + " volume(s)";
+    r.warnings.push_back("measured device '" + device + "' timed its volumes with " + std::to_string(layouts.size()) +
+                         " kernel layouts (" + list + ", chosen per volume by the start-up probe); the models fit "
+                         "them as one device, without a feature for the layout");
+  }
 
   const int known = find_collected(db, collected, req.content_hash);
   double min_bytes = INFINITY, max_bytes = 0;

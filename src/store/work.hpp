@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "store/database.hpp"
@@ -39,5 +40,10 @@ struct CollectedFrames {
 // Every 'ok' configuration of every 'collect' run (complete or partial) that counted rays and samples,
 // grouped by run and volume, ordered by volume, device, run.
 std::vector<CollectedFrames> collected_frame_work(const Database& db);
+
+// The kernel layouts (kernel_variant/volume_path, schema 12) each device's collected volumes were timed
+// with: per device name, per layout ("packet/pairs") the number of volumes. The start-up probe chooses per
+// volume, so one device's volumes may differ; results before schema 12 record none and are left out.
+std::map<std::string, std::map<std::string, int>> collected_layouts(const Database& db);
 
 }  // namespace volperf::store

@@ -109,3 +109,26 @@ TEST_CASE("plan --volume --gpus: each part's predicted time per measured device,
       CHECK((*cpu)["high_ms"].get<double>() / (*cpu)["low_ms"].get<double>() >=
             r["high_ms"].get<double>() / r["low_ms"].get<double>() * (1 - 1e-12));
 }
+
+// The start-up probe chooses a kernel layout per volume; where one device's volumes differ, the answer says the
+// models fit them as one device (the layout is not a model feature).
+TEST_CASE("plan warns when one device's volumes were timed with different kernel layouts", "[plan]") {
+  CountedWork w;
+  {
+    auto d = store::Database::open(w.db);
+    d.exec("UPDATE config_result SET kernel_variant = 'packet', volume_path = 'pairs'");
+  }
+  std::string err;
+  w.plan("512x512", &err);
+  CHECK_THAT(err, !Catch::Contains("kernel layouts"));
+  {
+    auto d = store::Database::open(w.db);
+    d.exec("UPDATE config_result SET volume_path = 'plain' WHERE volume_id = (SELECT volume_id FROM volume WHERE name = 'v32')");
+  }
+  const Json j = w.plan("512x512", &err);
+  CHECK_THAT(err, Catch::Contains("measured device 'pocl-cpu' timed its volumes with 2 kernel layouts (packet/pairs for 3 "
+                                  "volume(s), packet/plain for 1 volume(s)"));
+  bool in_json = false;
+  for (const auto& warning : j["warnings"]) in_json = in_json || warning.get<std::string>().find("kernel layouts") != std::string::npos;
+  CHECK(in_json);
+}
