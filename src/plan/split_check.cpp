@@ -8,7 +8,6 @@
 #include <tuple>
 
 #include "model/model.hpp"
-#include "store/splits.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -42,10 +41,9 @@ model::Workload part_workload(const store::SplitPartRow& part, const model::Work
 
 }  // namespace
 
-std::vector<SplitCheck> split_checks(const store::Database& db, const model::Dataset& data, std::string& note) {
+std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& splits, const model::Dataset& data,
+                                     std::string& note) {
   std::vector<SplitCheck> out;
-  const auto splits = store::split_results(db);
-  if (splits.empty()) return out;
   // (device, volume, parts) -> the splits of its configurations.
   std::map<std::tuple<std::string, std::string, int>, std::vector<const store::SplitResult*>> groups;
   for (const auto& s : splits) groups[{s.device_fingerprint, s.volume_name, s.parts}].push_back(&s);

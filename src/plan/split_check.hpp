@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "model/dataset.hpp"
-#include "store/database.hpp"
+#include "store/splits.hpp"
 
 namespace volperf::plan {
 
@@ -19,8 +19,10 @@ struct SplitCheck {
   double composite_ms = model::missing, unsplit_ms = model::missing;  // means over the configurations
 };
 
-// Empty when the database has no split rows; `note` says which groups could not be predicted.
-std::vector<SplitCheck> split_checks(const store::Database& db, const model::Dataset& data, std::string& note);
+// One check per (device, volume, parts) of `splits` (store::split_results); `data` the collected dataset they are
+// predicted from. `note` says which groups could not be predicted.
+std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& splits, const model::Dataset& data,
+                                     std::string& note);
 
 // log(measured / predicted) of the slowest part, sorted, over the checks that have both.
 std::vector<double> split_log_errors(const std::vector<SplitCheck>& checks);

@@ -71,10 +71,14 @@ const PlanResult* SplitPlanResult::first_plan() const {
 void widen_by_split_checks(const store::Database& db, std::map<std::string, std::vector<SplitRow>>& by_gpu,
                            const PlanRequest& req, std::vector<std::string>& warnings) {
   const double coverage = req.coverage;
-  const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
-                                             .image_pixels = model::common_collect_pixels(db)});
-  std::string note;
-  const auto errors = split_log_errors(split_checks(db, data, note));
+  const auto splits = store::split_results(db);
+  std::vector<double> errors;
+  if (!splits.empty()) {  // the dataset and the fits only where there is something to check
+    const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
+                                               .image_pixels = model::common_collect_pixels(db)});
+    std::string note;
+    errors = split_log_errors(split_checks(splits, data, note));
+  }
   if (errors.size() < 3) {
     warnings.push_back("the split prediction (slowest part, imbalance) is not checked against split frames measured in "
                        "this database" + std::string(errors.empty() ? "" : " (fewer than 3 volume x N groups)") +

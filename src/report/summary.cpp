@@ -13,6 +13,7 @@
 #include "plan/catalog.hpp"
 #include "plan/measured.hpp"
 #include "store/provenance.hpp"
+#include "store/splits.hpp"
 
 namespace volperf::report {
 namespace {
@@ -123,7 +124,7 @@ Summary build_summary(const store::Database& db, const SummaryOptions& o) {
     task.stage(std::string(logo ? "leave one GPU out: " : "leave one volume out: ") + name);
     (logo ? s.logo : s.lovo).push_back(model::cross_validate(name, s.data, scheme));
   }
-  s.splits = plan::split_checks(db, s.data, s.split_note);
+  s.splits = plan::split_checks(store::split_results(db), s.data, s.split_note);
   return s;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "model/selection.hpp"
 #include "report/report.hpp"
 #include "report/summary_figures.hpp"
 
@@ -155,6 +156,26 @@ std::string summary_guide() {
          "its chart at 120 %, and so does this one (taller bars carry their value). The speed-vs-error table lists "
          "each model's median and mean error under both questions, how many held-out timings it could predict, and "
          "the wall time of its whole cross-validation on this machine.";
+}
+
+TextTable split_table(const Summary& s) {
+  TextTable t{{"device", "volume", "parts", "configurations", "unsplit ms", "slowest part ms", "predicted",
+               "error", "imbalance", "predicted", "compositing ms (host)"},
+              {},
+              {false, false, true, true, true, true, true, true, true, true, true}};
+  for (const auto& c : s.splits)
+    t.rows.push_back({c.device, c.volume, std::to_string(c.parts), std::to_string(c.configs), ms(c.unsplit_ms),
+                      ms(c.measured_slowest_ms), ms(c.predicted_slowest_ms),
+                      percent(model::relative_error(c.predicted_slowest_ms, c.measured_slowest_ms)), fixed(c.measured_imbalance, 2),
+                      fixed(c.predicted_imbalance, 2), ms(c.composite_ms)});
+  return t;
+}
+
+std::string split_guide() {
+  return "Each configuration collected with --split N was also rendered as N kd parts, one after another on the "
+         "same device. Slowest part and imbalance (slowest / mean part) are means over the configurations; the "
+         "prediction is the work model's from each part's counted work, fitted without the volume (unseen "
+         "volume). Compositing ran in host memory and is not what the planner's interconnect term models.";
 }
 
 }  // namespace volperf::report
