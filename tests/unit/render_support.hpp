@@ -10,6 +10,15 @@
 
 namespace volperf::test {
 
+// Kernel-vs-reference tolerances (RGB in 0..1; see docs/ray-caster.md, "Renderer tests"), one set for every
+// renderer test. The kernel works in float, reads the transfer function at the nearest of 4096 entries and
+// places samples with float ray parameters; the reference is double precision and exact. Observed on PoCL:
+// rmse <= 3e-5, max <= 3e-4; the bounds leave room for other devices' float rounding. Nearest sampling can
+// pick the other voxel where a sample sits within rounding of a voxel boundary, so it is judged by the share
+// of pixels off.
+inline constexpr double kRmseTrilinear = 1e-3, kMaxTrilinear = 0.01;
+inline constexpr double kRmseNearest = 0.01, kFractionNearest = 0.01;
+
 inline device::Session& render_session() {
   static device::Session session(device::select(device::discover(), "").front());
   return session;

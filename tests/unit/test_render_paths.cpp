@@ -15,10 +15,7 @@ using scene::Sampling;
 
 namespace {
 
-// The bounds of test_render_kernel.cpp (README "Renderer tests"): trilinear RMSE and max, nearest RMSE and
-// share of pixels off by more than 0.05.
-constexpr double kRmseTrilinear = 1e-3, kMaxTrilinear = 0.01;
-constexpr double kRmseNearest = 0.01, kFractionNearest = 0.01;
+using test::kFractionNearest, test::kMaxTrilinear, test::kRmseNearest, test::kRmseTrilinear;
 
 struct Path {
   int packet;

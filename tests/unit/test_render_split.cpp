@@ -17,9 +17,9 @@ using scene::Sampling;
 
 namespace {
 
-// The kernel's bound against the CPU reference (test_render_kernel.cpp): the split must stay within it of
-// the unsplit image.
-constexpr double kRmse = 1e-3;
+// The kernel's bound against the CPU reference (render_support.hpp): the split must stay within it of the
+// unsplit image.
+constexpr double kRmse = test::kRmseTrilinear;
 
 struct Case {
   Mode mode;
