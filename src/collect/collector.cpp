@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "bench/bench.hpp"
 #include "collect/device_lock.hpp"
+#include "collect/empty_frame.hpp"
 #include "collect/interrupt.hpp"
 #include "collect/records.hpp"
 #include "collect/collection_run.hpp"
@@ -20,6 +22,7 @@
 #include "render/rounds.hpp"
 #include "store/records.hpp"
 #include "store/results.hpp"
+#include "store/measurements.hpp"
 #include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
@@ -76,6 +79,18 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     const render::PathChoice choice = render::probe_paths(renderer, run.sequence.front());
     log::info(info.name + " | " + pv.name + ": " + (choice.packet ? "packet" : "scalar") + " kernel, " +
               render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
+    // Once per run, with the first volume timed: the fixed cost of a frame that takes no sample.
+    if (!store::has_measurement(db, *run.run_id, store::empty_frame_metric)) {
+      const store::MeasurementRow empty = time_empty_frame(renderer, run.sequence.front(), run.timing);
+      store::insert_measurement(db, *run.run_id, device_id, empty);
+      if (empty.value) {
+        char ms[32];
+        std::snprintf(ms, sizeof ms, "%.3f", *empty.value);
+        log::info(info.name + ": empty frame " + ms + " ms (launch and whole-image pass, no sample)");
+      } else {
+        log::warn(info.name + ": empty frame not measured: " + empty.reason.value_or("?"));
+      }
+    }
     std::vector<std::size_t> pending;
     for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
       if (!finished.count(int(seq))) pending.push_back(seq);

@@ -38,10 +38,14 @@ struct DeviceIndex {
   const DatasetFilter& filter;
   Dataset& data;
   std::map<std::int64_t, int> index;
-  std::map<std::int64_t, double> measured_bandwidth;
+  std::map<std::int64_t, double> measured_bandwidth, empty_frame;
 
   DeviceIndex(const store::Database& d, const DatasetFilter& f, Dataset& out)
-      : db(d), filter(f), data(out), measured_bandwidth(store::measured_bandwidths(d)) {}
+      : db(d),
+        filter(f),
+        data(out),
+        measured_bandwidth(store::measured_bandwidths(d)),
+        empty_frame(store::empty_frame_times(d, f.image_pixels, default_collect_pixels)) {}
 
   // -1 when the device is filtered out.
   int get(std::int64_t device_id) {
@@ -61,6 +65,7 @@ struct DeviceIndex {
       d.vendor_bandwidth_gbs = or_missing(facts->vendor_bandwidth_gbs);
       d.fp32_gflops = or_missing(facts->vendor_fp32_gflops);
       if (auto m = measured_bandwidth.find(device_id); m != measured_bandwidth.end()) d.measured_bandwidth_gbs = m->second;
+      if (auto e = empty_frame.find(device_id); e != empty_frame.end()) d.empty_frame_ms = e->second;
       result = int(data.devices.size());
       data.devices.push_back(std::move(d));
     }

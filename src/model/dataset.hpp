@@ -24,6 +24,9 @@ struct Device {
   double vendor_bandwidth_gbs = missing;
   double measured_bandwidth_gbs = missing;  // best 'ok' bandwidth micro-benchmark, when measured
   double stream_processors = missing, clock_mhz = missing, fp32_gflops = missing;
+  // A collected frame that takes no sample (launch + whole-image pass), at the dataset's image; NaN when
+  // no collect run measured it (store::empty_frame_metric). The fixed cost of every split part.
+  double empty_frame_ms = missing;
 };
 
 // One rendered configuration: its work and, in an Observation, its median time on that device.

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "model/model.hpp"
+#include "plan/split_step.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -78,7 +79,13 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
       for (const auto* s : members) {
         if (s->seq < 0 || std::size_t(s->seq) >= whole.frames.size()) continue;
         std::vector<double> ms;
-        for (const auto& part : s->part) ms.push_back(fit->predict_ms(*device, part_workload(part, whole, s->seq)));
+        for (const auto& part : s->part) {
+          // As the plan predicts a part (plan/split_step.hpp): its work, and the measured empty frame.
+          const model::Workload one = part_workload(part, whole, s->seq);
+          const double work = fit->predict_ms(*device, one);
+          ms.push_back(parts > 1 ? part_time_ms(work, fit->predict_ms(*device, without_work(one)), device->empty_frame_ms)
+                                 : work);
+        }
         if (ms.empty() || !std::all_of(ms.begin(), ms.end(), [](double x) { return x > 0; })) continue;
         const double top = *std::max_element(ms.begin(), ms.end());
         predicted.push_back(top);

@@ -45,6 +45,13 @@ std::unique_ptr<volume::Volume> extract(const volume::Volume& v, const std::arra
 
 }  // namespace
 
+PartView empty_part_view(const std::array<std::uint32_t, 3>& whole_dims) {
+  PartView view;
+  view.whole_dims = whole_dims;
+  // lo = hi = 0: no point has 0 <= x < 0, so the kernels' exact test empties every ray's sample range.
+  return view;
+}
+
 SplitRenderer::SplitRenderer(device::Session& session, const volume::Volume& volume, int parts,
                              const RenderConfig& config, std::uint32_t margin, const Renderer* like)
     : downsample_(config.downsample), margin_(margin) {

@@ -20,6 +20,11 @@ namespace volperf::render {
 // iso ceil(step) + 1 (the sample before the part's first, and the gradient at a hit between them).
 std::uint32_t ghost_margin(const RenderConfig& config);
 
+// A view of the whole volume (dims `whole_dims`) whose clip region is empty: every ray is set up, clipped
+// to nothing and written, none samples. Rendered through it, a frame costs what a split part pays beyond
+// its work: the launch and the whole-image pass (the collector's empty-frame measurement).
+PartView empty_part_view(const std::array<std::uint32_t, 3>& whole_dims);
+
 struct RenderedPart {
   scene::SplitPart region;                       // sample region, and the voxels lo..hi of the split
   std::array<std::uint32_t, 3> held_lo{}, held_hi{};  // voxels uploaded: the region and the ghost margin

@@ -14,6 +14,12 @@ void insert_measurement(const Database& db, std::int64_t run_id, std::int64_t de
       .run();
 }
 
+bool has_measurement(const Database& db, std::int64_t run_id, const std::string& metric) {
+  Statement s = db.prepare("SELECT 1 FROM device_measurement WHERE run_id = ? AND metric = ? LIMIT 1");
+  s.bind_all(run_id, metric);
+  return s.step();
+}
+
 std::optional<LatestMeasurement> latest_measurement(const Database& db, const std::string& fingerprint,
                                                     const std::string& pattern) {
   Statement s = db.prepare(R"(

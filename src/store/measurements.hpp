@@ -22,6 +22,12 @@ struct MeasurementRow {
 };
 void insert_measurement(const Database& db, std::int64_t run_id, std::int64_t device_id, const MeasurementRow& row);
 
+// The collector's measurement of a frame that takes no sample (a launch over the run's whole image whose
+// rays are all set up, clipped to an empty region and written): the fixed cost every split part pays on
+// top of its work, which whole-volume frames cannot separate from their work. In ms at the run's image.
+inline constexpr const char* empty_frame_metric = "empty_frame";
+bool has_measurement(const Database& db, std::int64_t run_id, const std::string& metric);
+
 struct LatestMeasurement {
   double value = 0;
   std::string run_uuid, measured_at;

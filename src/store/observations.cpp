@@ -1,11 +1,29 @@
 #include "store/observations.hpp"
 
+#include "store/measurements.hpp"
+
 namespace volperf::store {
 
 std::map<std::int64_t, double> measured_bandwidths(const Database& db) {
   Statement s = db.prepare(
       "SELECT device_id, max(value) FROM device_measurement WHERE status = 'ok' AND unit = 'GB/s' "
       "AND metric LIKE 'bandwidth%' GROUP BY device_id");
+  std::map<std::int64_t, double> out;
+  while (s.step()) out[s.int64(0)] = s.real(1);
+  return out;
+}
+
+std::map<std::int64_t, double> empty_frame_times(const Database& db, std::optional<double> image_pixels,
+                                                double default_pixels) {
+  Statement s = db.prepare(R"(
+    SELECT m.device_id,
+           avg(CASE WHEN ?1 IS NULL THEN m.value
+                    ELSE m.value * ?1 / coalesce(json_extract(r.parameters, '$.image[0]') *
+                                                 json_extract(r.parameters, '$.image[1]'), ?2) END)
+    FROM device_measurement m JOIN run r USING (run_id)
+    WHERE m.metric = ?3 AND m.status = 'ok' AND r.kind = 'collect' AND r.status IN ('complete', 'partial')
+    GROUP BY m.device_id)");
+  s.bind_all(image_pixels, default_pixels, std::string(empty_frame_metric));
   std::map<std::int64_t, double> out;
   while (s.step()) out[s.int64(0)] = s.real(1);
   return out;

@@ -13,6 +13,11 @@ namespace volperf::store {
 
 // Per device_id: the highest successful bandwidth micro-benchmark, in GB/s.
 std::map<std::int64_t, double> measured_bandwidths(const Database& db);
+// Per device_id: the mean of its collect runs' empty-frame measurements (store/measurements.hpp), each
+// scaled by pixels to `image_pixels` when given (a run without "image" in its parameters taken at
+// `default_pixels`), as collected_averages scales times; devices without one are absent.
+std::map<std::int64_t, double> empty_frame_times(const Database& db, std::optional<double> image_pixels,
+                                                double default_pixels);
 
 struct DeviceFacts {
   std::string fingerprint, name, vendor, device_type;

@@ -1,6 +1,7 @@
 #include "store/results.hpp"
 
 #include "core/util.hpp"
+#include "store/measurements.hpp"
 
 namespace volperf::store {
 
@@ -41,8 +42,9 @@ void insert_anchor(const Database& db, const AnchorRow& a) {
 }
 
 bool has_device_measurements(const Database& db, std::int64_t run_id) {
-  Statement s = db.prepare("SELECT count(*) FROM device_measurement WHERE run_id = ?");
-  s.bind_all(run_id);
+  // The micro-benchmarks' rows: the collector's empty frame is not one of them.
+  Statement s = db.prepare("SELECT count(*) FROM device_measurement WHERE run_id = ? AND metric <> ?");
+  s.bind_all(run_id, std::string(empty_frame_metric));
   s.step();
   return s.int64(0) > 0;
 }

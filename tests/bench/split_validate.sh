@@ -7,8 +7,8 @@
 #   3. predict with `plan --volume V --gpus N --json` for N in $SPLITS: each part's time on the measured
 #      OpenCL device (split.options[].parts[].predicted_ms), the slowest part and the imbalance (slowest / mean);
 #   4. measure with `render V --split N --json` on every configuration of the collected sequence (the frames
-#      the prediction averages over; read from the volume's own database), each part's kernel_ms averaged over
-#      the sequence like the prediction;
+#      the prediction averages over; read from the volume's own database, with the kernel variant and volume
+#      path the collection timed it with), each part's kernel_ms averaged over the sequence like the prediction;
 #   5. print per volume and N the predicted and measured slowest part and imbalance, their relative errors and
 #      the median over all (target <= 15 %); compositing separately: the measured composite_ms beside the
 #      model's (the model is a GPU interconnect's, PoCL composites in host memory, so it is stated, not scored).
@@ -59,10 +59,12 @@ for v in "${real[@]}"; do
 import json, os, sqlite3, sys
 db, tf_dir = sys.argv[1], sys.argv[2]
 os.makedirs(tf_dir, exist_ok=True)
+# With each configuration the kernel the collection timed it with (the probe chose it once per volume; a
+# render of its own would probe again and may choose another).
 rows = sqlite3.connect(f"file:{db}?mode=ro", uri=True).execute(
-    "SELECT c.configuration_id, c.params FROM configuration c WHERE c.configuration_id IN "
-    "(SELECT configuration_id FROM config_result) ORDER BY c.configuration_id").fetchall()
-for cid, params in rows:
+    "SELECT c.configuration_id, c.params, r.kernel_variant, r.volume_path FROM configuration c "
+    "JOIN config_result r USING (configuration_id) WHERE r.status = 'ok' ORDER BY c.configuration_id").fetchall()
+for cid, params, variant, path in rows:
     p = json.loads(params)
     tf = f"{tf_dir}/tf_{cid}.csv"
     with open(tf, "w") as f:
@@ -75,6 +77,8 @@ for cid, params in rows:
     opts += [] if p["ert"] else ["--no-ert"]
     opts += [] if p["ess"] else ["--no-ess"]
     opts += ["--shading"] if p["shading"] else []
+    opts += [f"--volume-path {path}"] if path else []
+    opts += [f"--packet {16 if variant == 'packet' else 0}"] if variant else []
     print(" ".join(opts))
 PY
   for n in $splits; do

@@ -138,6 +138,9 @@ TEST_CASE("a collection stores every configuration of every volume with its samp
                   "volume_path IN ('plain', 'pairs', 'image')") == 8);
   CHECK(count(db, "SELECT count(*) FROM volume") == 2);
   CHECK(count(db, "SELECT count(*) FROM volume_average") == 2);
+  // The empty frame (collect/empty_frame.hpp): once per run, verified to take no sample, in ms.
+  CHECK(count(db, "SELECT count(*) FROM device_measurement WHERE metric = 'empty_frame' AND status = 'ok' AND "
+                  "unit = 'ms' AND value > 0 AND n >= 10 AND min_value <= value AND value <= max_value") == 1);
   CHECK(test::run_volperf("db check --db " + db).exit_code == 0);
 }
 
@@ -186,6 +189,7 @@ TEST_CASE("SIGINT stops after the configuration, --resume completes the run", "[
   CHECK(count(db, "SELECT count(*) FROM run WHERE status = 'complete'") == 1);
   CHECK(count(db, "SELECT count(*) FROM config_result") == 12);
   CHECK(count(db, "SELECT count(DISTINCT volume_id || '/' || seq) FROM config_result") == 12);
+  CHECK(count(db, "SELECT count(*) FROM device_measurement WHERE metric = 'empty_frame'") == 1);  // not again on resume
 }
 
 TEST_CASE("SIGKILL at random points leaves a sound database that --resume completes", "[collect][crash]") {

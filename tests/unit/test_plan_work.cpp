@@ -110,6 +110,55 @@ TEST_CASE("plan --volume --gpus: each part's predicted time per measured device,
             r["high_ms"].get<double>() / r["low_ms"].get<double>() * (1 - 1e-12));
 }
 
+// A split part's kernel runs over the whole image whatever its work: each part pays the device's measured
+// empty frame (store::empty_frame_metric) in place of the work model's launch term; without one the plan
+// says the fixed cost is the model's. The one-GPU answer does not change.
+TEST_CASE("plan --volume --gpus: each part pays the measured empty frame in place of the fitted launch", "[plan][split]") {
+  CountedWork w;
+  auto run = [&](const std::string& extra) {
+    const auto r = run_volperf("--db " + w.db + " --json plan --volume " + w.volume + " --image 512x512 --catalog " +
+                               w.catalog + extra);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return Json::parse(r.out);
+  };
+  auto parts_ms = [](const Json& j) {
+    std::vector<double> out;
+    for (const auto& o : j["split"]["options"])
+      if (o["gpus"] == 4)
+        for (const auto& p : o["parts"]) out.push_back(p["predicted_ms"]["pocl-cpu"].get<double>());
+    return out;
+  };
+  auto set_empty_frame = [&](double ms) {
+    auto d = store::Database::open(w.db);
+    d.prepare("DELETE FROM device_measurement WHERE metric = 'empty_frame'").run();
+    d.prepare("INSERT INTO device_measurement (run_id, device_id, metric, width, unit, status, value, n) "
+              "SELECT run_id, device_id, 'empty_frame', 1, 'ms', 'ok', ?, 10 FROM run WHERE kind = 'collect'")
+        .bind_all(ms)
+        .run();
+  };
+  const Json one0 = run(""), none = run(" --gpus 4");
+  CHECK_THAT(none["warnings"].dump(), Catch::Contains("no empty-frame measurement"));
+  set_empty_frame(0.5);
+  const Json one1 = run(""), low = run(" --gpus 4");
+  set_empty_frame(1.5);
+  const Json high = run(" --gpus 4");
+  CHECK_THAT(low["warnings"].dump(), !Catch::Contains("no empty-frame measurement"));
+  CHECK_THAT(low["basis"]["volume_step"].get<std::string>(), Catch::Contains("measured empty frame"));
+  const auto p0 = parts_ms(none), p1 = parts_ms(low), p2 = parts_ms(high);
+  REQUIRE(p0.size() == 4);
+  REQUIRE(p1.size() == 4);
+  REQUIRE(p2.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    INFO("part " << i);
+    // Collected and requested at 512x512: the measured frame enters as it is, one for one.
+    CHECK(p2[i] - p1[i] == Approx(1.0).epsilon(1e-9));
+    // The fitted launch it replaces is one constant of the device: every part moves by the same amount.
+    CHECK(p1[i] - p0[i] == Approx(p1[0] - p0[0]).epsilon(1e-9));
+  }
+  CHECK(times(one1) == times(one0));  // a whole-volume frame keeps the fitted launch
+}
+
 // The start-up probe chooses a kernel layout per volume; where one device's volumes differ, the answer says the
 // models fit them as one device (the layout is not a model feature).
 TEST_CASE("plan warns when one device's volumes were timed with different kernel layouts", "[plan]") {

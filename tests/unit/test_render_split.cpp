@@ -157,6 +157,30 @@ TEST_CASE("split: an empty part takes no sample and costs about an empty render"
   CHECK(part_ms < 3 * empty_ms + 1.0);
 }
 
+// The collector's empty frame (collect/empty_frame.hpp): the whole volume through an empty clip region sets
+// up every ray and writes every pixel, and no ray samples, in every mode and for both kernels.
+TEST_CASE("split: the empty part view takes no sample and leaves every pixel without colour", "[render][split]") {
+  const auto vol = test_volume();
+  const render::PartView view = render::empty_part_view(vol.dims);
+  for (const Case& k : kCases) {
+    render::Renderer r(test::render_session(), vol);
+    r.packet = k.packet;
+    const auto c = case_config(k);
+    INFO(scene::to_string(k.mode) << " packet " << k.packet << " shading " << k.shading);
+    REQUIRE(samples(r.render(c, {.counters = true})) > 0);  // the same view without the clip samples
+    const auto empty = r.render(c, {.counters = true, .part = &view});
+    REQUIRE(empty.counters);
+    CHECK(samples(empty) == 0);
+    CHECK(empty.counters->bricks_visited == 0);
+    CHECK(empty.kernel_ms >= 0);
+    // Nothing to composite: no colour (MIP and LOS write an opaque 0, DVR and iso a transparent one).
+    bool black = true;
+    for (std::size_t i = 0; i < empty.image.rgba.size(); i += 4)
+      black = black && empty.image.rgba[i] == 0.0f && empty.image.rgba[i + 1] == 0.0f && empty.image.rgba[i + 2] == 0.0f;
+    CHECK(black);
+  }
+}
+
 TEST_CASE("split: compositing is over for DVR, max for MIP, a clamped sum for LOS, the front hit for iso", "[render][split]") {
   render::Image front(1, 1), back(1, 1);
   std::copy_n(std::array<float, 4>{0.2f, 0.1f, 0.0f, 0.5f}.data(), 4, front.rgba.data());

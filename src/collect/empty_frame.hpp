@@ -1,0 +1,18 @@
+#pragma once
+// The empty frame: a configuration rendered through a part view whose clip region is empty
+// (render::empty_part_view), so every ray is set up and every pixel written, but none samples. Its time is
+// what a split part costs beyond its work (plan/split_step.cpp): each whole-volume frame pays it once,
+// together with its work, so the work model fitted on them cannot separate it. Measured once per collect
+// run, at the run's image, and stored as store::empty_frame_metric.
+#include "collect/timing.hpp"
+#include "store/measurements.hpp"
+
+namespace volperf::collect {
+
+// Warm-up frames (the first builds the split kernel), then frames until both `budget_ms` and `min_reps`
+// (at least 10) are reached, then one counted frame that must show no sample. An OpenCL or runtime error,
+// an invalid image or a sample makes a row with status "failed" and its reason: the collection goes on.
+store::MeasurementRow time_empty_frame(render::Renderer& renderer, const scene::RenderConfig& config,
+                                       const TimingOptions& options);
+
+}  // namespace volperf::collect
