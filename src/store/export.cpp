@@ -45,6 +45,14 @@ const std::map<std::string, std::string>& queries() {
                r.tool_version, r.git_revision, r.kernel_hash, r.build_options, r.platform, r.driver_version,
                r.seed, r.parameters, r.started_at, r.finished_at, r.status, r.status_reason
         FROM run r LEFT JOIN device d ON d.device_id = r.device_id ORDER BY r.started_at)"},
+      {"splits", R"(
+        SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, s.parts, s.ghost_margin,
+               s.n, s.composite_ms, s.slowest_part, s.slowest_ms, s.mean_part_ms, s.frame_ms, s.image_rmse, p.part,
+               p.lo_x, p.lo_y, p.lo_z, p.hi_x, p.hi_y, p.hi_z, p.voxels, p.bytes, p.kernel_ms, p.rays, p.samples,
+               p.bricks_visited, p.working_set_bytes
+        FROM split_part p JOIN split_result s USING (split_id) JOIN config_result cr USING (result_id)
+        JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id JOIN volume v ON v.volume_id = cr.volume_id
+        JOIN configuration c USING (configuration_id) ORDER BY r.started_at, v.name, cr.seq, s.parts, p.part)"},
       {"external", R"(
         SELECT s.name AS source, d.name AS device, d.vendor, t.workload, t.workload_bytes, t.time_ms
         FROM external_timing t JOIN external_source s USING (source_id) JOIN device d USING (device_id)

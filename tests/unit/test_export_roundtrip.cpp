@@ -22,9 +22,9 @@ const std::string tricky = " a, \"b\"\r\nc\t";
 // Only surrounding blanks: unquoted, the reader would trim them.
 const std::string padded = "  padded\t";
 
-// One collect run on one device over one volume, with a measurement, samples and an imported timing, whose
-// text columns hold `tricky` or `padded` (the device name, in every kind) and whose REAL columns need all 17
-// digits.
+// One collect run on one device over one volume, with a measurement, samples, a split frame and an imported
+// timing, whose text columns hold `tricky` or `padded` (the device name, in every kind) and whose REAL
+// columns need all 17 digits.
 std::string tricky_db(const volperf::test::TempDir& dir) {
   const std::string path = dir.file("t.sqlite");
   auto db = volperf::store::Database::open(path);
@@ -41,6 +41,16 @@ std::string tricky_db(const volperf::test::TempDir& dir) {
   db.exec("INSERT INTO sample (result_id, idx, ms, outlier) SELECT result_id, 0, median_ms / 7, 0 FROM config_result");
   db.exec("INSERT INTO sample (result_id, idx, ms, outlier) SELECT result_id, 1, median_ms / 11, 1 FROM config_result");
   db.prepare("UPDATE device_measurement SET reason = ?, mad = value / 13").bind_all(tricky + "measured").run();
+  // A split frame of the first configuration in two parts (schema 13), as `collect --split 2` stores one.
+  db.exec("INSERT INTO split_result (result_id, parts, ghost_margin, n, composite_ms, slowest_part, slowest_ms, "
+          "mean_part_ms, frame_ms, image_rmse) SELECT result_id, 2, 1, 3, 1.0 / 3, 1, 2.0 / 3, 0.5, 1.0, 1e-4 / 3 "
+          "FROM config_result WHERE seq = 0");
+  for (int part = 0; part < 2; ++part)
+    db.prepare("INSERT INTO split_part (split_id, part, lo_x, lo_y, lo_z, hi_x, hi_y, hi_z, voxels, bytes, kernel_ms, "
+               "rays, samples, bricks_visited, working_set_bytes) SELECT split_id, ?1, 16 * ?1, 0, 0, 16 + 15 * ?1, "
+               "31, 31, 17 * 32 * 32, 17 * 32 * 32, (1.0 + ?1) / 7, 100.0 / 3, 1000.0 / 3, 10.5, 4096 FROM split_result")
+        .bind_all(part)
+        .run();
   db.prepare("INSERT INTO external_source (name, imported_at) VALUES (?, 'now')").bind_all(tricky + "source").run();
   db.prepare("INSERT INTO external_timing (source_id, device_id, workload, workload_bytes, time_ms) "
              "SELECT source_id, device_id, ?, 4096, 2.0 / 3 FROM external_source, device")
@@ -68,7 +78,7 @@ TEST_CASE("every export kind reads back from CSV field by field as its JSON expo
   volperf::test::TempDir dir;
   const std::string db = tricky_db(dir);
   const auto kinds = export_kinds();
-  CHECK(kinds.size() == 7);  // averages, configs, devices, external, measurements, runs, samples
+  CHECK(kinds.size() == 8);  // averages, configs, devices, external, measurements, runs, samples, splits
   for (const auto& kind : kinds) {
     INFO("export --what " << kind);
     const std::string file = dir.file(kind + ".csv");
