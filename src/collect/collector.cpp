@@ -3,10 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <utility>
 
 #include "bench/bench.hpp"
 #include "collect/device_lock.hpp"
 #include "collect/empty_frame.hpp"
+#include "collect/interleave.hpp"
 #include "collect/interrupt.hpp"
 #include "collect/records.hpp"
 #include "collect/collection_run.hpp"
@@ -38,6 +41,18 @@ std::string eta(double seconds) {
   return std::to_string(s / 60) + "m" + (s % 60 < 10 ? "0" : "") + std::to_string(s % 60) + "s";
 }
 
+// A volume being timed: its data, renderer, pending configurations and their timings so far.
+struct TimedVolume {
+  TimedVolume(CollectionVolume& v, std::size_t i, volume::Volume data) : pv(v), index(i), volume(std::move(data)) {}
+  CollectionVolume& pv;
+  std::size_t index;  // in the run's volumes
+  volume::Volume volume;
+  std::unique_ptr<render::Renderer> renderer;
+  std::vector<std::size_t> pending;
+  std::vector<ConfigTiming> timings;  // by sequence position
+  std::unique_ptr<SplitTimer> splitter;
+};
+
 // One device, one run: bench, then every (volume, configuration) not yet stored for this run.
 RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info, CollectionRun& run) {
   DeviceLock lock(info.fingerprint, info.name);
@@ -67,33 +82,53 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
   int done_here = 0;
   const int already = store::config_result_count(db, *run.run_id);
   out.configs_done = already;
-  for (std::size_t vi = 0; vi < run.volumes.size() && !interrupted(); ++vi) {
-    CollectionVolume& pv = run.volumes[vi];
-    const auto finished = store::stored_sequence_numbers(db, *run.run_id, pv.volume_id);
-    if (finished.size() == run.sequence.size()) continue;
-    const volume::Volume volume = load_run_volume(pv);
-    render::check_fits_device(volume, info, false);
-    render::Renderer renderer(session, volume);
-    // The kernel variant and volume path by measurement on this device and volume; each stored result
-    // records the pair it was timed with (schema 12).
-    const render::PathChoice choice = render::probe_paths(renderer, run.sequence.front());
-    log::info(info.name + " | " + pv.name + ": " + (choice.packet ? "packet" : "scalar") + " kernel, " +
-              render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
-    // Once per run, with the first volume timed: the fixed cost of a frame that takes no sample.
-    if (!store::has_measurement(db, *run.run_id, store::empty_frame_metric)) {
-      const store::MeasurementRow empty = time_empty_frame(renderer, run.sequence.front(), run.timing);
-      store::insert_measurement(db, *run.run_id, device_id, empty);
-      if (empty.value) {
-        char ms[32];
-        std::snprintf(ms, sizeof ms, "%.3f", *empty.value);
-        log::info(info.name + ": empty frame " + ms + " ms (launch and whole-image pass, no sample)");
-      } else {
-        log::warn(info.name + ": empty frame not measured: " + empty.reason.value_or("?"));
-      }
+  // Volumes that are not finished, in groups timed together: every round visits each configuration of every
+  // volume in the group, so a spell of load (another process on the host) touches every volume a little
+  // instead of one volume entirely (collect/interleave.hpp).
+  std::vector<std::size_t> unfinished;
+  std::vector<std::uint64_t> unfinished_bytes;
+  for (std::size_t vi = 0; vi < run.volumes.size(); ++vi)
+    if (store::stored_sequence_numbers(db, *run.run_id, run.volumes[vi].volume_id).size() < run.sequence.size()) {
+      unfinished.push_back(vi);
+      unfinished_bytes.push_back(store::volume_storage_bytes(db, run.volumes[vi].volume_id));
     }
-    std::vector<std::size_t> pending;
-    for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
-      if (!finished.count(int(seq))) pending.push_back(seq);
+  for (const auto& group : interleave_groups(unfinished_bytes, interleave_limit_bytes(info.global_mem_bytes))) {
+    if (interrupted()) break;
+    std::vector<std::unique_ptr<TimedVolume>> members;
+    for (std::size_t g : group) {
+      const std::size_t vi = unfinished[g];
+      auto tv = std::make_unique<TimedVolume>(run.volumes[vi], vi, load_run_volume(run.volumes[vi]));
+      render::check_fits_device(tv->volume, info, false);
+      tv->renderer = std::make_unique<render::Renderer>(session, tv->volume);
+      // The kernel variant and volume path by measurement on this device and volume; each stored result
+      // records the pair it was timed with (schema 12).
+      const render::PathChoice choice = render::probe_paths(*tv->renderer, run.sequence.front());
+      log::info(info.name + " | " + tv->pv.name + ": " + (choice.packet ? "packet" : "scalar") + " kernel, " +
+                render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
+      // Once per run, with the first volume timed: the fixed cost of a frame that takes no sample.
+      if (!store::has_measurement(db, *run.run_id, store::empty_frame_metric)) {
+        const store::MeasurementRow empty = time_empty_frame(*tv->renderer, run.sequence.front(), run.timing);
+        store::insert_measurement(db, *run.run_id, device_id, empty);
+        if (empty.value) {
+          char ms[32];
+          std::snprintf(ms, sizeof ms, "%.3f", *empty.value);
+          log::info(info.name + ": empty frame " + ms + " ms (launch and whole-image pass, no sample)");
+        } else {
+          log::warn(info.name + ": empty frame not measured: " + empty.reason.value_or("?"));
+        }
+      }
+      const auto finished = store::stored_sequence_numbers(db, *run.run_id, tv->pv.volume_id);
+      for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
+        if (!finished.count(int(seq))) tv->pending.push_back(seq);
+      tv->timings.resize(run.sequence.size());
+      // With --split, each configuration is also rendered split right after its last slice (schema 13).
+      if (run.split > 0) tv->splitter = std::make_unique<SplitTimer>(*tv->renderer, tv->volume, run.split, run.sequence);
+      members.push_back(std::move(tv));
+    }
+    // The group's pending configurations in one list, volume by volume: one slice of each per round.
+    std::vector<std::pair<TimedVolume*, std::size_t>> items;
+    for (auto& tv : members)
+      for (std::size_t seq : tv->pending) items.emplace_back(tv.get(), seq);
     // Every pending configuration gets one slice of its budget per round and is stored (one transaction)
     // right after its slice of the last round. An interruption stops after the current slice; what was not
     // stored yet is timed again from the start by --resume.
@@ -103,45 +138,45 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
     // slice rendered another configuration.
     const TimingOptions slice{o.budget_ms / rounds, (o.min_reps + rounds - 1) / rounds,
                               std::max(1, o.max_reps / rounds), 1, 1};
-    std::vector<ConfigTiming> timings(run.sequence.size());
-    // With --split, each configuration is also rendered split right after its last slice (schema 13).
-    std::unique_ptr<SplitTimer> splitter;
-    if (run.split > 0) splitter = std::make_unique<SplitTimer>(renderer, volume, run.split, run.sequence);
-    render::run_rounds(rounds, pending.size(), {.slice = [&](int round, std::size_t k) {
-        const std::size_t seq = pending[k];
-        // Progress in configurations' worth of timing: the finished ones plus this volume's share so far.
+    render::run_rounds(rounds, items.size(), {.slice = [&](int round, std::size_t k) {
+        TimedVolume& tv = *items[k].first;
+        const std::size_t seq = items[k].second;
+        render::Renderer& renderer = *tv.renderer;
+        // Progress in configurations' worth of timing: the finished ones plus this group's share so far.
         const double elapsed = std::chrono::duration<double>(clock::now() - started).count();
-        const double in_volume = (round * double(pending.size()) + double(k)) / rounds;
-        const double done_equiv = done_here + in_volume;
-        const double remaining = out.configs_total - out.configs_done - in_volume;
-        log::progress(info.name + " | " + pv.name + " (" + std::to_string(vi + 1) + "/" +
+        const double in_group = (round * double(items.size()) + double(k)) / rounds;
+        const double done_equiv = done_here + in_group;
+        const double remaining = out.configs_total - out.configs_done - in_group;
+        log::progress(info.name + " | " + tv.pv.name + " (" + std::to_string(tv.index + 1) + "/" +
                       std::to_string(run.volumes.size()) + ") | config " + std::to_string(seq + 1) + "/" +
                       std::to_string(run.sequence.size()) + " | round " + std::to_string(round + 1) + "/" +
                       std::to_string(rounds) + " | ETA " +
                       eta(done_equiv > 0 ? elapsed / done_equiv * remaining : NAN));
-        ConfigTiming& t = timings[seq];
+        ConfigTiming& t = tv.timings[seq];
         warm_up(renderer, run.sequence[seq], round == 0 ? o.warmup : slice.warmup, t);
         time_slice(renderer, run.sequence[seq], slice.budget_ms, slice.min_reps, slice.max_reps, t);
         if (round + 1 < rounds) return;
         finish_timing(renderer, run.sequence[seq], t);
         std::optional<store::SplitResult> split;
-        if (splitter && t.ok) split = splitter->time(run.sequence[seq], std::max(1, o.min_reps));
-        store_configuration(db, *run.run_id, pv.volume_id, int(seq), run.sequence[seq], t, split);
-        if (!t.ok) log::warn(info.name + " | " + pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
+        if (tv.splitter && t.ok) split = tv.splitter->time(run.sequence[seq], std::max(1, o.min_reps));
+        store_configuration(db, *run.run_id, tv.pv.volume_id, int(seq), run.sequence[seq], t, split);
+        if (!t.ok) log::warn(info.name + " | " + tv.pv.name + " | config " + std::to_string(seq) + ": " + t.reason);
         // With one round, drift probes between configurations (with more, after each round below).
         if (rounds == 1 && anchor_after(int(seq), int(run.sequence.size())) && seq > 0) {
           const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], o);
-          if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, int(seq), anchor);
+          if (anchor.ok) store_anchor(db, *run.run_id, tv.pv.volume_id, int(seq), anchor);
         }
         ++done_here;
         ++out.configs_done;
       },
-      // Drift probe after each round: the first configuration again, for one slice.
+      // Drift probe of every volume after each round: its first configuration again, for one slice.
       .after_round = [&](int round) {
         if (interrupted() || rounds == 1) return;
-        const ConfigTiming anchor = time_configuration(renderer, run.sequence[0], slice);
-        const int position = int((round + 1) * run.sequence.size() - 1);  // in the interleaved timeline
-        if (anchor.ok) store_anchor(db, *run.run_id, pv.volume_id, position, anchor);
+        for (auto& tv : members) {
+          const ConfigTiming anchor = time_configuration(*tv->renderer, run.sequence[0], slice);
+          const int position = int((round + 1) * run.sequence.size() - 1);  // in the volume's interleaved timeline
+          if (anchor.ok) store_anchor(db, *run.run_id, tv->pv.volume_id, position, anchor);
+        }
       },
       .stop = [] { return interrupted(); }});
   }

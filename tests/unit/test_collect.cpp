@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "collect/collector.hpp"
+#include "collect/interleave.hpp"
 #include "scene/sequence.hpp"
 #include "core/error.hpp"
 #include "store/database.hpp"
@@ -144,6 +145,18 @@ TEST_CASE("a collection stores every configuration of every volume with its samp
   CHECK(test::run_volperf("db check --db " + db).exit_code == 0);
 }
 
+TEST_CASE("volumes are timed together in groups within the memory limit, a larger one alone", "[collect]") {
+  using collect::interleave_groups;
+  using Groups = std::vector<std::vector<std::size_t>>;
+  CHECK(interleave_groups({}, 100).empty());
+  CHECK(interleave_groups({10, 20, 30}, 100) == Groups{{0, 1, 2}});
+  CHECK(interleave_groups({60, 50, 40, 10}, 100) == Groups{{0}, {1, 2, 3}});
+  CHECK(interleave_groups({10, 500, 10}, 100) == Groups{{0}, {1}, {2}});  // too large: alone, as before
+  CHECK(interleave_groups({100, 1}, 100) == Groups{{0}, {1}});
+  CHECK(collect::interleave_limit_bytes(8ull << 30) == 1ull << 30);
+  CHECK(collect::interleave_limit_bytes(1ull << 30) == 1ull << 28);
+}
+
 TEST_CASE("timing in rounds: every configuration gets a slice per round, anchors after each round", "[collect]") {
   test::TempDir dir;
   const auto volumes = write_volumes(dir);
@@ -158,6 +171,11 @@ TEST_CASE("timing in rounds: every configuration gets a slice per round, anchors
   CHECK(count(db, "SELECT count(*) FROM anchor_result") == 8);
   CHECK(count(db, "SELECT max(after_seq) FROM anchor_result") == 4 * 3 - 1);
   CHECK(count(db, "SELECT count(*) FROM run WHERE json_extract(parameters, '$.rounds') = 4") == 1);
+  // The two volumes are timed together (collect/interleave.hpp): both volumes' probes after the first round
+  // came before any configuration was stored (which happens in the last round). Volume by volume, the second
+  // volume's first probe would come after every configuration of the first.
+  CHECK(count(db, "SELECT count(*) FROM anchor_result WHERE after_seq = 2 AND finished_at <= "
+                  "(SELECT min(finished_at) FROM config_result)") == 2);
   // One round is the thesis's way: anchors after every fourth configuration and after the last.
   REQUIRE(test::run_volperf(quick_args(one, volumes, 5, 0) + " --rounds 1").exit_code == 0);
   CHECK(count(one, "SELECT count(*) FROM anchor_result") == 4);  // after 3 and 4, for each volume
