@@ -1,14 +1,97 @@
 #include "core/stats.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace volperf::stats {
 
+namespace {
+
+// Doubles as unsigned integers of the same order (negatives flipped whole, positives by their sign
+// bit), so the k-th smallest can be found by its digits, most significant first.
+std::uint64_t order_key(double x) {
+  std::uint64_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return u >> 63 ? ~u : u | (std::uint64_t(1) << 63);
+}
+
+double from_order_key(std::uint64_t k) {
+  const std::uint64_t u = k >> 63 ? k & ~(std::uint64_t(1) << 63) : ~k;
+  double x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+
+// The median of many values by a most-significant-digit radix select on their order keys: a few
+// linear passes (a histogram of 11 bits, then only the values of the bucket that holds the middle
+// rank) instead of nth_element's data-dependent branches, which the cross-validations' thousands of
+// medians of thousands of errors spent most of their time mispredicting. The same order statistics,
+// so the same value. False (nothing computed) when a value is NaN, which has no rank, or -0, which
+// ranks with +0 but has a key of its own.
+bool radix_median(const std::vector<double>& v, double& median) {
+  constexpr int bits = 11;
+  constexpr std::uint64_t mask = (std::uint64_t(1) << bits) - 1, negative_zero = ~(std::uint64_t(1) << 63);
+  thread_local std::vector<std::uint64_t> keys, bucket;
+  const std::size_t n = v.size(), mid = n / 2;
+  keys.resize(n);
+  std::uint32_t count[1u << bits] = {};
+  bool unranked = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t key = order_key(v[i]);
+    keys[i] = key;
+    unranked |= std::isnan(v[i]) | (key == negative_zero);
+    ++count[key >> (64 - bits)];
+  }
+  if (unranked) return false;
+  const std::vector<std::uint64_t>* from = &keys;
+  std::size_t k = mid;
+  for (int shift = 64 - bits;; shift = std::max(shift - bits, 0)) {
+    if (shift != 64 - bits) {
+      std::fill(std::begin(count), std::end(count), 0u);
+      for (std::uint64_t key : *from) ++count[(key >> shift) & mask];
+    }
+    std::uint64_t digit = 0;
+    for (; k >= count[digit]; ++digit) k -= count[digit];
+    thread_local std::vector<std::uint64_t> next;
+    next.resize(count[digit] + 1);  // each key is written, then kept (the cursor moves) or overwritten
+    std::size_t m = 0;
+    for (std::uint64_t key : *from) {  // the bucket's keys, without branches
+      next[m] = key;
+      m += ((key >> shift) & mask) == digit;
+    }
+    next.resize(m);
+    bucket.swap(next);
+    from = &bucket;
+    if (bucket.size() <= 32 || shift == 0) break;  // shift 0: every digit fixed, all keys equal
+  }
+  std::nth_element(bucket.begin(), bucket.begin() + std::ptrdiff_t(k), bucket.end());
+  const std::uint64_t upper = bucket[k];
+  median = from_order_key(upper);
+  if (n % 2) return true;
+  // The lower middle value: the largest below the upper one if the upper one has rank mid exactly,
+  // else (a tie across the middle) the upper one itself.
+  std::size_t below = 0;
+  std::uint64_t lower = 0;
+  for (std::uint64_t key : keys) {
+    below += key < upper;
+    const std::uint64_t candidate = key < upper ? key : 0;
+    lower = candidate > lower ? candidate : lower;
+  }
+  median = 0.5 * ((below == mid ? from_order_key(lower) : median) + median);
+  return true;
+}
+
+}  // namespace
+
 double median(std::vector<double> v) {
   if (v.empty()) throw std::invalid_argument("median of no values");
+  double fast;
+  if (v.size() >= 256 && radix_median(v, fast)) return fast;
   const std::size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + mid, v.end());
   if (v.size() % 2) return v[mid];

@@ -6,9 +6,11 @@
 // fold's predictions come from leaving the outer and the inner group out of that one fit. An outer
 // fold the shortcut cannot answer (a pair pins a coefficient down) falls back to one fit of its
 // training rows and the leave-one-group-out identity, and exact_refits to refits from scratch.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "core/stats.hpp"
 #include "model/linear_model.hpp"
 #include "model/ols_pairs.hpp"
 #include "model/selection.hpp"
@@ -18,15 +20,18 @@ namespace volperf::model {
 namespace {
 
 // One feature set fitted on all rows of the cross-validation: a PairLoo per part (per workload for
-// per-workload models, one otherwise), and what each outer fold's call would otherwise recompute
-// from the rows: their groups, parts and order.
+// per-workload models, one otherwise) with its rows ordered by group, so that an inner group's rows
+// are adjacent, and what each outer fold's call would otherwise recompute from the rows: each fitted
+// row's group and measured time, and the scored rows without a fitted value.
 struct PairParts {
-  std::vector<std::optional<PairLoo>> parts;  // by part in key order; nullopt where no fit exists
-  std::vector<int> index;                     // dataset row -> its row in its part's fit, or -1
-  std::vector<int> part;                      // dataset row -> its part
-  std::vector<std::size_t> ordered;           // the scored rows of the cross-validation by part, then as given
-  std::vector<int> group;                     // dataset row -> group_of
-  std::map<int, std::size_t> group_rows;      // rows of each group
+  struct Fit {
+    std::optional<PairLoo> loo;    // nullopt where no fit exists
+    std::vector<int> group;        // by fitted row: its group (group_of; negative: never scored)
+    std::vector<double> measured;  // by fitted row: its time in ms
+  };
+  std::vector<Fit> parts;                          // by part in key order
+  std::vector<std::pair<int, double>> unfitted;    // group and time of the scored rows no fit predicts
+  std::map<int, std::size_t> group_rows;           // rows of each group
 };
 std::string memo_key(const std::string& model, const std::vector<std::string>& features) {
   std::string key = "pair-loo\x1f" + model;
@@ -53,6 +58,15 @@ std::vector<int> LinearModel::absorbed_ids(const Dataset& data, const std::vecto
 double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>& rows,
                              const std::vector<std::string>& features, const FitContext& context) const {
   if (!handles(context.selection) || (absorbing() && features.empty())) return std::numeric_limits<double>::infinity();
+  // The shortcut's scores (most of a nested cross-validation's work): its values straight into
+  // relative errors, without a Held per candidate feature set.
+  thread_local std::vector<double> values, measured;
+  if (pair_values(data, rows, features, context, values, measured)) {
+    if (values.empty()) return std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < values.size(); ++i)  // the values become their errors
+      values[i] = relative_error(spec_.log_time ? std::exp(values[i]) : values[i], measured[i]);
+    return stats::median(values);
+  }
   const Held held = cv_predictions(data, rows, features, context);
   return median_relative_error(held.predicted, held.measured);
 }
@@ -60,61 +74,69 @@ double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>
 std::optional<LinearModel::Held> LinearModel::pair_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
                                                               const std::vector<std::string>& features,
                                                               const FitContext& context) const {
-  if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0) return std::nullopt;
+  Held held;
+  if (!pair_values(data, rows, features, context, held.predicted, held.measured)) return std::nullopt;
+  if (spec_.log_time)
+    for (double& p : held.predicted) p = std::exp(p);
+  return held;
+}
+
+bool LinearModel::pair_values(const Dataset& data, const std::vector<std::size_t>& rows,
+                              const std::vector<std::string>& features, const FitContext& context,
+                              std::vector<double>& values, std::vector<double>& measured) const {
+  if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0) return false;
   const auto& all = *context.cv_rows;
   const bool per_workload = spec_.pool == LinearSpec::Pool::PerWorkload;
   const auto shared = context.memo->get<PairParts>(memo_key(spec_.name, features), [&] {
     auto columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
     auto pp = std::make_shared<PairParts>();
-    pp->index.assign(data.rows.size(), -1);
-    pp->part.assign(data.rows.size(), -1);
-    pp->group.assign(data.rows.size(), -1);
+    std::vector<int> group(data.rows.size(), -1);
     std::map<int, std::vector<std::size_t>> by_part;
     for (std::size_t r : all) {
       by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
-      ++pp->group_rows[pp->group[r] = group_of(data, r, context)];
+      ++pp->group_rows[group[r] = group_of(data, r, context)];
     }
-    for (const auto& [key, part_rows] : by_part) {
-      const int ordinal = int(pp->parts.size());
-      auto& slot = pp->parts.emplace_back();
-      for (std::size_t r : part_rows) {
-        pp->part[r] = ordinal;
-        if (pp->group[r] >= 0) pp->ordered.push_back(r);  // never held out, so never scored
-      }
+    for (auto& [key, part_rows] : by_part) {
+      std::stable_sort(part_rows.begin(), part_rows.end(), [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+      auto& fit = pp->parts.emplace_back();
       const Design design(features, data, part_rows);
       const DesignData dd = build(design, data, part_rows, spec_.log_time, *columns);
-      if (dd.rows.empty() || (design.width() == 0 && absorbing())) continue;
+      const bool fitted = !dd.rows.empty() && (design.width() > 0 || !absorbing());
+      std::size_t k = 0;  // dd.rows keeps part_rows' order
+      for (std::size_t r : part_rows) {
+        const bool in_fit = k < dd.rows.size() && dd.rows[k] == r;
+        k += in_fit;
+        if (fitted && in_fit) continue;
+        if (group[r] >= 0) pp->unfitted.emplace_back(group[r], data.rows[r].time_ms);
+      }
+      if (!fitted) continue;
       OlsOptions options;
       if (absorbing()) options.absorb = absorbed_ids(data, dd.rows);
-      std::vector<int> fold;
-      for (std::size_t k = 0; k < dd.rows.size(); ++k) fold.push_back(pp->group[dd.rows[k]]), pp->index[dd.rows[k]] = int(k);
-      slot.emplace(dd.x, dd.y, fold, options);
+      for (std::size_t r : dd.rows) fit.group.push_back(group[r]), fit.measured.push_back(data.rows[r].time_ms);
+      fit.loo.emplace(dd.x, dd.y, fit.group, options);
     }
     return std::shared_ptr<const PairParts>(std::move(pp));
   });
   // The rows must be the outer fold's training rows: all rows but those of the held-out group.
   const auto out = shared->group_rows.find(context.outer_group);
-  if (rows.size() + (out == shared->group_rows.end() ? 0 : out->second) != all.size()) return std::nullopt;
-  std::vector<Eigen::VectorXd> predicted(shared->parts.size());  // by part, indexed like its fit's rows
-  for (std::size_t k = 0; k < shared->parts.size(); ++k) {
-    const auto& loo = shared->parts[k];
-    if (!loo) continue;
-    predicted[k] = Eigen::VectorXd::Constant(loo->rows(), missing);
-    if (!loo->predict_all(context.outer_group, predicted[k])) return std::nullopt;
+  if (rows.size() + (out == shared->group_rows.end() ? 0 : out->second) != all.size()) return false;
+  thread_local Eigen::VectorXd predicted;
+  values.clear();
+  measured.clear();
+  for (const auto& fit : shared->parts) {
+    if (!fit.loo) continue;
+    predicted.setConstant(fit.loo->rows(), missing);
+    if (!fit.loo->predict_all(context.outer_group, predicted)) return false;
+    for (Eigen::Index k = 0; k < predicted.size(); ++k) {
+      const int g = fit.group[std::size_t(k)];
+      if (g < 0 || g == context.outer_group) continue;  // never held out, or the outer fold's
+      values.push_back(predicted[k]);
+      measured.push_back(fit.measured[std::size_t(k)]);
+    }
   }
-  Held held;
-  held.measured.reserve(shared->ordered.size());
-  held.predicted.reserve(shared->ordered.size());
-  // Row order as cv_predictions: by part, then as given (rows are `all` less the outer group's).
-  for (std::size_t r : shared->ordered) {
-    if (shared->group[r] == context.outer_group) continue;
-    const Eigen::VectorXd& p = predicted[std::size_t(shared->part[r])];
-    const int k = shared->index[r];
-    const double value = p.size() && k >= 0 ? p[k] : missing;
-    held.measured.push_back(data.rows[r].time_ms);
-    held.predicted.push_back(spec_.log_time ? std::exp(value) : value);
-  }
-  return held;
+  for (const auto& [g, ms] : shared->unfitted)
+    if (g != context.outer_group) values.push_back(missing), measured.push_back(ms);
+  return true;
 }
 
 LinearModel::Held LinearModel::cv_predictions(const Dataset& data, const std::vector<std::size_t>& rows,

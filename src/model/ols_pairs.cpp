@@ -31,22 +31,22 @@ bool solve_spd(int r, const double* m, const double* v, double* z) {
     double s = m[j + j * r];
     for (int k = 0; k < j; ++k) s -= l[j + k * r] * l[j + k * r];
     if (!(s > 0)) return false;
-    const double d = std::sqrt(s);
+    const double d = std::sqrt(s), inverse = 1 / d;  // multiplications by it, not r divisions
     l[j + j * r] = d;
+    li[j + j * r] = inverse;
     for (int i = j + 1; i < r; ++i) {
       double t = m[i + j * r];
       for (int k = 0; k < j; ++k) t -= l[i + k * r] * l[j + k * r];
-      l[i + j * r] = t / d;
+      l[i + j * r] = t * inverse;
     }
   }
   double frobenius = 0;  // of L^-1, column by column
   for (int j = 0; j < r; ++j) {
-    li[j + j * r] = 1 / l[j + j * r];
     frobenius += li[j + j * r] * li[j + j * r];
     for (int i = j + 1; i < r; ++i) {
       double t = 0;
       for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
-      li[i + j * r] = t / l[i + i * r];
+      li[i + j * r] = t * li[i + i * r];
       frobenius += li[i + j * r] * li[i + j * r];
     }
   }
@@ -134,7 +134,7 @@ bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const 
   if (!e || outer == inner || rank_ > max_rank) return false;
   static const Group none;
   const Group* d = find(outer);
-  if (single_rows_) return single_rows(d, *e, predictions);
+  if (single_rows_) return single_rows(d, *e, d ? q1_.row(d->rows[0]).dot(q1_.row(e->rows[0])) : 0, predictions);
   return pair(d ? *d : none, *e, predictions);
 }
 
@@ -143,15 +143,23 @@ bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
   static const Group none;
   const Group* d = find(outer);
   if (complete_ && d) return complete_all(*d, predictions);
+  if (single_rows_ && d) {  // the outer row's hat terms with every row at once: one matrix-vector product
+    thread_local Eigen::VectorXd hoe;
+    hoe.noalias() = q1_ * q1_.row(d->rows[0]).transpose();
+    for (const Group& e : groups_)
+      if (&e != d && !single_rows(d, e, hoe[e.rows[0]], predictions)) return false;
+    return true;
+  }
   for (const Group& e : groups_) {
     if (&e == d) continue;
-    if (!(single_rows_ ? single_rows(d, e, predictions) : pair(d ? *d : none, e, predictions))) return false;
+    if (!(single_rows_ ? single_rows(d, e, 0, predictions) : pair(d ? *d : none, e, predictions))) return false;
   }
   return true;
 }
 
 // One row out of each group, no absorbed effects: (I - H_GG) is 2 x 2 (1 x 1 without an outer row).
-bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predictions) const {
+// hoe: the hat matrix's entry of the outer and the inner row.
+bool PairLoo::single_rows(const Group* d, const Group& e, double hoe, Eigen::VectorXd& predictions) const {
   const Index i = e.rows[0];
   const double hee = hat_[i];
   if (!d) {
@@ -160,7 +168,7 @@ bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predi
     return true;
   }
   const Index o = d->rows[0];
-  const double hoo = hat_[o], hoe = q1_.row(o).dot(q1_.row(i));
+  const double hoo = hat_[o];
   const double a = 1 - hoo, c = 1 - hee, det = a * c - hoe * hoe;
   // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here). The
   // bound |(a - c) / 2| + |hoe| >= half passes the test for almost every pair without the hypot.

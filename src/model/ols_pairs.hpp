@@ -48,7 +48,7 @@ class PairLoo {
   bool pair(const Group& outer, const Group& inner, Eigen::VectorXd& predictions) const;
   bool complete_all(const Group& outer, Eigen::VectorXd& predictions) const;
   void prepare_complete();
-  bool single_rows(const Group* outer, const Group& inner, Eigen::VectorXd& predictions) const;
+  bool single_rows(const Group* outer, const Group& inner, double hoe, Eigen::VectorXd& predictions) const;
 
   Eigen::Index rank_ = 0;
   bool absorbing_ = false;
@@ -66,8 +66,8 @@ class PairLoo {
   std::vector<Eigen::MatrixXd> a_;               // per group: gram + X W X^T
   std::vector<Eigen::VectorXd> b_;               // per group: ue + X W E
   Eigen::MatrixXd xt_, eall_;                    // effects x (groups * r): X^T side by side; effects x groups: E
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u_tilde_;  // u + w x of its group
   Eigen::VectorXd c_tilde_;                      // e + w E of its group
+  std::vector<Eigen::MatrixXd> group_u_;         // per group: u + w x of its rows (rows x r)
 };
 
 }  // namespace volperf::model

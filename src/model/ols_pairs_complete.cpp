@@ -21,7 +21,7 @@ void PairLoo::prepare_complete() {
   }
   xt_.resize(t, f * r);
   eall_.resize(t, f);
-  u_tilde_ = q1_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u_tilde = q1_;  // u + w x of its group
   c_tilde_ = residual_;
   for (Index k = 0; k < f; ++k) {
     const Group& g = groups_[std::size_t(k)];
@@ -33,9 +33,17 @@ void PairLoo::prepare_complete() {
     eall_.col(k) = e;
     for (std::size_t m = 0; m < g.rows.size(); ++m) {
       const Index i = g.rows[m], j = g.slot[m];
-      u_tilde_.row(i) += weight_[j] * x.col(j).transpose();
+      u_tilde.row(i) += weight_[j] * x.col(j).transpose();
       c_tilde_[i] += weight_[j] * e[j];
     }
+  }
+  // Each group's rows of u~ side by side (rows x r, column-major): a group's held-out residuals are
+  // one matrix-vector product instead of a chain of dot products over rows scattered through q1_.
+  group_u_.resize(groups_.size());
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    const Group& g = groups_[k];
+    group_u_[k].resize(Index(g.rows.size()), r);
+    for (std::size_t m = 0; m < g.rows.size(); ++m) group_u_[k].row(Index(m)) = u_tilde.row(g.rows[m]);
   }
   complete_ = true;
 }
@@ -52,11 +60,11 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
   const Eigen::MatrixXd cross = y * xt_;                                     // r x (groups r)
   const Eigen::MatrixXd yv = y * eall_;                                      // r x groups
   const Eigen::VectorXd xw = xt_.transpose() * weight_.cwiseProduct(ed);   // groups r
-  double m[detail::pair_max_rank * detail::pair_max_rank], v[detail::pair_max_rank], z[detail::pair_max_rank], xdz[4096];
-  std::vector<double> xdz_big;
-  double* xz = xdz;
-  if (t > 4096) xdz_big.resize(std::size_t(t)), xz = xdz_big.data();
+  double m[detail::pair_max_rank * detail::pair_max_rank], v[detail::pair_max_rank], z[detail::pair_max_rank];
+  thread_local Eigen::VectorXd xz, held;
+  xz.resize(t);
   const int ri = int(r);
+  const Eigen::Map<const Eigen::VectorXd> zv(z, r);
   for (Index k = 0; k < Index(groups_.size()); ++k) {
     if (k == k_d) continue;
     const Group& e = groups_[std::size_t(k)];
@@ -68,17 +76,12 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
       for (int i = j; i < ri; ++i) m[i + j * ri] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
     }
     if (!detail::solve_spd(ri, m, v, z)) return false;
-    for (Index g = 0; g < t; ++g) {
-      double sum = ed[g];
-      for (int q = 0; q < ri; ++q) sum += xd(q, g) * z[q];
-      xz[g] = weight_[g] * sum;
-    }
+    xz.noalias() = xd.transpose() * zv;
+    xz = weight_.cwiseProduct(xz + ed);
+    held.noalias() = group_u_[std::size_t(k)] * zv;
     for (std::size_t q = 0; q < e.rows.size(); ++q) {
       const Index i = e.rows[q];
-      const double* u = u_tilde_.row(i).data();
-      double held_out = c_tilde_[i] + xz[e.slot[q]];
-      for (int p = 0; p < ri; ++p) held_out += u[p] * z[p];
-      predictions[i] = y_[i] - held_out;
+      predictions[i] = y_[i] - (c_tilde_[i] + xz[e.slot[q]] + held[Index(q)]);
     }
   }
   return true;

@@ -9,11 +9,6 @@
 
 namespace volperf::model {
 
-double relative_error(double predicted, double measured) {
-  if (!std::isfinite(predicted)) return std::numeric_limits<double>::infinity();
-  return std::fabs(predicted - measured) / measured;
-}
-
 double median_relative_error(const std::vector<double>& predicted, const std::vector<double>& measured) {
   if (predicted.empty()) return std::numeric_limits<double>::infinity();
   std::vector<double> errors(predicted.size());

@@ -1,6 +1,8 @@
 #pragma once
 // Scoring and greedy feature selection shared by the models' inner cross-validation.
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -9,8 +11,12 @@
 
 namespace volperf::model {
 
-// |predicted - measured| / measured; +inf where there is no prediction.
-double relative_error(double predicted_ms, double measured_ms);
+// |predicted - measured| / measured; +inf where there is no prediction. Inline: the inner
+// cross-validations take millions of them.
+inline double relative_error(double predicted_ms, double measured_ms) {
+  if (!std::isfinite(predicted_ms)) return std::numeric_limits<double>::infinity();
+  return std::fabs(predicted_ms - measured_ms) / measured_ms;
+}
 
 // Median relative error over all rows; a row without a prediction counts as infinitely wrong, so a
 // feature set cannot look good by predicting fewer rows.
