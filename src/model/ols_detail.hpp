@@ -44,5 +44,8 @@ std::vector<std::string> diagnose(const Eigen::MatrixXd& x, const Problem& probl
 // their solve, which refuses a reciprocal condition that may be below 1e-8 (ols_pairs.cpp).
 constexpr int pair_max_rank = 32;
 bool solve_spd(int r, const double* m, const double* v, double* z);
+// The same for spd_lanes systems at once, interleaved (ols_pairs.cpp), with solve_spd's answer per system.
+constexpr int spd_lanes = 4;
+void solve_spd_lanes(int r, const double* m, const double* v, double* z, bool* ok);
 
 }  // namespace volperf::model::detail

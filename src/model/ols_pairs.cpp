@@ -64,6 +64,72 @@ bool solve_spd(int r, const double* m, const double* v, double* z) {
   }
   return true;
 }
+
+// solve_spd for `lanes` systems side by side (entry (i, j) of system q at m[(i + j r) lanes + q], v and z
+// alike): the same operations in the same order for each, so the same results bit for bit, but the
+// systems' chains of dependent operations (a Cholesky of a small matrix is little else) overlap instead
+// of waiting for each other. ok[q]: solve_spd's answer for system q.
+template <int R>  // R > 0: the rank known at compile time, so the loops unroll; 0: r
+void spd_lanes_of(int rank, const double* m, const double* v, double* z, bool* ok) {
+  const int r = R > 0 ? R : rank;
+  using Lane = Eigen::Array<double, spd_lanes, 1>;  // one entry of every system: packet operations
+  const auto at = [](const double* p, int index) { return Eigen::Map<const Lane>(p + index * spd_lanes); };
+  constexpr int n = R > 0 ? R : max_rank;
+  Lane l[n * n], li[n * n];
+  Eigen::Array<bool, spd_lanes, 1> good = Eigen::Array<bool, spd_lanes, 1>::Constant(true);
+  for (int j = 0; j < r; ++j) {
+    Lane s = at(m, j + j * r);
+    for (int k = 0; k < j; ++k) s -= l[j + k * r] * l[j + k * r];
+    good = good && s > 0;
+    // s itself wherever it is positive (a failed system's lane computes on, to be discarded).
+    const Lane d = s.max(std::numeric_limits<double>::denorm_min()).sqrt(), inverse = 1 / d;
+    l[j + j * r] = d;
+    li[j + j * r] = inverse;
+    for (int i = j + 1; i < r; ++i) {
+      Lane t = at(m, i + j * r);
+      for (int k = 0; k < j; ++k) t -= l[i + k * r] * l[j + k * r];
+      l[i + j * r] = t * inverse;
+    }
+  }
+  Lane frobenius = Lane::Zero();
+  for (int j = 0; j < r; ++j) {
+    frobenius += li[j + j * r] * li[j + j * r];
+    for (int i = j + 1; i < r; ++i) {
+      Lane t = Lane::Zero();
+      for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
+      li[i + j * r] = t * li[i + i * r];
+      frobenius += li[i + j * r] * li[i + j * r];
+    }
+  }
+  for (int q = 0; q < spd_lanes; ++q) ok[q] = good[q] && (r == 0 || 1 / frobenius[q] > pinned);
+  Lane w[n];
+  for (int i = 0; i < r; ++i) {
+    Lane t = Lane::Zero();
+    for (int k = 0; k <= i; ++k) t += li[i + k * r] * at(v, k);
+    w[i] = t;
+  }
+  for (int i = 0; i < r; ++i) {
+    Lane t = Lane::Zero();
+    for (int k = i; k < r; ++k) t += li[k + i * r] * w[k];
+    Eigen::Map<Lane>(z + i * spd_lanes) = t;
+  }
+}
+void solve_spd_lanes(int r, const double* m, const double* v, double* z, bool* ok) {
+  switch (r) {
+    case 1: return spd_lanes_of<1>(r, m, v, z, ok);
+    case 2: return spd_lanes_of<2>(r, m, v, z, ok);
+    case 3: return spd_lanes_of<3>(r, m, v, z, ok);
+    case 4: return spd_lanes_of<4>(r, m, v, z, ok);
+    case 5: return spd_lanes_of<5>(r, m, v, z, ok);
+    case 6: return spd_lanes_of<6>(r, m, v, z, ok);
+    case 7: return spd_lanes_of<7>(r, m, v, z, ok);
+    case 8: return spd_lanes_of<8>(r, m, v, z, ok);
+    case 9: return spd_lanes_of<9>(r, m, v, z, ok);
+    case 10: return spd_lanes_of<10>(r, m, v, z, ok);
+    default: return spd_lanes_of<0>(r, m, v, z, ok);
+  }
+}
+
 }  // namespace detail
 
 PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::vector<int>& fold,
@@ -93,11 +159,14 @@ PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::
     if (fold[std::size_t(i)] >= 0) groups_[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])].rows.push_back(i);
   const Index r = rank_;
   single_rows_ = !absorbing_;
+  for (const Group& g : groups_) single_rows_ = single_rows_ && g.rows.size() == 1;
+  if (single_rows_)
+    for (const Group& g : groups_) single_row_.push_back(g.rows[0]);
   hat_.resize(x.rows());
   for (Index i = 0; i < x.rows(); ++i) hat_[i] = q1_.row(i).squaredNorm();
   for (Group& g : groups_) {
+    if (single_rows_) break;  // their 2 x 2 systems need the hat values and Q rows only
     const Index m = Index(g.rows.size());
-    single_rows_ = single_rows_ && m == 1;
     Eigen::MatrixXd u(m, r);
     for (Index k = 0; k < m; ++k) u.row(k) = q1_.row(g.rows[std::size_t(k)]);
     g.gram.resize(std::size_t(r * r));
@@ -134,7 +203,7 @@ bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const 
   if (!e || outer == inner || rank_ > max_rank) return false;
   static const Group none;
   const Group* d = find(outer);
-  if (single_rows_) return single_rows(d, *e, d ? q1_.row(d->rows[0]).dot(q1_.row(e->rows[0])) : 0, predictions);
+  if (single_rows_) return single_rows(d, *e, predictions);
   return pair(d ? *d : none, *e, predictions);
 }
 
@@ -145,31 +214,32 @@ bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
   if (complete_ && d) return complete_all(*d, predictions);
   if (single_rows_ && d) {  // the outer row's hat terms with every row at once: one matrix-vector product
     thread_local Eigen::VectorXd hoe;
-    hoe.noalias() = q1_ * q1_.row(d->rows[0]).transpose();
-    for (const Group& e : groups_)
-      if (&e != d && !single_rows(d, e, hoe[e.rows[0]], predictions)) return false;
+    const Index o = d->rows[0];
+    hoe.noalias() = q1_ * q1_.row(o).transpose();
+    for (Index i : single_row_)
+      if (i != o && !single_rows(*d, i, hoe[i], predictions)) return false;
     return true;
   }
   for (const Group& e : groups_) {
     if (&e == d) continue;
-    if (!(single_rows_ ? single_rows(d, e, 0, predictions) : pair(d ? *d : none, e, predictions))) return false;
+    if (!(single_rows_ ? single_rows(d, e, predictions) : pair(d ? *d : none, e, predictions))) return false;
   }
   return true;
 }
 
 // One row out of each group, no absorbed effects: (I - H_GG) is 2 x 2 (1 x 1 without an outer row).
-// hoe: the hat matrix's entry of the outer and the inner row.
-bool PairLoo::single_rows(const Group* d, const Group& e, double hoe, Eigen::VectorXd& predictions) const {
+bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predictions) const {
   const Index i = e.rows[0];
-  const double hee = hat_[i];
-  if (!d) {
-    if (!(1 - hee > pinned)) return false;
-    predictions[i] = y_[i] - residual_[i] / (1 - hee);
-    return true;
-  }
-  const Index o = d->rows[0];
-  const double hoo = hat_[o];
-  const double a = 1 - hoo, c = 1 - hee, det = a * c - hoe * hoe;
+  if (d) return single_rows(*d, i, q1_.row(d->rows[0]).dot(q1_.row(i)), predictions);
+  if (!(1 - hat_[i] > pinned)) return false;
+  predictions[i] = y_[i] - residual_[i] / (1 - hat_[i]);
+  return true;
+}
+
+// Row i's prediction without it and the outer group's row; hoe: the hat matrix's entry of the two.
+bool PairLoo::single_rows(const Group& d, Index i, double hoe, Eigen::VectorXd& predictions) const {
+  const Index o = d.rows[0];
+  const double a = 1 - hat_[o], c = 1 - hat_[i], det = a * c - hoe * hoe;
   // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here). The
   // bound |(a - c) / 2| + |hoe| >= half passes the test for almost every pair without the hypot.
   const double mid = (a + c) / 2, bound = std::fabs(a - c) / 2 + std::fabs(hoe);

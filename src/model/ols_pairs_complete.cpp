@@ -60,28 +60,51 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
   const Eigen::MatrixXd cross = y * xt_;                                     // r x (groups r)
   const Eigen::MatrixXd yv = y * eall_;                                      // r x groups
   const Eigen::VectorXd xw = xt_.transpose() * weight_.cwiseProduct(ed);   // groups r
-  double m[detail::pair_max_rank * detail::pair_max_rank], v[detail::pair_max_rank], z[detail::pair_max_rank];
+  // The systems of up to spd_lanes inner groups are solved side by side.
+  constexpr int lanes = detail::spd_lanes;
+  const int ri = int(r);
+  double m[detail::pair_max_rank * detail::pair_max_rank * lanes], v[detail::pair_max_rank * lanes],
+      z[detail::pair_max_rank * lanes], zk[detail::pair_max_rank];
+  bool ok[lanes];
+  Index batch[lanes];
   thread_local Eigen::VectorXd xz, held;
   xz.resize(t);
-  const int ri = int(r);
-  const Eigen::Map<const Eigen::VectorXd> zv(z, r);
-  for (Index k = 0; k < Index(groups_.size()); ++k) {
-    if (k == k_d) continue;
-    const Group& e = groups_[std::size_t(k)];
-    const double* ad = a_[std::size_t(k_d)].data();
-    const double* ae = a_[std::size_t(k)].data();
-    const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
-    for (int j = 0; j < ri; ++j) {
-      v[j] = b_[std::size_t(k_d)][j] + b_[std::size_t(k)][j] + yv(j, k) + xw[k * r + j];
-      for (int i = j; i < ri; ++i) m[i + j * ri] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+  const Eigen::Map<const Eigen::VectorXd> zv(zk, r);
+  const double* ad = a_[std::size_t(k_d)].data();
+  for (Index next = 0; next < Index(groups_.size());) {
+    int used = 0;
+    for (; used < lanes && next < Index(groups_.size()); ++next)
+      if (next != k_d) batch[used++] = next;
+    for (int q = 0; q < lanes; ++q) {
+      if (q >= used) {  // an idle lane: the identity
+        for (int j = 0; j < ri; ++j) {
+          v[j * lanes + q] = 0;
+          for (int i = j; i < ri; ++i) m[(i + j * ri) * lanes + q] = i == j;
+        }
+        continue;
+      }
+      const Index k = batch[q];
+      const double* ae = a_[std::size_t(k)].data();
+      const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
+      for (int j = 0; j < ri; ++j) {
+        v[j * lanes + q] = b_[std::size_t(k_d)][j] + b_[std::size_t(k)][j] + yv(j, k) + xw[k * r + j];
+        for (int i = j; i < ri; ++i)
+          m[(i + j * ri) * lanes + q] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+      }
     }
-    if (!detail::solve_spd(ri, m, v, z)) return false;
-    xz.noalias() = xd.transpose() * zv;
-    xz = weight_.cwiseProduct(xz + ed);
-    held.noalias() = group_u_[std::size_t(k)] * zv;
-    for (std::size_t q = 0; q < e.rows.size(); ++q) {
-      const Index i = e.rows[q];
-      predictions[i] = y_[i] - (c_tilde_[i] + xz[e.slot[q]] + held[Index(q)]);
+    detail::solve_spd_lanes(ri, m, v, z, ok);
+    for (int q = 0; q < used; ++q) {
+      if (!ok[q]) return false;
+      const Index k = batch[q];
+      const Group& e = groups_[std::size_t(k)];
+      for (int j = 0; j < ri; ++j) zk[j] = z[j * lanes + q];
+      xz.noalias() = xd.transpose() * zv;
+      xz = weight_.cwiseProduct(xz + ed);
+      held.noalias() = group_u_[std::size_t(k)] * zv;
+      for (std::size_t p = 0; p < e.rows.size(); ++p) {
+        const Index i = e.rows[p];
+        predictions[i] = y_[i] - (c_tilde_[i] + xz[e.slot[p]] + held[Index(p)]);
+      }
     }
   }
   return true;
