@@ -154,18 +154,23 @@ PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::
   }
   std::sort(ids_.begin(), ids_.end());
   for (std::size_t k = 0; k < ids_.size(); ++k) dense_[std::size_t(ids_[k])] = int(k);
+  std::vector<int> sizes(ids_.size(), 0);
+  for (Index i = 0; i < x.rows(); ++i)
+    if (fold[std::size_t(i)] >= 0) ++sizes[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])];
+  single_rows_ = !absorbing_ && std::all_of(sizes.begin(), sizes.end(), [](int n) { return n == 1; });
+  hat_.resize(x.rows());
+  for (Index i = 0; i < x.rows(); ++i) hat_[i] = q1_.row(i).squaredNorm();
+  if (single_rows_) {  // their 2 x 2 systems need the hat values and Q rows only: no Group each
+    single_row_.resize(ids_.size());
+    for (Index i = 0; i < x.rows(); ++i)
+      if (fold[std::size_t(i)] >= 0) single_row_[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])] = i;
+    return;
+  }
   groups_.resize(ids_.size());
   for (Index i = 0; i < x.rows(); ++i)
     if (fold[std::size_t(i)] >= 0) groups_[std::size_t(dense_[std::size_t(fold[std::size_t(i)])])].rows.push_back(i);
   const Index r = rank_;
-  single_rows_ = !absorbing_;
-  for (const Group& g : groups_) single_rows_ = single_rows_ && g.rows.size() == 1;
-  if (single_rows_)
-    for (const Group& g : groups_) single_row_.push_back(g.rows[0]);
-  hat_.resize(x.rows());
-  for (Index i = 0; i < x.rows(); ++i) hat_[i] = q1_.row(i).squaredNorm();
   for (Group& g : groups_) {
-    if (single_rows_) break;  // their 2 x 2 systems need the hat values and Q rows only
     const Index m = Index(g.rows.size());
     Eigen::MatrixXd u(m, r);
     for (Index k = 0; k < m; ++k) u.row(k) = q1_.row(g.rows[std::size_t(k)]);
@@ -193,52 +198,63 @@ PairLoo::PairLoo(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, const std::
   if (rank_ <= max_rank) prepare_complete();
 }
 
+int PairLoo::index_of(int id) const {
+  return id < 0 || id >= int(dense_.size()) ? -1 : dense_[std::size_t(id)];
+}
+
 const PairLoo::Group* PairLoo::find(int id) const {
-  if (id < 0 || id >= int(dense_.size()) || dense_[std::size_t(id)] < 0) return nullptr;
-  return &groups_[std::size_t(dense_[std::size_t(id)])];
+  const int k = index_of(id);
+  return k < 0 ? nullptr : &groups_[std::size_t(k)];
 }
 
 bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const {
-  const Group* e = find(inner);
-  if (!e || outer == inner || rank_ > max_rank) return false;
+  if (index_of(inner) < 0 || outer == inner || rank_ > max_rank) return false;
+  if (single_rows_) {
+    const Index i = single_row_[std::size_t(index_of(inner))];
+    const int o = index_of(outer);
+    if (o < 0) return single_row(i, predictions);
+    const Index row = single_row_[std::size_t(o)];
+    return single_rows(row, i, q1_.row(row).dot(q1_.row(i)), predictions);
+  }
   static const Group none;
   const Group* d = find(outer);
-  if (single_rows_) return single_rows(d, *e, predictions);
-  return pair(d ? *d : none, *e, predictions);
+  return pair(d ? *d : none, *find(inner), predictions);
 }
 
 bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
   if (rank_ > max_rank) return false;
+  if (single_rows_) {
+    const int k = index_of(outer);
+    if (k < 0) {
+      for (Index i : single_row_)
+        if (!single_row(i, predictions)) return false;
+      return true;
+    }
+    // The outer row's hat terms with every row at once: one matrix-vector product.
+    thread_local Eigen::VectorXd hoe;
+    const Index o = single_row_[std::size_t(k)];
+    hoe.noalias() = q1_ * q1_.row(o).transpose();
+    for (Index i : single_row_)
+      if (i != o && !single_rows(o, i, hoe[i], predictions)) return false;
+    return true;
+  }
   static const Group none;
   const Group* d = find(outer);
   if (complete_ && d) return complete_all(*d, predictions);
-  if (single_rows_ && d) {  // the outer row's hat terms with every row at once: one matrix-vector product
-    thread_local Eigen::VectorXd hoe;
-    const Index o = d->rows[0];
-    hoe.noalias() = q1_ * q1_.row(o).transpose();
-    for (Index i : single_row_)
-      if (i != o && !single_rows(*d, i, hoe[i], predictions)) return false;
-    return true;
-  }
-  for (const Group& e : groups_) {
-    if (&e == d) continue;
-    if (!(single_rows_ ? single_rows(d, e, predictions) : pair(d ? *d : none, e, predictions))) return false;
-  }
+  for (const Group& e : groups_)
+    if (&e != d && !pair(d ? *d : none, e, predictions)) return false;
   return true;
 }
 
-// One row out of each group, no absorbed effects: (I - H_GG) is 2 x 2 (1 x 1 without an outer row).
-bool PairLoo::single_rows(const Group* d, const Group& e, Eigen::VectorXd& predictions) const {
-  const Index i = e.rows[0];
-  if (d) return single_rows(*d, i, q1_.row(d->rows[0]).dot(q1_.row(i)), predictions);
+// One row out of each group, no absorbed effects: (I - H_GG) is 1 x 1 without an outer row ...
+bool PairLoo::single_row(Index i, Eigen::VectorXd& predictions) const {
   if (!(1 - hat_[i] > pinned)) return false;
   predictions[i] = y_[i] - residual_[i] / (1 - hat_[i]);
   return true;
 }
 
-// Row i's prediction without it and the outer group's row; hoe: the hat matrix's entry of the two.
-bool PairLoo::single_rows(const Group& d, Index i, double hoe, Eigen::VectorXd& predictions) const {
-  const Index o = d.rows[0];
+// ... and 2 x 2 with the outer row o; hoe: the hat matrix's entry of the two.
+bool PairLoo::single_rows(Index o, Index i, double hoe, Eigen::VectorXd& predictions) const {
   const double a = 1 - hat_[o], c = 1 - hat_[i], det = a * c - hoe * hoe;
   // Its eigenvalues, for the same reciprocal-condition test as the wider systems (2-norm here). The
   // bound |(a - c) / 2| + |hoe| >= half passes the test for almost every pair without the hypot.

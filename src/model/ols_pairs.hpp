@@ -48,13 +48,14 @@ class PairLoo {
   bool pair(const Group& outer, const Group& inner, Eigen::VectorXd& predictions) const;
   bool complete_all(const Group& outer, Eigen::VectorXd& predictions) const;
   void prepare_complete();
-  bool single_rows(const Group* outer, const Group& inner, Eigen::VectorXd& predictions) const;
-  bool single_rows(const Group& outer, Eigen::Index row, double hoe, Eigen::VectorXd& predictions) const;
+  int index_of(int id) const;  // into groups_ or single_row_, -1 where absent
+  bool single_row(Eigen::Index row, Eigen::VectorXd& predictions) const;
+  bool single_rows(Eigen::Index outer_row, Eigen::Index row, double hoe, Eigen::VectorXd& predictions) const;
 
   Eigen::Index rank_ = 0;
   bool absorbing_ = false;
   bool single_rows_ = true;  // every group one row and no absorbed effects: 2 x 2 systems
-  std::vector<Eigen::Index> single_row_;  // then each group's row, in group order
+  std::vector<Eigen::Index> single_row_;  // then each group's row, in group order (and no groups_)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> q1_;  // rows of the thin Q
   Eigen::VectorXd y_, residual_, hat_;  // hat_: each row's hat value (its Q row's squared norm)
   std::vector<int> absorbed_rows_;  // rows of each absorbed effect
