@@ -24,10 +24,15 @@ namespace detail {
 // Solves m z = v for the symmetric r x r matrix m = I - K (lower triangle, column-major; K positive
 // semidefinite with eigenvalues at most 1, so m's are at most 1) by Cholesky. False when m is not
 // positive definite or its smallest eigenvalue may be below `pinned`: 1 / ||L^-1||_F^2 bounds it from
-// below, so this refuses at least every system whose reciprocal condition is below `pinned`.
+// below, so this refuses at least every system whose reciprocal condition is below `pinned`. That
+// bound costs an inverse of L; where trace K < 1/2 it is not needed: the smallest eigenvalue of m is
+// then above 1/2 (K's largest is below its trace), so the bound is above 1 / (2 r), far from `pinned`.
+// An inner fold's pair of groups is a few dozen rows of thousands, so trace K is small almost always.
 bool solve_spd(int r, const double* m, const double* v, double* z) {
   double l[max_rank * max_rank], li[max_rank * max_rank];
+  double trace_k = r;
   for (int j = 0; j < r; ++j) {
+    trace_k -= m[j + j * r];
     double s = m[j + j * r];
     for (int k = 0; k < j; ++k) s -= l[j + k * r] * l[j + k * r];
     if (!(s > 0)) return false;
@@ -40,27 +45,29 @@ bool solve_spd(int r, const double* m, const double* v, double* z) {
       l[i + j * r] = t * inverse;
     }
   }
-  double frobenius = 0;  // of L^-1, column by column
-  for (int j = 0; j < r; ++j) {
-    frobenius += li[j + j * r] * li[j + j * r];
-    for (int i = j + 1; i < r; ++i) {
-      double t = 0;
-      for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
-      li[i + j * r] = t * li[i + i * r];
-      frobenius += li[i + j * r] * li[i + j * r];
+  if (!(trace_k < 0.5)) {
+    double frobenius = 0;  // of L^-1, column by column
+    for (int j = 0; j < r; ++j) {
+      frobenius += li[j + j * r] * li[j + j * r];
+      for (int i = j + 1; i < r; ++i) {
+        double t = 0;
+        for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
+        li[i + j * r] = t * li[i + i * r];
+        frobenius += li[i + j * r] * li[i + j * r];
+      }
     }
+    if (r > 0 && !(1 / frobenius > pinned)) return false;
   }
-  if (r > 0 && !(1 / frobenius > pinned)) return false;
-  double w[max_rank];  // L^-1 v, then z = L^-T w
+  double w[max_rank];  // L w = v, then L^T z = w
   for (int i = 0; i < r; ++i) {
-    double t = 0;
-    for (int k = 0; k <= i; ++k) t += li[i + k * r] * v[k];
-    w[i] = t;
+    double t = v[i];
+    for (int k = 0; k < i; ++k) t -= l[i + k * r] * w[k];
+    w[i] = t * li[i + i * r];
   }
-  for (int i = 0; i < r; ++i) {
-    double t = 0;
-    for (int k = i; k < r; ++k) t += li[k + i * r] * w[k];
-    z[i] = t;
+  for (int i = r - 1; i >= 0; --i) {
+    double t = w[i];
+    for (int k = i + 1; k < r; ++k) t -= l[k + i * r] * z[k];
+    z[i] = t * li[i + i * r];
   }
   return true;
 }
@@ -77,7 +84,9 @@ void spd_lanes_of(int rank, const double* m, const double* v, double* z, bool* o
   constexpr int n = R > 0 ? R : max_rank;
   Lane l[n * n], li[n * n];
   Eigen::Array<bool, spd_lanes, 1> good = Eigen::Array<bool, spd_lanes, 1>::Constant(true);
+  Lane trace_k = Lane::Constant(r);
   for (int j = 0; j < r; ++j) {
+    trace_k -= at(m, j + j * r);
     Lane s = at(m, j + j * r);
     for (int k = 0; k < j; ++k) s -= l[j + k * r] * l[j + k * r];
     good = good && s > 0;
@@ -91,29 +100,36 @@ void spd_lanes_of(int rank, const double* m, const double* v, double* z, bool* o
       l[i + j * r] = t * inverse;
     }
   }
-  Lane frobenius = Lane::Zero();
-  for (int j = 0; j < r; ++j) {
-    frobenius += li[j + j * r] * li[j + j * r];
-    for (int i = j + 1; i < r; ++i) {
-      Lane t = Lane::Zero();
-      for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
-      li[i + j * r] = t * li[i + i * r];
-      frobenius += li[i + j * r] * li[i + j * r];
+  for (int q = 0; q < spd_lanes; ++q) ok[q] = good[q];
+  if (!(trace_k < 0.5).all()) {
+    Lane frobenius = Lane::Zero();
+    for (int j = 0; j < r; ++j) {
+      frobenius += li[j + j * r] * li[j + j * r];
+      for (int i = j + 1; i < r; ++i) {
+        Lane t = Lane::Zero();
+        for (int k = j; k < i; ++k) t -= l[i + k * r] * li[k + j * r];
+        li[i + j * r] = t * li[i + i * r];
+        frobenius += li[i + j * r] * li[i + j * r];
+      }
     }
+    for (int q = 0; q < spd_lanes; ++q)
+      ok[q] = ok[q] && (trace_k[q] < 0.5 || r == 0 || 1 / frobenius[q] > pinned);
   }
-  for (int q = 0; q < spd_lanes; ++q) ok[q] = good[q] && (r == 0 || 1 / frobenius[q] > pinned);
   Lane w[n];
   for (int i = 0; i < r; ++i) {
-    Lane t = Lane::Zero();
-    for (int k = 0; k <= i; ++k) t += li[i + k * r] * at(v, k);
-    w[i] = t;
+    Lane t = at(v, i);
+    for (int k = 0; k < i; ++k) t -= l[i + k * r] * w[k];
+    w[i] = t * li[i + i * r];
   }
-  for (int i = 0; i < r; ++i) {
-    Lane t = Lane::Zero();
-    for (int k = i; k < r; ++k) t += li[k + i * r] * w[k];
-    Eigen::Map<Lane>(z + i * spd_lanes) = t;
+  Lane zl[n];
+  for (int i = r - 1; i >= 0; --i) {
+    Lane t = w[i];
+    for (int k = i + 1; k < r; ++k) t -= l[k + i * r] * zl[k];
+    zl[i] = t * li[i + i * r];
+    Eigen::Map<Lane>(z + i * spd_lanes) = zl[i];
   }
 }
+
 void solve_spd_lanes(int r, const double* m, const double* v, double* z, bool* ok) {
   switch (r) {
     case 1: return spd_lanes_of<1>(r, m, v, z, ok);
