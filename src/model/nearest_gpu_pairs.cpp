@@ -27,6 +27,7 @@ struct TwoOut::Impl {
   std::vector<int> near[3];
   std::vector<UpdatableLs::Change> block[3];
   std::vector<std::vector<int>> anchored_on;  // GPUs whose nearest is d
+  Eigen::MatrixXd ms;                         // exp(log_ms), once instead of in every outer fold
 
   Pairs pairs() const { return Pairs{*t, *s, corr}; }
   // The nearest GPU of b that is neither d nor e.
@@ -82,6 +83,7 @@ TwoOut::TwoOut(std::shared_ptr<const Table> all, std::shared_ptr<const Shared> s
   Impl& i = *impl_;
   i.t = std::move(all), i.s = std::move(shared), i.corr = std::move(correction);
   i.k = Index(i.corr.size());
+  i.ms = i.t->log_ms.array().unaryExpr([](double v) { return std::exp(v); });  // std::exp, as before
   const std::size_t n = i.s->order.size();
   for (auto& v : i.near) v.assign(n, -1);
   i.anchored_on.resize(n);
@@ -130,13 +132,15 @@ Held TwoOut::held(int outer) const {
   const Impl& i = *impl_;
   const Pairs p = i.pairs();
   Held held;
+  held.predicted.reserve(std::size_t(i.t->log_ms.size()));
+  held.measured.reserve(std::size_t(i.t->log_ms.size()));
   for (int e : i.t->devices) {
     if (e == outer) continue;
     const Eigen::VectorXd theta = i.theta(outer, e);
     for (int w = 0; w < int(i.t->workloads.size()); ++w) {
       if (!p.present(e, w)) continue;
       held.predicted.push_back(std::exp(p.predict(e, w, theta, outer)));
-      held.measured.push_back(std::exp(i.t->log_ms(e, w)));
+      held.measured.push_back(i.ms(e, w));
     }
   }
   return held;
