@@ -67,10 +67,15 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
       z[detail::pair_max_rank * lanes], zk[detail::pair_max_rank];
   bool ok[lanes];
   Index batch[lanes];
-  thread_local Eigen::VectorXd xz, held;
-  xz.resize(t);
-  const Eigen::Map<const Eigen::VectorXd> zv(zk, r);
+  thread_local std::vector<double> xz, held, base;  // base: I - A_d and b_d, shared by every pair of d
+  xz.resize(std::size_t(t));
+  base.resize(std::size_t(r * r + r));
   const double* ad = a_[std::size_t(k_d)].data();
+  for (int j = 0; j < ri; ++j) {
+    base[std::size_t(r * r + j)] = b_[std::size_t(k_d)][j];
+    for (int i = j; i < ri; ++i) base[std::size_t(i + j * ri)] = (i == j) - ad[i + j * ri];
+  }
+  const double* bd = base.data() + r * r;
   for (Index next = 0; next < Index(groups_.size());) {
     int used = 0;
     for (; used < lanes && next < Index(groups_.size()); ++next)
@@ -85,11 +90,14 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
       }
       const Index k = batch[q];
       const double* ae = a_[std::size_t(k)].data();
+      const double* be = b_[std::size_t(k)].data();
       const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
+      const double* y_k = yv.data() + k * r;
+      const double* x_k = xw.data() + k * r;
       for (int j = 0; j < ri; ++j) {
-        v[j * lanes + q] = b_[std::size_t(k_d)][j] + b_[std::size_t(k)][j] + yv(j, k) + xw[k * r + j];
+        v[j * lanes + q] = bd[j] + be[j] + y_k[j] + x_k[j];
         for (int i = j; i < ri; ++i)
-          m[(i + j * ri) * lanes + q] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+          m[(i + j * ri) * lanes + q] = base[std::size_t(i + j * ri)] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
       }
     }
     detail::solve_spd_lanes(ri, m, v, z, ok);
@@ -98,12 +106,24 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
       const Index k = batch[q];
       const Group& e = groups_[std::size_t(k)];
       for (int j = 0; j < ri; ++j) zk[j] = z[j * lanes + q];
-      xz.noalias() = xd.transpose() * zv;
-      xz = weight_.cwiseProduct(xz + ed);
-      held.noalias() = group_u_[std::size_t(k)] * zv;
-      for (std::size_t p = 0; p < e.rows.size(); ++p) {
+      // Plain loops: at these sizes (a few terms, a group's rows) a general matrix-vector product
+      // spends more on its set-up than on the arithmetic.
+      for (Index g = 0; g < t; ++g) {
+        double sum = 0;
+        for (int j = 0; j < ri; ++j) sum += xd(j, g) * zk[j];
+        xz[std::size_t(g)] = weight_[g] * (sum + ed[g]);
+      }
+      const auto& u = group_u_[std::size_t(k)];
+      const std::size_t rows = e.rows.size();
+      held.assign(rows, 0.0);
+      for (int j = 0; j < ri; ++j) {
+        const double* col = u.data() + j * Index(rows);
+        const double zj = zk[j];
+        for (std::size_t p = 0; p < rows; ++p) held[p] += col[p] * zj;
+      }
+      for (std::size_t p = 0; p < rows; ++p) {
         const Index i = e.rows[p];
-        predictions[i] = y_[i] - (c_tilde_[i] + xz[e.slot[p]] + held[Index(p)]);
+        predictions[i] = y_[i] - (c_tilde_[i] + xz[std::size_t(e.slot[p])] + held[p]);
       }
     }
   }

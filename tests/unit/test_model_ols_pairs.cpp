@@ -1,11 +1,14 @@
 // Leaving two groups out of one fit (PairLoo) against refitting without both groups from scratch:
 // plain and absorbed-effect fits, balanced and unbalanced groups, effects that leave with the pair, and
 // the pairs it must refuse (a column only the pair has).
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "model/ols.hpp"
+#include "model/ols_detail.hpp"
 #include "model/ols_pairs.hpp"
 
 using namespace volperf::model;
@@ -107,6 +110,55 @@ TEST_CASE("leaving two groups out of one fit equals refitting without them", "[m
   SECTION("plain fit, unbalanced groups") { compare_all_pairs(make(7, 4, false, true, 2)); }
   SECTION("absorbed effects") { compare_all_pairs(make(7, 4, true, false, 3)); }
   SECTION("absorbed effects, unbalanced") { compare_all_pairs(make(8, 5, true, true, 4)); }
+  // Complete designs take the batched pair systems (four at a time, some lanes idle); one row per
+  // group the 2 x 2 ones.
+  SECTION("absorbed effects, many groups") { compare_all_pairs(make(14, 3, true, false, 7)); }
+  SECTION("one row per group") { compare_all_pairs(make(12, 1, false, false, 8)); }
+}
+
+// The batched solve of the complete-design path against the one-system solve the other paths use:
+// the same bits and the same refusals, for every rank up to 12 (the unrolled ranks and the general
+// one), systems near the identity (no inverse needed for the condition bound) and far from it.
+TEST_CASE("pair systems solved four at a time equal one at a time, bit for bit", "[model][ols]") {
+  using volperf::model::detail::solve_spd;
+  using volperf::model::detail::solve_spd_lanes;
+  constexpr int lanes = volperf::model::detail::spd_lanes;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int refused = 0, solved = 0;
+  for (int r = 1; r <= 12; ++r)
+    for (int trial = 0; trial < 12; ++trial) {
+      std::vector<double> m(std::size_t(r * r * lanes)), v(std::size_t(r * lanes)), z(std::size_t(r * lanes));
+      std::vector<Eigen::MatrixXd> single(lanes);
+      std::vector<Eigen::VectorXd> rhs(lanes);
+      for (int q = 0; q < lanes; ++q) {
+        const Eigen::MatrixXd a = Eigen::MatrixXd::NullaryExpr(r, r, [&] { return u(rng); });
+        Eigen::MatrixXd k = a * a.transpose();
+        // K's largest eigenvalue: small (trace below 1/2), large, 1 (singular) or above 1 (not PD).
+        const double top = std::array<double, 4>{0.02, 0.9, 1.0, 1.3}[std::size_t((trial + q) % 4)];
+        k *= top / Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k).eigenvalues().maxCoeff();
+        single[std::size_t(q)] = Eigen::MatrixXd::Identity(r, r) - k;
+        rhs[std::size_t(q)] = Eigen::VectorXd::NullaryExpr(r, [&] { return u(rng); });
+        for (int i = 0; i < r * r; ++i) m[std::size_t(i * lanes + q)] = single[std::size_t(q)].data()[i];
+        for (int i = 0; i < r; ++i) v[std::size_t(i * lanes + q)] = rhs[std::size_t(q)][i];
+      }
+      bool ok[lanes];
+      solve_spd_lanes(r, m.data(), v.data(), z.data(), ok);
+      for (int q = 0; q < lanes; ++q) {
+        Eigen::VectorXd one(r);
+        const bool single_ok = solve_spd(r, single[std::size_t(q)].data(), rhs[std::size_t(q)].data(), one.data());
+        INFO("rank " << r << " trial " << trial << " lane " << q);
+        REQUIRE(ok[q] == single_ok);
+        refused += !single_ok;
+        if (!single_ok) continue;
+        ++solved;
+        for (int i = 0; i < r; ++i) CHECK(z[std::size_t(i * lanes + q)] == one[i]);
+        const Eigen::VectorXd residual = single[std::size_t(q)] * one - rhs[std::size_t(q)];
+        CHECK(residual.norm() < 1e-9 * (1 + one.norm()));
+      }
+    }
+  CHECK(refused > 0);  // the comparison covers refusals too
+  CHECK(solved > 100);
 }
 
 TEST_CASE("an absorbed effect that leaves with the pair predicts nothing, the others are refits", "[model][ols]") {

@@ -18,6 +18,39 @@ TEST_CASE("median and MAD of odd and even samples", "[stats]") {
   CHECK(s.n == 5);
 }
 
+// Many values take a radix select instead of nth_element: the same order statistics, so exactly the
+// same median, for ties, infinities, negatives and both parities (a brute-force sort is the reference).
+TEST_CASE("the median of many values is the middle of their sorted order, exactly", "[stats]") {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  int compared = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> v(256 + std::size_t(rng() % 1500));
+    for (double& x : v) {
+      const double u = normal(rng);
+      switch (trial % 5) {
+        case 0: x = std::fabs(std::exp(0.15 * u) - 1); break;  // relative errors
+        case 1: x = std::round(3 * u) + 0.0; break;             // many ties (+0 only)
+        case 2: x = rng() % 10 ? std::fabs(u) : INFINITY; break;
+        case 3: x = rng() % 2 ? 1.0 : 2.0; break;               // two values
+        default: x = std::exp(30 * u) * (rng() % 3 ? 1 : -1);   // 26 decades, both signs
+      }
+    }
+    auto sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    const double expected = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    INFO("trial " << trial << ", " << n << " values");
+    CHECK(stats::median(v) == expected);
+    ++compared;
+  }
+  CHECK(compared == 400);
+  // NaN (no rank) and -0 take nth_element as before.
+  std::vector<double> signed_zero(300, 1.0);
+  for (std::size_t i = 0; i < 200; ++i) signed_zero[i] = -0.0;
+  CHECK(stats::median(signed_zero) == 0.0);
+}
+
 TEST_CASE("outliers are flagged, not dropped", "[stats]") {
   const std::vector<double> v = {10, 10.1, 9.9, 10.05, 9.95, 30};
   const auto flags = stats::outliers(v);
