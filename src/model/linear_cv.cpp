@@ -17,13 +17,11 @@
 
 namespace volperf::model {
 
-namespace {
-
 // One feature set fitted on all rows of the cross-validation: a PairLoo per part (per workload for
 // per-workload models, one otherwise) with its rows ordered by group, so that an inner group's rows
 // are adjacent, and what each outer fold's call would otherwise recompute from the rows: each fitted
 // row's group and measured time, and the scored rows without a fitted value.
-struct PairParts {
+struct LinearModel::PairParts {
   struct Fit {
     std::optional<PairLoo> loo;    // nullopt where no fit exists
     std::vector<int> group;        // by fitted row: its group (group_of; negative: never scored)
@@ -33,6 +31,9 @@ struct PairParts {
   std::vector<std::pair<int, double>> unfitted;    // group and time of the scored rows no fit predicts
   std::map<int, std::size_t> group_rows;           // rows of each group
 };
+
+namespace {
+
 std::string memo_key(const std::string& model, const std::vector<std::string>& features) {
   std::string key = "pair-loo\x1f" + model;
   for (const auto& f : features) key += '\x1f' + f;
@@ -53,6 +54,59 @@ std::vector<int> LinearModel::absorbed_ids(const Dataset& data, const std::vecto
     absorb.push_back(id);
   }
   return absorb;
+}
+
+// The shared fit of a feature set on every row of the cross-validation (made once, by the first fold
+// that asks).
+std::shared_ptr<const LinearModel::PairParts> LinearModel::pair_parts(const Dataset& data, const std::vector<std::string>& features,
+                                                    const FitContext& context) const {
+  return context.memo->get<PairParts>(memo_key(spec_.name, features), [&] {
+    const auto& all = *context.cv_rows;
+    const bool per_workload = spec_.pool == LinearSpec::Pool::PerWorkload;
+    auto columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
+    auto pp = std::make_shared<PairParts>();
+    std::vector<int> group(data.rows.size(), -1);
+    std::map<int, std::vector<std::size_t>> by_part;
+    for (std::size_t r : all) {
+      by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
+      ++pp->group_rows[group[r] = group_of(data, r, context)];
+    }
+    for (auto& [key, part_rows] : by_part) {
+      std::stable_sort(part_rows.begin(), part_rows.end(), [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+      auto& fit = pp->parts.emplace_back();
+      const Design design(features, data, part_rows);
+      const DesignData dd = build(design, data, part_rows, spec_.log_time, *columns);
+      const bool fitted = !dd.rows.empty() && (design.width() > 0 || !absorbing());
+      std::size_t k = 0;  // dd.rows keeps part_rows' order
+      for (std::size_t r : part_rows) {
+        const bool in_fit = k < dd.rows.size() && dd.rows[k] == r;
+        k += in_fit;
+        if (fitted && in_fit) continue;
+        if (group[r] >= 0) pp->unfitted.emplace_back(group[r], data.rows[r].time_ms);
+      }
+      if (!fitted) continue;
+      OlsOptions options;
+      if (absorbing()) options.absorb = absorbed_ids(data, dd.rows);
+      for (std::size_t r : dd.rows) fit.group.push_back(group[r]), fit.measured.push_back(data.rows[r].time_ms);
+      fit.loo.emplace(dd.x, dd.y, fit.group, options);
+    }
+    return std::shared_ptr<const PairParts>(std::move(pp));
+  });
+}
+
+bool LinearModel::adds_no_column(const Dataset& data, const std::vector<std::string>& features,
+                                 const FitContext& context) const {
+  if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0 || features.empty())
+    return false;
+  const std::vector<std::string> before(features.begin(), features.end() - 1);
+  if (absorbing() && before.empty()) return false;  // no fit to compare with
+  const auto with = pair_parts(data, features, context), without = pair_parts(data, before, context);
+  if (with->parts.size() != without->parts.size()) return false;
+  for (std::size_t k = 0; k < with->parts.size(); ++k) {
+    const auto &a = with->parts[k].loo, &b = without->parts[k].loo;
+    if (a.has_value() != b.has_value() || (a && (a->rank() != b->rank() || a->rows() != b->rows()))) return false;
+  }
+  return true;
 }
 
 double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>& rows,
@@ -86,37 +140,7 @@ bool LinearModel::pair_values(const Dataset& data, const std::vector<std::size_t
                               std::vector<double>& values, std::vector<double>& measured) const {
   if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0) return false;
   const auto& all = *context.cv_rows;
-  const bool per_workload = spec_.pool == LinearSpec::Pool::PerWorkload;
-  const auto shared = context.memo->get<PairParts>(memo_key(spec_.name, features), [&] {
-    auto columns = context.memo->get<FeatureColumns>("feature-columns", [&] { return std::make_shared<FeatureColumns>(data); });
-    auto pp = std::make_shared<PairParts>();
-    std::vector<int> group(data.rows.size(), -1);
-    std::map<int, std::vector<std::size_t>> by_part;
-    for (std::size_t r : all) {
-      by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
-      ++pp->group_rows[group[r] = group_of(data, r, context)];
-    }
-    for (auto& [key, part_rows] : by_part) {
-      std::stable_sort(part_rows.begin(), part_rows.end(), [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
-      auto& fit = pp->parts.emplace_back();
-      const Design design(features, data, part_rows);
-      const DesignData dd = build(design, data, part_rows, spec_.log_time, *columns);
-      const bool fitted = !dd.rows.empty() && (design.width() > 0 || !absorbing());
-      std::size_t k = 0;  // dd.rows keeps part_rows' order
-      for (std::size_t r : part_rows) {
-        const bool in_fit = k < dd.rows.size() && dd.rows[k] == r;
-        k += in_fit;
-        if (fitted && in_fit) continue;
-        if (group[r] >= 0) pp->unfitted.emplace_back(group[r], data.rows[r].time_ms);
-      }
-      if (!fitted) continue;
-      OlsOptions options;
-      if (absorbing()) options.absorb = absorbed_ids(data, dd.rows);
-      for (std::size_t r : dd.rows) fit.group.push_back(group[r]), fit.measured.push_back(data.rows[r].time_ms);
-      fit.loo.emplace(dd.x, dd.y, fit.group, options);
-    }
-    return std::shared_ptr<const PairParts>(std::move(pp));
-  });
+  const auto shared = pair_parts(data, features, context);
   // The rows must be the outer fold's training rows: all rows but those of the held-out group.
   const auto out = shared->group_rows.find(context.outer_group);
   if (rows.size() + (out == shared->group_rows.end() ? 0 : out->second) != all.size()) return false;

@@ -1,6 +1,7 @@
 #include "model/linear_model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/selection.hpp"
@@ -83,7 +84,13 @@ void LinearModel::fit(const Dataset& data, const std::vector<std::size_t>& rows,
   std::vector<std::string> features = spec_.mandatory;
   if (!spec_.candidates.empty())
     features = forward_select(spec_.mandatory, spec_.candidates,
-                              [&](const std::vector<std::string>& f) { return cv_score(data, rows, f, context); }, 6, 0.002,
+                              [&](const std::vector<std::string>& f) {
+                                // A redundant last feature scores as its prefix, which the path already
+                                // has; +inf instead picks the same path (forward_select's tie rule).
+                                return adds_no_column(data, f, context) ? std::numeric_limits<double>::infinity()
+                                                                        : cv_score(data, rows, f, context);
+                              },
+                              6, 0.002,
                               first_candidate(context, spec_.candidates.size()))
                    .features;
   std::shared_ptr<const FeatureColumns> columns;

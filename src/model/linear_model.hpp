@@ -65,6 +65,15 @@ class LinearModel : public Model {
   // (linear_cv.cpp); nullopt where that cannot answer every inner fold.
   std::optional<Held> pair_predictions(const Dataset& data, const std::vector<std::size_t>& rows,
                                        const std::vector<std::string>& features, const FitContext& context) const;
+  // The fit of a feature set on every row of the cross-validation that pair_values answers from
+  // (linear_cv.cpp), made once per cross-validation.
+  struct PairParts;
+  std::shared_ptr<const PairParts> pair_parts(const Dataset& data, const std::vector<std::string>& features,
+                                              const FitContext& context) const;
+  // Whether the last feature leaves the shared fit's column space (its rank, in every part) as the
+  // others span it: then the inner predictions, so the score, are those of the features before it, and
+  // forward selection need not score it (it cannot gain on them). False where that is not known.
+  bool adds_no_column(const Dataset& data, const std::vector<std::string>& features, const FitContext& context) const;
   // The same in the fitted space (log ms for log models; NaN: no prediction), in an order of its own
   // (the scores and intervals made of them do not depend on it). False as nullopt above.
   bool pair_values(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features,

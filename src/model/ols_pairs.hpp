@@ -32,6 +32,7 @@ class PairLoo {
   // The groups that have rows (ascending).
   const std::vector<int>& groups() const { return ids_; }
   Eigen::Index rows() const { return y_.size(); }
+  Eigen::Index rank() const { return rank_; }  // of the fit of all rows
 
  private:
   struct Group {
