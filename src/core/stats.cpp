@@ -107,13 +107,17 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
 }
 
+std::pair<std::size_t, std::size_t> conformal_ranks(std::size_t count, double coverage) {
+  const double n = double(count), tail = (1 - coverage) / 2;
+  // 1-based ranks; the small epsilon keeps (n + 1) t = 2 from landing at 1.9999... by rounding.
+  const double k = std::floor((n + 1) * tail + 1e-9), m = std::ceil((n + 1) * (1 - tail) - 1e-9);
+  return {std::size_t(std::clamp(k, 1.0, n)) - 1, std::size_t(std::clamp(m, 1.0, n)) - 1};
+}
+
 std::pair<double, double> conformal_band(const std::vector<double>& sorted, double coverage) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (sorted.empty()) return {nan, nan};
-  const double n = double(sorted.size()), tail = (1 - coverage) / 2;
-  // 1-based ranks; the small epsilon keeps (n + 1) t = 2 from landing at 1.9999... by rounding.
-  const double k = std::floor((n + 1) * tail + 1e-9), m = std::ceil((n + 1) * (1 - tail) - 1e-9);
-  const std::size_t lo = std::size_t(std::clamp(k, 1.0, n)) - 1, hi = std::size_t(std::clamp(m, 1.0, n)) - 1;
+  const auto [lo, hi] = conformal_ranks(sorted.size(), coverage);
   return {sorted[lo], sorted[hi]};
 }
 

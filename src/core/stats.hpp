@@ -25,6 +25,9 @@ double quantile(const std::vector<double>& sorted, double q);
 // an 80 % band from 10 errors); these ranks never do. Where n is too small for them the extremes are
 // returned (they cover (n - 1) / (n + 1)). NaNs for no values.
 std::pair<double, double> conformal_band(const std::vector<double>& sorted, double coverage);
+// The 0-based positions conformal_band reads in `count` sorted values (count > 0): values that are
+// only partitioned at these two (nth_element) give the same band as a full sort.
+std::pair<std::size_t, std::size_t> conformal_ranks(std::size_t count, double coverage);
 double mad(const std::vector<double>& values, double median);
 Summary summarize(const std::vector<double>& values);
 // 1 - RSS / TSS of `predicted` against `measured` (TSS about the measured mean, two passes); NaN for no

@@ -98,7 +98,12 @@ FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fo
       inner = model->inner_log_errors();
       if (inner.empty()) inner = plain_inner_errors(make, data, fold.train, c);
     }
-    std::sort(inner.begin(), inner.end());
+    // The band reads two order statistics of the inner errors: in place, not a sort of thousands.
+    if (!inner.empty()) {
+      const auto [lo, hi] = stats::conformal_ranks(inner.size(), interval_coverage);
+      std::nth_element(inner.begin(), inner.begin() + std::ptrdiff_t(hi), inner.end());
+      std::nth_element(inner.begin(), inner.begin() + std::ptrdiff_t(lo), inner.begin() + std::ptrdiff_t(hi));
+    }
   }
   out.info.fit_ms = ms_since(start);
   out.info.inner_errors = inner.size();
