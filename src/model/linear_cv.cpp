@@ -34,10 +34,12 @@ struct LinearModel::PairParts {
 
 namespace {
 
+// Features first: the memo's map compares keys of a hundred feature sets on every look-up, and they
+// differ there, not in the prefix they would otherwise share.
 std::string memo_key(const std::string& model, const std::vector<std::string>& features) {
-  std::string key = "pair-loo\x1f" + model;
-  for (const auto& f : features) key += '\x1f' + f;
-  return key;
+  std::string key;
+  for (const auto& f : features) key += f + '\x1f';
+  return key + "pair-loo\x1f" + model;
 }
 
 }  // namespace
@@ -114,13 +116,9 @@ double LinearModel::cv_score(const Dataset& data, const std::vector<std::size_t>
   if (!handles(context.selection) || (absorbing() && features.empty())) return std::numeric_limits<double>::infinity();
   // The shortcut's scores (most of a nested cross-validation's work): its values straight into
   // relative errors, without a Held per candidate feature set.
-  thread_local std::vector<double> values, measured;
-  if (pair_values(data, rows, features, context, values, measured)) {
-    if (values.empty()) return std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < values.size(); ++i)  // the values become their errors
-      values[i] = relative_error(spec_.log_time ? std::exp(values[i]) : values[i], measured[i]);
-    return stats::median(values);
-  }
+  thread_local std::vector<double> errors, unused;
+  if (pair_values(data, rows, features, context, errors, unused, true))
+    return errors.empty() ? std::numeric_limits<double>::infinity() : stats::median(errors);
   const Held held = cv_predictions(data, rows, features, context);
   return median_relative_error(held.predicted, held.measured);
 }
@@ -137,7 +135,7 @@ std::optional<LinearModel::Held> LinearModel::pair_predictions(const Dataset& da
 
 bool LinearModel::pair_values(const Dataset& data, const std::vector<std::size_t>& rows,
                               const std::vector<std::string>& features, const FitContext& context,
-                              std::vector<double>& values, std::vector<double>& measured) const {
+                              std::vector<double>& values, std::vector<double>& measured, bool errors) const {
   if (!context.memo || !context.cv_rows || context.exact_refits || context.outer_group < 0) return false;
   const auto& all = *context.cv_rows;
   const auto shared = pair_parts(data, features, context);
@@ -154,12 +152,20 @@ bool LinearModel::pair_values(const Dataset& data, const std::vector<std::size_t
     for (Eigen::Index k = 0; k < predicted.size(); ++k) {
       const int g = fit.group[std::size_t(k)];
       if (g < 0 || g == context.outer_group) continue;  // never held out, or the outer fold's
-      values.push_back(predicted[k]);
-      measured.push_back(fit.measured[std::size_t(k)]);
+      if (errors) {
+        const double p = predicted[k];
+        values.push_back(relative_error(spec_.log_time ? std::exp(p) : p, fit.measured[std::size_t(k)]));
+      } else {
+        values.push_back(predicted[k]);
+        measured.push_back(fit.measured[std::size_t(k)]);
+      }
     }
   }
-  for (const auto& [g, ms] : shared->unfitted)
-    if (g != context.outer_group) values.push_back(missing), measured.push_back(ms);
+  for (const auto& [g, ms] : shared->unfitted) {
+    if (g == context.outer_group) continue;
+    values.push_back(errors ? relative_error(missing, ms) : missing);
+    if (!errors) measured.push_back(ms);
+  }
   return true;
 }
 

@@ -76,8 +76,10 @@ class LinearModel : public Model {
   bool adds_no_column(const Dataset& data, const std::vector<std::string>& features, const FitContext& context) const;
   // The same in the fitted space (log ms for log models; NaN: no prediction), in an order of its own
   // (the scores and intervals made of them do not depend on it). False as nullopt above.
+  // errors: the values are the relative errors instead (measured stays empty), for cv_score.
   bool pair_values(const Dataset& data, const std::vector<std::size_t>& rows, const std::vector<std::string>& features,
-                   const FitContext& context, std::vector<double>& values, std::vector<double>& measured) const;
+                   const FitContext& context, std::vector<double>& values, std::vector<double>& measured,
+                   bool errors = false) const;
   std::optional<Part> fit_part(const Dataset& data, const std::vector<std::size_t>& rows,
                                const std::vector<std::string>& features, const FeatureColumns* columns) const;
   // fit_features with feature values from shared columns (null: derived by name).
