@@ -114,16 +114,14 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
         xz[std::size_t(g)] = weight_[g] * (sum + ed[g]);
       }
       const auto& u = group_u_[std::size_t(k)];
-      const std::size_t rows = e.rows.size();
-      held.assign(rows, 0.0);
-      for (int j = 0; j < ri; ++j) {
-        const double* col = u.data() + j * Index(rows);
-        const double zj = zk[j];
-        for (std::size_t p = 0; p < rows; ++p) held[p] += col[p] * zj;
-      }
-      for (std::size_t p = 0; p < rows; ++p) {
-        const Index i = e.rows[p];
-        predictions[i] = y_[i] - (c_tilde_[i] + xz[std::size_t(e.slot[p])] + held[p]);
+      const Index rows = Index(e.rows.size());
+      held.resize(std::size_t(rows));
+      Eigen::Map<Eigen::VectorXd> h(held.data(), rows);  // u~ z, a column at a time (packets, no call)
+      h.noalias() = u.col(0) * zk[0];
+      for (int j = 1; j < ri; ++j) h.noalias() += u.col(j) * zk[j];
+      for (Index p = 0; p < rows; ++p) {
+        const Index i = e.rows[std::size_t(p)];
+        predictions[i] = y_[i] - (c_tilde_[i] + xz[std::size_t(e.slot[std::size_t(p)])] + h[p]);
       }
     }
   }
