@@ -117,8 +117,8 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
       const Index rows = Index(e.rows.size());
       held.resize(std::size_t(rows));
       Eigen::Map<Eigen::VectorXd> h(held.data(), rows);  // u~ z, a column at a time (packets, no call)
-      h.noalias() = u.col(0) * zk[0];
-      for (int j = 1; j < ri; ++j) h.noalias() += u.col(j) * zk[j];
+      h.setZero();
+      for (int j = 0; j < ri; ++j) h.noalias() += u.col(j) * zk[j];
       for (Index p = 0; p < rows; ++p) {
         const Index i = e.rows[std::size_t(p)];
         predictions[i] = y_[i] - (c_tilde_[i] + xz[std::size_t(e.slot[std::size_t(p)])] + h[p]);

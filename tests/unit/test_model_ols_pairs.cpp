@@ -114,6 +114,12 @@ TEST_CASE("leaving two groups out of one fit equals refitting without them", "[m
   // group the 2 x 2 ones.
   SECTION("absorbed effects, many groups") { compare_all_pairs(make(14, 3, true, false, 7)); }
   SECTION("one row per group") { compare_all_pairs(make(12, 1, false, false, 8)); }
+  SECTION("absorbed effects and only a column they absorb (rank 0)") {
+    // As a constant 'gpu' term on GPU-only data: the effect means are the whole fit.
+    Data d = make(9, 4, true, false, 9);
+    d.x = d.x.col(0).unaryExpr([](double) { return 2.0; }).eval();
+    compare_all_pairs(d);
+  }
 }
 
 // The batched solve of the complete-design path against the one-system solve the other paths use:
