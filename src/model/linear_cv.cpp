@@ -6,7 +6,6 @@
 // fold's predictions come from leaving the outer and the inner group out of that one fit. An outer
 // fold the shortcut cannot answer (a pair pins a coefficient down) falls back to one fit of its
 // training rows and the leave-one-group-out identity, and exact_refits to refits from scratch.
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,9 +17,10 @@
 namespace volperf::model {
 
 // One feature set fitted on all rows of the cross-validation: a PairLoo per part (per workload for
-// per-workload models, one otherwise) with its rows ordered by group, so that an inner group's rows
-// are adjacent, and what each outer fold's call would otherwise recompute from the rows: each fitted
-// row's group and measured time, and the scored rows without a fitted value.
+// per-workload models, one otherwise), and what each outer fold's call would otherwise recompute from
+// the rows: each fitted row's group and measured time, and the scored rows without a fitted value.
+// The rows keep their order: a design with exactly repeated columns (gpu * log_bw and log_bw on
+// GPU-only data) gets its rank from rounding, which another order would change.
 struct LinearModel::PairParts {
   struct Fit {
     std::optional<PairLoo> loo;    // nullopt where no fit exists
@@ -73,8 +73,7 @@ std::shared_ptr<const LinearModel::PairParts> LinearModel::pair_parts(const Data
       by_part[per_workload ? data.rows[r].workload : -1].push_back(r);
       ++pp->group_rows[group[r] = group_of(data, r, context)];
     }
-    for (auto& [key, part_rows] : by_part) {
-      std::stable_sort(part_rows.begin(), part_rows.end(), [&](std::size_t a, std::size_t b) { return group[a] < group[b]; });
+    for (const auto& [key, part_rows] : by_part) {
       auto& fit = pp->parts.emplace_back();
       const Design design(features, data, part_rows);
       const DesignData dd = build(design, data, part_rows, spec_.log_time, *columns);

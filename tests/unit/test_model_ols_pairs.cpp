@@ -120,6 +120,14 @@ TEST_CASE("leaving two groups out of one fit equals refitting without them", "[m
     d.x = d.x.col(0).unaryExpr([](double) { return 2.0; }).eval();
     compare_all_pairs(d);
   }
+  SECTION("absorbed effects, a constant and a repeated column (rank below the width)") {
+    // As pooled-loglog-bw's gpu, gpu*log_bw and log_bw on GPU-only data.
+    Data d = make(9, 4, true, false, 10);
+    const Eigen::VectorXd a = d.x.col(0);
+    d.x.col(1) = a;
+    d.x.col(2).setConstant(1.0);
+    compare_all_pairs(d);
+  }
 }
 
 // The batched solve of the complete-design path against the one-system solve the other paths use:
