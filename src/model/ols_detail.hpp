@@ -41,10 +41,12 @@ std::vector<std::string> diagnose(const Eigen::MatrixXd& x, const Problem& probl
                                   const std::vector<std::string>& names, double condition_number);
 
 // PairLoo's r x r systems: up to this rank on the stack (wider fits are refitted by its callers), and
-// their solve, which refuses a reciprocal condition that may be below 1e-8 (ols_pairs.cpp).
+// their solve, which refuses a reciprocal condition that may be below pair_pinned (ols_pair_solve.cpp).
 constexpr int pair_max_rank = 32;
+// As in ols_loo.cpp: a reciprocal condition below this means the pair pins a coefficient down.
+constexpr double pair_pinned = 1e-8;
 bool solve_spd(int r, const double* m, const double* v, double* z);
-// The same for spd_lanes systems at once, interleaved (ols_pairs.cpp), with solve_spd's answer per system.
+// The same for spd_lanes systems at once, interleaved (ols_pair_solve.cpp), with solve_spd's answer per system.
 constexpr int spd_lanes = 4;
 void solve_spd_lanes(int r, const double* m, const double* v, double* z, bool* ok);
 
