@@ -32,6 +32,7 @@ class PairLoo {
   // The groups that have rows (ascending).
   const std::vector<int>& groups() const { return ids_; }
   Eigen::Index rows() const { return y_.size(); }
+  Eigen::Index rank() const { return rank_; }  // of the fit of all rows
 
  private:
   struct Group {
@@ -48,11 +49,14 @@ class PairLoo {
   bool pair(const Group& outer, const Group& inner, Eigen::VectorXd& predictions) const;
   bool complete_all(const Group& outer, Eigen::VectorXd& predictions) const;
   void prepare_complete();
-  bool single_rows(const Group* outer, const Group& inner, Eigen::VectorXd& predictions) const;
+  int index_of(int id) const;  // into groups_ or single_row_, -1 where absent
+  bool single_row(Eigen::Index row, Eigen::VectorXd& predictions) const;
+  bool single_rows(Eigen::Index outer_row, Eigen::Index row, double hoe, Eigen::VectorXd& predictions) const;
 
   Eigen::Index rank_ = 0;
   bool absorbing_ = false;
   bool single_rows_ = true;  // every group one row and no absorbed effects: 2 x 2 systems
+  std::vector<Eigen::Index> single_row_;  // then each group's row, in group order (and no groups_)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> q1_;  // rows of the thin Q
   Eigen::VectorXd y_, residual_, hat_;  // hat_: each row's hat value (its Q row's squared norm)
   std::vector<int> absorbed_rows_;  // rows of each absorbed effect
@@ -66,8 +70,8 @@ class PairLoo {
   std::vector<Eigen::MatrixXd> a_;               // per group: gram + X W X^T
   std::vector<Eigen::VectorXd> b_;               // per group: ue + X W E
   Eigen::MatrixXd xt_, eall_;                    // effects x (groups * r): X^T side by side; effects x groups: E
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u_tilde_;  // u + w x of its group
   Eigen::VectorXd c_tilde_;                      // e + w E of its group
+  std::vector<Eigen::MatrixXd> group_u_;         // per group: u + w x of its rows (rows x r)
 };
 
 }  // namespace volperf::model

@@ -21,7 +21,7 @@ void PairLoo::prepare_complete() {
   }
   xt_.resize(t, f * r);
   eall_.resize(t, f);
-  u_tilde_ = q1_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u_tilde = q1_;  // u + w x of its group
   c_tilde_ = residual_;
   for (Index k = 0; k < f; ++k) {
     const Group& g = groups_[std::size_t(k)];
@@ -33,9 +33,17 @@ void PairLoo::prepare_complete() {
     eall_.col(k) = e;
     for (std::size_t m = 0; m < g.rows.size(); ++m) {
       const Index i = g.rows[m], j = g.slot[m];
-      u_tilde_.row(i) += weight_[j] * x.col(j).transpose();
+      u_tilde.row(i) += weight_[j] * x.col(j).transpose();
       c_tilde_[i] += weight_[j] * e[j];
     }
+  }
+  // Each group's rows of u~ side by side (rows x r, column-major): a group's held-out residuals are
+  // one matrix-vector product instead of a chain of dot products over rows scattered through q1_.
+  group_u_.resize(groups_.size());
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    const Group& g = groups_[k];
+    group_u_[k].resize(Index(g.rows.size()), r);
+    for (std::size_t m = 0; m < g.rows.size(); ++m) group_u_[k].row(Index(m)) = u_tilde.row(g.rows[m]);
   }
   complete_ = true;
 }
@@ -52,33 +60,69 @@ bool PairLoo::complete_all(const Group& d, Eigen::VectorXd& predictions) const {
   const Eigen::MatrixXd cross = y * xt_;                                     // r x (groups r)
   const Eigen::MatrixXd yv = y * eall_;                                      // r x groups
   const Eigen::VectorXd xw = xt_.transpose() * weight_.cwiseProduct(ed);   // groups r
-  double m[detail::pair_max_rank * detail::pair_max_rank], v[detail::pair_max_rank], z[detail::pair_max_rank], xdz[4096];
-  std::vector<double> xdz_big;
-  double* xz = xdz;
-  if (t > 4096) xdz_big.resize(std::size_t(t)), xz = xdz_big.data();
+  // The systems of up to spd_lanes inner groups are solved side by side.
+  constexpr int lanes = detail::spd_lanes;
   const int ri = int(r);
-  for (Index k = 0; k < Index(groups_.size()); ++k) {
-    if (k == k_d) continue;
-    const Group& e = groups_[std::size_t(k)];
-    const double* ad = a_[std::size_t(k_d)].data();
-    const double* ae = a_[std::size_t(k)].data();
-    const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
-    for (int j = 0; j < ri; ++j) {
-      v[j] = b_[std::size_t(k_d)][j] + b_[std::size_t(k)][j] + yv(j, k) + xw[k * r + j];
-      for (int i = j; i < ri; ++i) m[i + j * ri] = (i == j) - ad[i + j * ri] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+  double m[detail::pair_max_rank * detail::pair_max_rank * lanes], v[detail::pair_max_rank * lanes],
+      z[detail::pair_max_rank * lanes], zk[detail::pair_max_rank];
+  bool ok[lanes];
+  Index batch[lanes];
+  thread_local std::vector<double> xz, held, base;  // base: I - A_d and b_d, shared by every pair of d
+  xz.resize(std::size_t(t));
+  base.resize(std::size_t(r * r + r));
+  const double* ad = a_[std::size_t(k_d)].data();
+  for (int j = 0; j < ri; ++j) {
+    base[std::size_t(r * r + j)] = b_[std::size_t(k_d)][j];
+    for (int i = j; i < ri; ++i) base[std::size_t(i + j * ri)] = (i == j) - ad[i + j * ri];
+  }
+  const double* bd = base.data() + r * r;
+  for (Index next = 0; next < Index(groups_.size());) {
+    int used = 0;
+    for (; used < lanes && next < Index(groups_.size()); ++next)
+      if (next != k_d) batch[used++] = next;
+    for (int q = 0; q < lanes; ++q) {
+      if (q >= used) {  // an idle lane: the identity
+        for (int j = 0; j < ri; ++j) {
+          v[j * lanes + q] = 0;
+          for (int i = j; i < ri; ++i) m[(i + j * ri) * lanes + q] = i == j;
+        }
+        continue;
+      }
+      const Index k = batch[q];
+      const double* ae = a_[std::size_t(k)].data();
+      const double* be = b_[std::size_t(k)].data();
+      const double* c = cross.data() + k * r * r;  // C(i, j) = c[i + j r]
+      const double* y_k = yv.data() + k * r;
+      const double* x_k = xw.data() + k * r;
+      for (int j = 0; j < ri; ++j) {
+        v[j * lanes + q] = bd[j] + be[j] + y_k[j] + x_k[j];
+        for (int i = j; i < ri; ++i)
+          m[(i + j * ri) * lanes + q] = base[std::size_t(i + j * ri)] - ae[i + j * ri] - c[i + j * ri] - c[j + i * ri];
+      }
     }
-    if (!detail::solve_spd(ri, m, v, z)) return false;
-    for (Index g = 0; g < t; ++g) {
-      double sum = ed[g];
-      for (int q = 0; q < ri; ++q) sum += xd(q, g) * z[q];
-      xz[g] = weight_[g] * sum;
-    }
-    for (std::size_t q = 0; q < e.rows.size(); ++q) {
-      const Index i = e.rows[q];
-      const double* u = u_tilde_.row(i).data();
-      double held_out = c_tilde_[i] + xz[e.slot[q]];
-      for (int p = 0; p < ri; ++p) held_out += u[p] * z[p];
-      predictions[i] = y_[i] - held_out;
+    detail::solve_spd_lanes(ri, m, v, z, ok);
+    for (int q = 0; q < used; ++q) {
+      if (!ok[q]) return false;
+      const Index k = batch[q];
+      const Group& e = groups_[std::size_t(k)];
+      for (int j = 0; j < ri; ++j) zk[j] = z[j * lanes + q];
+      // Plain loops: at these sizes (a few terms, a group's rows) a general matrix-vector product
+      // spends more on its set-up than on the arithmetic.
+      for (Index g = 0; g < t; ++g) {
+        double sum = 0;
+        for (int j = 0; j < ri; ++j) sum += xd(j, g) * zk[j];
+        xz[std::size_t(g)] = weight_[g] * (sum + ed[g]);
+      }
+      const auto& u = group_u_[std::size_t(k)];
+      const Index rows = Index(e.rows.size());
+      held.resize(std::size_t(rows));
+      Eigen::Map<Eigen::VectorXd> h(held.data(), rows);  // u~ z, a column at a time (packets, no call)
+      h.setZero();
+      for (int j = 0; j < ri; ++j) h.noalias() += u.col(j) * zk[j];
+      for (Index p = 0; p < rows; ++p) {
+        const Index i = e.rows[std::size_t(p)];
+        predictions[i] = y_[i] - (c_tilde_[i] + xz[std::size_t(e.slot[std::size_t(p)])] + h[p]);
+      }
     }
   }
   return true;
