@@ -2,8 +2,10 @@
 # Split-frame prediction against measurement, leave one volume out (a benchmark: it collects for minutes and
 # needs the shared volumes and `volperf render --split`, the render half of issue 19).
 # For every real volume of the shared folder (bench_volumes.sh, generated ones left out):
-#   1. collect it alone into its own database (once, kept in $work);
-#   2. merge the other volumes' databases: the held-out volume is never in the data its prediction rests on;
+#   1. collect every volume in one collection, timed together (once, kept in $work; ALONE=1: each volume in
+#      a collection of its own, one after another, as before the collector interleaved volumes);
+#   2. a copy of that database without the held-out volume (ALONE=1: the other volumes' databases merged):
+#      the held-out volume is never in the data its prediction rests on;
 #   3. predict with `plan --volume V --gpus N --json` for N in $SPLITS: each part's time on the measured
 #      OpenCL device (split.options[].parts[].predicted_ms), the slowest part and the imbalance (slowest / mean);
 #   4. measure with `render V --split N --json` on every configuration of the collected sequence (the frames
@@ -14,7 +16,7 @@
 #      model's (the model is a GPU interconnect's, PoCL composites in host memory, so it is stated, not scored).
 # PREDICT_ONLY=1 stops after step 3 and prints the predictions (runs without the render half).
 #   tests/bench/split_validate.sh   env: VOLPERF, BENCH_DIR, VOLPERF_SHARED, IMAGE (256x256), BUDGET_MS (100),
-#                                   ROUNDS (2), SPLITS ("2 4 8"), FRAMES (3 timed frames per configuration), NO_LOCK
+#                                   ROUNDS (2), SPLITS ("2 4 8"), FRAMES (3 timed frames per configuration), NO_LOCK, ALONE
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 volperf=${VOLPERF:-$root/build/volperf}
@@ -38,32 +40,58 @@ fi
 if [ -z "${NO_LOCK:-}" ]; then exec 9>/tmp/volperf-bench.lock; flock 9; fi
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg); ${#real[@]} volumes, image $image, splits $splits"
 name_of() { basename "$1" .nhdr; }
-for v in "${real[@]}"; do
-  one=$work/one_$(name_of "$v").sqlite
-  [ -f "$one" ] || "$volperf" --db "$one" --quiet collect --volumes "$v" --image "$image" --budget-ms "$budget" \
-    --rounds "$rounds" --min-reps 3
-done
+collect_args=(--image "$image" --budget-ms "$budget" --rounds "$rounds" --min-reps 3)
+if [ -n "${ALONE:-}" ]; then  # each volume in a collection of its own, one after another
+  for v in "${real[@]}"; do
+    one=$work/one_$(name_of "$v").sqlite
+    [ -f "$one" ] || "$volperf" --db "$one" --quiet collect --volumes "$v" "${collect_args[@]}"
+  done
+else  # one collection of every volume, timed together (collect/interleave.hpp)
+  [ -f "$work/all.sqlite" ] || "$volperf" --db "$work/all.sqlite" --quiet collect --volumes "${real[@]}" "${collect_args[@]}"
+fi
 for v in "${real[@]}"; do
   name=$(name_of "$v")
-  others=()
-  for o in "${real[@]}"; do [ "$o" = "$v" ] || others+=("$work/one_$(name_of "$o").sqlite"); done
   lovo=$work/lovo_$name.sqlite
   rm -f "$lovo"
-  "$volperf" --db "$lovo" --quiet merge "${others[@]}"
+  if [ -n "${ALONE:-}" ]; then
+    source_db=$work/one_$name.sqlite
+    others=()
+    for o in "${real[@]}"; do [ "$o" = "$v" ] || others+=("$work/one_$(name_of "$o").sqlite"); done
+    "$volperf" --db "$lovo" --quiet merge "${others[@]}"
+  else
+    # The collection without the held-out volume: every row that names it deleted (a copy; the benchmark's
+    # own surgery, not a volperf command).
+    source_db=$work/all.sqlite
+    cp "$source_db" "$lovo"
+    python3 - "$lovo" "$name" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+db.execute("PRAGMA foreign_keys = ON")
+(vid,) = db.execute("SELECT volume_id FROM volume WHERE name = ?", (sys.argv[2],)).fetchone()
+tables = [t for (t,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")
+          if t != "volume" and any(c[1] == "volume_id" for c in db.execute(f"PRAGMA table_info({t})"))]
+for t in tables:
+    db.execute(f"DELETE FROM {t} WHERE volume_id = ?", (vid,))
+db.execute("DELETE FROM volume WHERE volume_id = ?", (vid,))
+db.commit()
+PY
+    "$volperf" --db "$lovo" --quiet db check >/dev/null
+  fi
   for n in $splits; do
     "$volperf" --db "$lovo" --json plan --volume "$v" --gpus "$n" --image "$image" >"$work/pred_${name}_$n.json"
   done
   [ -n "${PREDICT_ONLY:-}" ] && continue
   # The collected sequence as render options, one line per configuration (transfer functions as CSV files).
-  python3 - "$work/one_$name.sqlite" "$work/tf_$name" >"$work/configs_$name.txt" <<'PY'
+  python3 - "$source_db" "$work/tf_$name" "$name" >"$work/configs_$name.txt" <<'PY'
 import json, os, sqlite3, sys
-db, tf_dir = sys.argv[1], sys.argv[2]
+db, tf_dir, volume = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(tf_dir, exist_ok=True)
 # With each configuration the kernel the collection timed it with (the probe chose it once per volume; a
 # render of its own would probe again and may choose another).
 rows = sqlite3.connect(f"file:{db}?mode=ro", uri=True).execute(
     "SELECT c.configuration_id, c.params, r.kernel_variant, r.volume_path FROM configuration c "
-    "JOIN config_result r USING (configuration_id) WHERE r.status = 'ok' ORDER BY c.configuration_id").fetchall()
+    "JOIN config_result r USING (configuration_id) JOIN volume v USING (volume_id) "
+    "WHERE r.status = 'ok' AND v.name = ? ORDER BY c.configuration_id", (volume,)).fetchall()
 for cid, params, variant, path in rows:
     p = json.loads(params)
     tf = f"{tf_dir}/tf_{cid}.csv"
