@@ -46,6 +46,9 @@ struct BenchResult {
   bool ok() const { return status == "ok"; }
 };
 
+// Status ok and the statistics of `samples` (the median is the value); the result keeps the samples.
+void set_ok(BenchResult& result, std::vector<double> samples);
+
 struct BenchReport {
   nlohmann::json device;  // device::to_json of the measured device
   std::vector<BenchResult> results;

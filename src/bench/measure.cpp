@@ -7,6 +7,18 @@
 #include "core/stats.hpp"
 
 namespace volperf::bench {
+
+void set_ok(BenchResult& r, std::vector<double> samples) {
+  const auto summary = stats::summarize(samples);
+  r.status = "ok";
+  r.value = summary.median;
+  r.min = summary.min;
+  r.max = summary.max;
+  r.mad = summary.mad;
+  r.cv = summary.cv;
+  r.n = summary.n;
+  r.samples = std::move(samples);
+}
 namespace {
 
 struct Launch {
@@ -58,15 +70,7 @@ void run_batch(Benchmark& b, device::Session& session, const Settings& s, BenchR
     r.reason = wrong;
     return;
   }
-  const auto summary = stats::summarize(values);
-  r.status = "ok";
-  r.value = summary.median;
-  r.min = summary.min;
-  r.max = summary.max;
-  r.mad = summary.mad;
-  r.cv = summary.cv;
-  r.n = summary.n;
-  r.samples = std::move(values);
+  set_ok(r, std::move(values));
 }
 
 }  // namespace

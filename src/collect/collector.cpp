@@ -107,14 +107,14 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
                 render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
       // Once per run, with the first volume timed: the fixed cost of a frame that takes no sample.
       if (!store::has_measurement(db, *run.run_id, store::empty_frame_metric)) {
-        const store::MeasurementRow empty = time_empty_frame(*tv->renderer, run.sequence.front(), run.timing);
-        store::insert_measurement(db, *run.run_id, device_id, empty);
+        const bench::BenchResult empty = time_empty_frame(*tv->renderer, run.sequence.front(), run.timing);
+        bench::store_result(db, *run.run_id, device_id, empty);
         if (empty.value) {
           char ms[32];
           std::snprintf(ms, sizeof ms, "%.3f", *empty.value);
           log::info(info.name + ": empty frame " + ms + " ms (launch and whole-image pass, no sample)");
         } else {
-          log::warn(info.name + ": empty frame not measured: " + empty.reason.value_or("?"));
+          log::warn(info.name + ": empty frame not measured: " + empty.reason);
         }
       }
       const auto finished = store::stored_sequence_numbers(db, *run.run_id, tv->pv.volume_id);

@@ -3,17 +3,15 @@
 #include <algorithm>
 #include <chrono>
 
-#include <nlohmann/json.hpp>
-
 #include "core/error.hpp"
 #include "device/opencl.hpp"
 #include "render/split.hpp"
 
 namespace volperf::collect {
 
-store::MeasurementRow time_empty_frame(render::Renderer& renderer, const scene::RenderConfig& config,
-                                       const TimingOptions& o) {
-  store::MeasurementRow row;
+bench::BenchResult time_empty_frame(render::Renderer& renderer, const scene::RenderConfig& config,
+                                    const TimingOptions& o) {
+  bench::BenchResult row;
   row.metric = store::empty_frame_metric;
   row.unit = "ms";
   row.timer = "device";
@@ -50,16 +48,7 @@ store::MeasurementRow time_empty_frame(render::Renderer& renderer, const scene::
     row.reason = e.what();
     return row;
   }
-  const stats::Summary s = stats::summarize(ms);
-  row.status = "ok";
-  row.value = s.median;
-  row.min_value = s.min;
-  row.max_value = s.max;
-  row.mad = s.mad;
-  row.cv = s.cv;
-  row.n = std::int64_t(ms.size());
-  row.high_variance = s.cv > 0.05;
-  row.samples_json = nlohmann::json(ms).dump();
+  bench::set_ok(row, std::move(ms));
   return row;
 }
 

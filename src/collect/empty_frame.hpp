@@ -4,6 +4,7 @@
 // what a split part costs beyond its work (plan/split_step.cpp): each whole-volume frame pays it once,
 // together with its work, so the work model fitted on them cannot separate it. Measured once per collect
 // run, at the run's image, and stored as store::empty_frame_metric.
+#include "bench/bench.hpp"
 #include "collect/timing.hpp"
 #include "store/measurements.hpp"
 
@@ -11,8 +12,9 @@ namespace volperf::collect {
 
 // Warm-up frames (the first builds the split kernel), then frames until both `budget_ms` and `min_reps`
 // (at least 10) are reached, then one counted frame that must show no sample. An OpenCL or runtime error,
-// an invalid image or a sample makes a row with status "failed" and its reason: the collection goes on.
-store::MeasurementRow time_empty_frame(render::Renderer& renderer, const scene::RenderConfig& config,
-                                       const TimingOptions& options);
+// an invalid image or a sample makes a result with status "failed" and its reason: the collection goes
+// on. Stored like a micro-benchmark's result (bench::store_result), in ms.
+bench::BenchResult time_empty_frame(render::Renderer& renderer, const scene::RenderConfig& config,
+                                    const TimingOptions& options);
 
 }  // namespace volperf::collect
