@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+#include <set>
 #include <utility>
 
 #include "bench/bench.hpp"
@@ -25,7 +25,6 @@
 #include "render/rounds.hpp"
 #include "store/records.hpp"
 #include "store/results.hpp"
-#include "store/measurements.hpp"
 #include "store/runs.hpp"
 #include "store/volumes.hpp"
 #include "volume/io.hpp"
@@ -85,13 +84,17 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
   // Volumes that are not finished, in groups timed together: every round visits each configuration of every
   // volume in the group, so a spell of load (another process on the host) touches every volume a little
   // instead of one volume entirely (collect/interleave.hpp).
-  std::vector<std::size_t> unfinished;
-  std::vector<std::uint64_t> unfinished_bytes;
-  for (std::size_t vi = 0; vi < run.volumes.size(); ++vi)
-    if (store::stored_sequence_numbers(db, *run.run_id, run.volumes[vi].volume_id).size() < run.sequence.size()) {
-      unfinished.push_back(vi);
-      unfinished_bytes.push_back(store::volume_storage_bytes(db, run.volumes[vi].volume_id));
-    }
+  std::vector<std::size_t> unfinished;                    // indices in run.volumes
+  std::vector<std::set<int>> finished;                     // each one's stored sequence positions
+  std::vector<std::uint64_t> unfinished_bytes;             // and the device bytes of its voxels
+  for (std::size_t vi = 0; vi < run.volumes.size(); ++vi) {
+    auto stored = store::stored_sequence_numbers(db, *run.run_id, run.volumes[vi].volume_id);
+    if (stored.size() == run.sequence.size()) continue;
+    const volume::Header h = volume::read_header(run.volumes[vi].path);
+    unfinished.push_back(vi);
+    finished.push_back(std::move(stored));
+    unfinished_bytes.push_back(std::uint64_t(h.dims[0]) * h.dims[1] * h.dims[2] * volume::storage_bytes_per_voxel(h.type));
+  }
   for (const auto& group : interleave_groups(unfinished_bytes, interleave_limit_bytes(info.global_mem_bytes))) {
     if (interrupted()) break;
     std::vector<std::unique_ptr<TimedVolume>> members;
@@ -105,21 +108,10 @@ RunOutcome run_device(const store::Database& db, const device::DeviceInfo& info,
       const render::PathChoice choice = render::probe_paths(*tv->renderer, run.sequence.front());
       log::info(info.name + " | " + tv->pv.name + ": " + (choice.packet ? "packet" : "scalar") + " kernel, " +
                 render::to_string(choice.path) + " volume path (probe " + choice.to_json()["probe"].dump() + ")");
-      // Once per run, with the first volume timed: the fixed cost of a frame that takes no sample.
-      if (!store::has_measurement(db, *run.run_id, store::empty_frame_metric)) {
-        const bench::BenchResult empty = time_empty_frame(*tv->renderer, run.sequence.front(), run.timing);
-        bench::store_result(db, *run.run_id, device_id, empty);
-        if (empty.value) {
-          char ms[32];
-          std::snprintf(ms, sizeof ms, "%.3f", *empty.value);
-          log::info(info.name + ": empty frame " + ms + " ms (launch and whole-image pass, no sample)");
-        } else {
-          log::warn(info.name + ": empty frame not measured: " + empty.reason);
-        }
-      }
-      const auto finished = store::stored_sequence_numbers(db, *run.run_id, tv->pv.volume_id);
+      // The fixed cost of a frame that takes no sample, once per run.
+      store_empty_frame_once(db, *run.run_id, device_id, info.name, *tv->renderer, run.sequence.front(), run.timing);
       for (std::size_t seq = 0; seq < run.sequence.size(); ++seq)
-        if (!finished.count(int(seq))) tv->pending.push_back(seq);
+        if (!finished[g].count(int(seq))) tv->pending.push_back(seq);
       tv->timings.resize(run.sequence.size());
       // With --split, each configuration is also rendered split right after its last slice (schema 13).
       if (run.split > 0) tv->splitter = std::make_unique<SplitTimer>(*tv->renderer, tv->volume, run.split, run.sequence);

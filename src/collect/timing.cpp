@@ -17,9 +17,9 @@ ConfigTiming failed(std::string reason) {
   return t;
 }
 
-// Runs `step`; an OpenCL or runtime error fails the configuration instead of the collection.
-template <class Step>
-void guarded(ConfigTiming& t, Step step) {
+}  // namespace
+
+void guarded(ConfigTiming& t, const std::function<void()>& step) {
   if (!t.ok) return;
   try {
     step();
@@ -31,24 +31,23 @@ void guarded(ConfigTiming& t, Step step) {
   }
 }
 
-}  // namespace
-
-void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& t) {
+void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& t,
+             const render::RenderOptions& options) {
   guarded(t, [&] {
     for (int i = 0; i < frames && t.ok; ++i) {
-      const auto frame = renderer.render(config);
+      const auto frame = renderer.render(config, options);
       if (!frame.valid) t = failed("invalid frame in warm-up: " + frame.invalid_reason);
     }
   });
 }
 
 void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, double budget_ms, int min_reps,
-                int max_reps, ConfigTiming& t) {
+                int max_reps, ConfigTiming& t, const render::RenderOptions& options) {
   guarded(t, [&] {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     for (int n = 1;; ++n) {
-      const auto frame = renderer.render(config);
+      const auto frame = renderer.render(config, options);
       if (!frame.valid) {
         t = failed("invalid frame: " + frame.invalid_reason);
         return;

@@ -3,6 +3,7 @@
 // repetition count are reached; a frame with a kernel error or a NaN image fails the configuration
 // (stored as failed, never as a time).
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,10 +41,15 @@ ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderC
 // The same in steps, for timing in rounds: warm-up frames, then slices of `budget_ms` / `min_reps` each
 // (call once per round), then the counters frame and the summary. A failed step marks `timing` failed
 // and later steps leave it alone.
-void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& timing);
+// `options`: how each frame is rendered (the empty frame goes through a part view, collect/empty_frame.hpp).
+void warm_up(render::Renderer& renderer, const scene::RenderConfig& config, int frames, ConfigTiming& timing,
+             const render::RenderOptions& options = {});
 void time_slice(render::Renderer& renderer, const scene::RenderConfig& config, double budget_ms, int min_reps,
-                int max_reps, ConfigTiming& timing);
+                int max_reps, ConfigTiming& timing, const render::RenderOptions& options = {});
 void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config, ConfigTiming& timing);
+// Runs `step` unless `timing` failed already; an OpenCL or runtime error fails `timing` instead of the
+// collection (the guard of every step above).
+void guarded(ConfigTiming& timing, const std::function<void()>& step);
 
 // The configuration, its result and its samples (and its split frame, when given) in one transaction.
 void store_configuration(const store::Database& db, std::int64_t run_id, std::int64_t volume_id, int seq,

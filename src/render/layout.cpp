@@ -51,7 +51,7 @@ VolumePath parse_volume_path(const std::string& t) {
 }
 
 int bytes_per_voxel(VolumePath p, volume::ValueType storage) {
-  const int stored = storage == volume::ValueType::UInt8 ? 1 : 2;
+  const int stored = int(volume::storage_bytes_per_voxel(storage));
   return p == VolumePath::Pairs ? 2 * stored : stored;
 }
 

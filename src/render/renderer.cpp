@@ -298,7 +298,7 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
     if (c.ess) {
       std::vector<std::uint8_t> touched(grid.count());
       q.enqueueReadBuffer(touched_buffer_, CL_TRUE, 0, touched.size(), touched.data());
-      fc.working_set_bytes = scene::working_set_bytes(grid, touched, v.storage == volume::ValueType::UInt8 ? 1 : 2);
+      fc.working_set_bytes = scene::working_set_bytes(grid, touched, int(volume::storage_bytes_per_voxel(v.storage)));
     }
     r.counters = fc;
   }

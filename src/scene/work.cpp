@@ -43,7 +43,7 @@ WorkEstimate estimate_placed_work(const volume::Volume& source, const std::vecto
   std::map<int, Level> levels;
   std::map<std::string, std::vector<std::uint8_t>> visibility;
   std::vector<std::uint8_t> touched;
-  const int voxel_bytes = source.storage == volume::ValueType::UInt8 ? 1 : 2;
+  const int voxel_bytes = int(volume::storage_bytes_per_voxel(source.storage));
   for (const RenderConfig& c : frames) {
     validate(c);
     Level& lv = levels[c.downsample];

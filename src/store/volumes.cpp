@@ -68,11 +68,4 @@ std::vector<VolumeRow> list_volumes(const Database& db) {
   return rows;
 }
 
-std::uint64_t volume_storage_bytes(const Database& db, std::int64_t volume_id) {
-  Statement s = db.prepare(
-      "SELECT dim_x * dim_y * dim_z * (CASE WHEN bits = 8 THEN 1 ELSE 2 END) FROM volume WHERE volume_id = ?");
-  s.bind_all(volume_id);
-  return s.step() ? std::uint64_t(s.int64(0)) : 0;
-}
-
 }  // namespace volperf::store

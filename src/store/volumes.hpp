@@ -47,8 +47,4 @@ struct VolumeRow : VolumeFile {
 };
 std::vector<VolumeRow> list_volumes(const Database& db);
 
-// The bytes a device holds for the volume's voxels (1 per uint8 voxel, 2 per uint16 or float voxel: the
-// renderer stores float data as 16 bits); 0 for an unknown id.
-std::uint64_t volume_storage_bytes(const Database& db, std::int64_t volume_id);
-
 }  // namespace volperf::store

@@ -12,6 +12,9 @@ namespace volperf::volume {
 enum class ValueType { UInt8, UInt16, Float32 };
 std::string to_string(ValueType type);  // "uint8", "uint16", "float"
 unsigned bits_of(ValueType type);       // 8, 16, 32
+// Bytes per voxel of the compact representation a device holds for data of type `source`: 1 for uint8,
+// 2 for uint16 and for float (mapped to 16 bits when read).
+inline unsigned storage_bytes_per_voxel(ValueType source) { return source == ValueType::UInt8 ? 1 : 2; }
 unsigned bytes_of(ValueType type);      // 1, 2, 4
 // "uint8"/"uchar", "uint16"/"ushort", "float"/"float32"; nullopt for anything else.
 std::optional<ValueType> parse_value_type(const std::string& name);
@@ -45,7 +48,7 @@ struct Volume {
     return storage == ValueType::UInt8 ? data8[i] * (1.0f / 255.0f) : data16[i] * (1.0f / 65535.0f);
   }
   // Bytes of the compact representation uploaded to a device.
-  std::uint64_t storage_bytes() const { return voxel_count() * (storage == ValueType::UInt8 ? 1 : 2); }
+  std::uint64_t storage_bytes() const { return voxel_count() * storage_bytes_per_voxel(storage); }
 };
 
 }  // namespace volperf::volume
