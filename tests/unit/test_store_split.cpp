@@ -74,6 +74,15 @@ void check_same(const std::vector<store::SplitResult>& a, const std::vector<stor
   }
 }
 
+// A real `collect --split 2` of `volumes` (" a.nhdr b.nhdr") at 24x24, as quick as the collector allows.
+void collect_split_2(const std::string& db, const std::string& volumes, int configs) {
+  const auto r = test::run_volperf("--db " + db + " collect --volumes" + volumes + " --configs " + std::to_string(configs) +
+                                   " --image 24x24 --budget-ms 0 --min-reps 2 --max-reps 2 --rounds 1 --warmup 0"
+                                   " --no-bench --split 2");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+}
+
 }  // namespace
 
 TEST_CASE("split rows: written and read back field for field, a split of no stored result is refused", "[store][split]") {
@@ -170,11 +179,7 @@ TEST_CASE("collect --split stores each configuration's split beside its whole-fr
   setenv("VOLPERF_LOCK_DIR", dir.path().c_str(), 1);
   const auto vol = volume::write_volume_set(volume::generate("phantom", {24, 24, 20}, 3), dir.path().string(), "phantom").nhdr;
   const auto db_path = dir.file("c.sqlite");
-  const auto r = test::run_volperf("--json --db " + db_path + " collect --volumes " + vol +
-                                   " --configs 3 --image 24x24 --budget-ms 0 --min-reps 2 --max-reps 2 --rounds 1"
-                                   " --warmup 0 --no-bench --split 2");
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
+  collect_split_2(db_path, " " + vol, 3);
   auto db = store::Database::open(db_path, {.create = false, .read_only = true});
   const auto splits = store::split_results(db);
   REQUIRE(splits.size() == 3);
@@ -209,11 +214,7 @@ TEST_CASE("report summary compares each volume's split frames with the work mode
     vols += " " + volume::write_volume_set(volume::generate(kind, {24, 24, 20}, std::uint64_t(seed++)),
                                            dir.path().string(), kind).nhdr;
   const auto db_path = dir.file("c.sqlite");
-  const auto r = test::run_volperf("--db " + db_path + " collect --volumes" + vols +
-                                   " --configs 4 --image 24x24 --budget-ms 0 --min-reps 2 --max-reps 2 --rounds 1"
-                                   " --warmup 0 --no-bench --split 2");
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
+  collect_split_2(db_path, vols, 4);
   REQUIRE(test::run_volperf("--db " + db_path + " report summary --format json --out " + dir.file("out")).exit_code == 0);
   const auto j = nlohmann::json::parse(test::read_file(dir.file("out/summary.json")));
   REQUIRE(j["splits"].size() == 3);  // one per volume: one device, one N
