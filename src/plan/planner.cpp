@@ -1,7 +1,5 @@
 #include "plan/planner.hpp"
 
-#include "store/work.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -83,8 +83,8 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
           // As the plan predicts a part (plan/split_step.hpp): its work, and the measured empty frame.
           const model::Workload one = part_workload(part, whole, s->seq);
           const double work = fit->predict_ms(*device, one);
-          ms.push_back(parts > 1 ? part_time_ms(work, fit->predict_ms(*device, without_work(one)), device->empty_frame_ms)
-                                 : work);
+          ms.push_back(part_time_ms(std::size_t(parts), work, fit->predict_ms(*device, without_work(one)),
+                                    device->empty_frame_ms));
         }
         if (ms.empty() || !std::all_of(ms.begin(), ms.end(), [](double x) { return x > 0; })) continue;
         const double top = *std::max_element(ms.begin(), ms.end());

@@ -11,8 +11,8 @@
 
 namespace volperf::plan {
 
-double part_time_ms(double work_ms, double no_work_ms, double empty_frame_ms) {
-  if (!std::isfinite(work_ms) || !std::isfinite(empty_frame_ms)) return work_ms;
+double part_time_ms(std::size_t parts, double work_ms, double no_work_ms, double empty_frame_ms) {
+  if (parts <= 1 || !std::isfinite(work_ms) || !std::isfinite(empty_frame_ms)) return work_ms;
   // No time for no work is a launch term of 0 (rates are >= 0, so the model is never below it).
   const double launch = std::isfinite(no_work_ms) ? no_work_ms : 0.0;
   return std::max(0.0, work_ms - launch) + empty_frame_ms;
@@ -64,7 +64,7 @@ VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const s
       DeviceTime& t = steps[p].times[d];
       if (!(t.ms > 0)) continue;
       if (parts.size() > 1 && std::isfinite(empty)) {
-        t.ms = part_time_ms(t.ms, no_work[d].ms, empty);
+        t.ms = part_time_ms(parts.size(), t.ms, no_work[d].ms, empty);
         t.how += "; the measured empty frame (" + ms3(empty) + " ms) in place of the fitted launch (" +
                  ms3(std::isfinite(no_work[d].ms) ? no_work[d].ms : 0.0) + " ms)";
       }

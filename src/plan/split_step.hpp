@@ -2,6 +2,7 @@
 // Step 1 of a split plan: every part's time on every measured device from its estimated work (the same
 // work model and fit as one volume, plan/work_stage.hpp), and the slowest part per device, since a
 // sort-last frame waits for its slowest part before it composites.
+#include <cstddef>
 #include <vector>
 
 #include "plan/planner.hpp"
@@ -14,8 +15,9 @@ namespace volperf::plan {
 // cannot separate them from the work: its own time for no work (its launch term) was 0.00-0.12 ms where
 // parts without a sample took 0.25-0.45 ms on PoCL. So a part's time is the model's time for its work
 // less the model's time for no work, plus the device's measured empty frame (store::empty_frame_metric),
-// where it has one; without one, the model's time as it is.
-double part_time_ms(double work_ms, double no_work_ms, double empty_frame_ms);
+// where it has one; without one, the model's time as it is. One part is the whole volume, whose own frames
+// the launch term was fitted on: its time stays the model's.
+double part_time_ms(std::size_t parts, double work_ms, double no_work_ms, double empty_frame_ms);
 // `w` with no rays, samples or bricks (in its mean and in every frame): what the model charges for nothing.
 model::Workload without_work(model::Workload w);
 

@@ -175,7 +175,8 @@ std::string split_guide() {
   return "Each configuration collected with --split N was also rendered as N kd parts, one after another on the "
          "same device. Slowest part and imbalance (slowest / mean part) are means over the configurations; the "
          "prediction is the work model's from each part's counted work, fitted without the volume (unseen "
-         "volume). Compositing ran in host memory and is not what the planner's interconnect term models.";
+         "volume), with the device's measured empty frame as each part's fixed cost where it has one. "
+         "Compositing ran in host memory and is not what the planner's interconnect term models.";
 }
 
 }  // namespace volperf::report
