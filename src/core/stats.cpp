@@ -114,6 +114,13 @@ std::pair<std::size_t, std::size_t> conformal_ranks(std::size_t count, double co
   return {std::size_t(std::clamp(k, 1.0, n)) - 1, std::size_t(std::clamp(m, 1.0, n)) - 1};
 }
 
+void partition_for_conformal_band(std::vector<double>& values, double coverage) {
+  if (values.empty()) return;
+  const auto [lo, hi] = conformal_ranks(values.size(), coverage);
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(hi), values.end());
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(lo), values.begin() + std::ptrdiff_t(hi));
+}
+
 std::pair<double, double> conformal_band(const std::vector<double>& sorted, double coverage) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (sorted.empty()) return {nan, nan};

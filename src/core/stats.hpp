@@ -28,6 +28,9 @@ std::pair<double, double> conformal_band(const std::vector<double>& sorted, doub
 // The 0-based positions conformal_band reads in `count` sorted values (count > 0): values that are
 // only partitioned at these two (nth_element) give the same band as a full sort.
 std::pair<std::size_t, std::size_t> conformal_ranks(std::size_t count, double coverage);
+// Partitions `values` in place at those two positions (no full sort), so that conformal_band(values,
+// coverage) gives the band of the sorted values; nothing for no values.
+void partition_for_conformal_band(std::vector<double>& values, double coverage);
 double mad(const std::vector<double>& values, double median);
 Summary summarize(const std::vector<double>& values);
 // 1 - RSS / TSS of `predicted` against `measured` (TSS about the measured mean, two passes); NaN for no

@@ -99,11 +99,7 @@ FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fo
       if (inner.empty()) inner = plain_inner_errors(make, data, fold.train, c);
     }
     // The band reads two order statistics of the inner errors: in place, not a sort of thousands.
-    if (!inner.empty()) {
-      const auto [lo, hi] = stats::conformal_ranks(inner.size(), interval_coverage);
-      std::nth_element(inner.begin(), inner.begin() + std::ptrdiff_t(hi), inner.end());
-      std::nth_element(inner.begin(), inner.begin() + std::ptrdiff_t(lo), inner.begin() + std::ptrdiff_t(hi));
-    }
+    stats::partition_for_conformal_band(inner, interval_coverage);
   }
   out.info.fit_ms = ms_since(start);
   out.info.inner_errors = inner.size();

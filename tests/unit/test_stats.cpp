@@ -100,3 +100,21 @@ TEST_CASE("conformal band: an 80 % band from 10 errors holds a new error at leas
   CHECK(coverage >= 0.8);
   CHECK(interpolated < 0.70);
 }
+
+TEST_CASE("conformal band: values partitioned in place give the band of the sorted values", "[stats]") {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> error(0.0, 0.3);
+  for (std::size_t n : {1u, 2u, 9u, 10u, 57u, 4000u})
+    for (double coverage : {0.5, 0.8, 0.95}) {
+      INFO(n << " values, coverage " << coverage);
+      std::vector<double> values(n);
+      for (double& v : values) v = error(rng);
+      std::vector<double> sorted = values;
+      std::sort(sorted.begin(), sorted.end());
+      volperf::stats::partition_for_conformal_band(values, coverage);
+      CHECK(volperf::stats::conformal_band(values, coverage) == volperf::stats::conformal_band(sorted, coverage));
+    }
+  std::vector<double> none;
+  volperf::stats::partition_for_conformal_band(none, 0.8);
+  CHECK(none.empty());
+}
