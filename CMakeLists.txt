@@ -7,6 +7,15 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# Unity batches of eight sources: including CLI11, Catch2 and nlohmann-json costs 2-6 s in every translation
+# unit, which was most of a cold build on CI's two cores (1,543 s of compile CPU before, 537 s after). Names in
+# anonymous namespaces must therefore be unique within a module (a clash fails the build). Configure with
+# -DVOLPERF_UNITY_BUILD=OFF for quick incremental builds while editing.
+option(VOLPERF_UNITY_BUILD "Compile each module in batches of eight sources" ON)
+if(VOLPERF_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 find_package(SQLite3 REQUIRED)
 find_package(OpenCL REQUIRED)
@@ -29,6 +38,8 @@ add_custom_target(volperf_git_revision
           -P ${CMAKE_SOURCE_DIR}/cmake/GitRevision.cmake
   BYPRODUCTS ${VOLPERF_GIT_REVISION_CPP}
   COMMENT "Recording the git revision" VERBATIM)
+# Outside the unity batches: it changes with every commit, and should not recompile the batch beside it.
+set_source_files_properties(${VOLPERF_GIT_REVISION_CPP} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
 # Kernels, migrations and the GPU catalog are compiled into the binary so an installed volperf never reads

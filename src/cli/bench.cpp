@@ -108,7 +108,7 @@ void run_bench(Globals& g, const BenchCliOptions& o) {
   if (g.json) print_json(documents.size() == 1 ? documents[0] : nlohmann::json{{"devices", documents}});
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_bench(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<BenchCliOptions>();
   CLI::App* cmd = parent.add_subcommand("bench", "Measure bandwidth, FP32 FLOPS and launch latency per device");
   cmd->add_option("--device", o->device, "device selector: P:D, index, fingerprint prefix, name substring or 'all'");
@@ -120,7 +120,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_bench(g, *o); });
 }
 
-VOLPERF_COMMAND("bench", setup);
+VOLPERF_COMMAND("bench", setup_bench);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -85,7 +85,7 @@ void run_catalog(const Globals& g, const CatalogOptions& o) {
             (path ? "catalog " + *path : "embedded catalog (" + std::string(plan::embedded_catalog) + ")"));
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_catalog(CLI::App& parent, Globals& g) {
   auto opts = std::make_shared<CatalogOptions>();
   CLI::App* cmd = parent.add_subcommand("catalog", "List the GPU catalog the planner recommends from");
   cmd->add_option("--search", opts->search, "words that must all occur in vendor, name or architecture");
@@ -94,7 +94,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, opts] { run_catalog(g, *opts); });
 }
 
-VOLPERF_COMMAND("catalog", setup);
+VOLPERF_COMMAND("catalog", setup_catalog);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -74,7 +74,7 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   }
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_collect(CLI::App& parent, Globals& g) {
   auto c = std::make_shared<CollectCli>();
   auto& o = c->options;
   CLI::App* cmd = parent.add_subcommand(
@@ -104,7 +104,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, c, cmd] { run_collect(g, *c, cmd); });
 }
 
-VOLPERF_COMMAND("collect", setup);
+VOLPERF_COMMAND("collect", setup_collect);
 
 }  // namespace
 }  // namespace volperf::cli

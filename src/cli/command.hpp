@@ -43,7 +43,7 @@ struct Registrar {
 #define VOLPERF_CONCAT_INNER(a, b) a##b
 #define VOLPERF_CONCAT(a, b) VOLPERF_CONCAT_INNER(a, b)
 #define VOLPERF_COMMAND(name, setup) \
-  static const ::volperf::cli::Registrar VOLPERF_CONCAT(volperf_command_, __LINE__)(name, setup)
+  static const ::volperf::cli::Registrar VOLPERF_CONCAT(volperf_command_, __COUNTER__)(name, setup)
 
 // Prints a JSON document on stdout with the top-level "schema_version" field every --json output has.
 void print_json(nlohmann::json document);

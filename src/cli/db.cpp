@@ -57,7 +57,7 @@ void run_check(Globals& g) {
   if (!result.problems.empty()) g.exit_code = exit_code(ErrorKind::Database);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_db(CLI::App& parent, Globals& g) {
   CLI::App* db = parent.add_subcommand("db", "Create, describe and verify the performance database");
   db->require_subcommand(1, 1);
   db->add_subcommand("init", "Create the database (or migrate it to this version's schema)")
@@ -67,7 +67,7 @@ void setup(CLI::App& parent, Globals& g) {
       ->callback([&g] { run_check(g); });
 }
 
-VOLPERF_COMMAND("db", setup);
+VOLPERF_COMMAND("db", setup_db);
 
 }  // namespace
 }  // namespace volperf::cli

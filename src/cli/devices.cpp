@@ -92,14 +92,14 @@ void run_devices(const Globals& g, const DevicesOptions& o) {
     throw Error(ErrorKind::NoDevice, "no OpenCL device passed the probe kernel; check the driver installation");
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_devices(CLI::App& parent, Globals& g) {
   auto opts = std::make_shared<DevicesOptions>();
   CLI::App* cmd = parent.add_subcommand("devices", "List OpenCL platforms and devices with derived core counts");
   cmd->add_flag("--check", opts->check, "also compile and run a probe kernel on each device");
   cmd->callback([&g, opts] { run_devices(g, *opts); });
 }
 
-VOLPERF_COMMAND("devices", setup);
+VOLPERF_COMMAND("devices", setup_devices);
 
 }  // namespace
 }  // namespace volperf::cli

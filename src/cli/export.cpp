@@ -102,7 +102,7 @@ void run_export(const Globals& g, ExportOptions o, bool format_given) {
   output::write_file(o.out, text);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_export(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* cmd = parent.add_subcommand("export", "Write averages, configurations, samples, devices, measurements, "
                                                   "runs or external timings as CSV or JSON");
@@ -113,7 +113,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o, cmd] { run_export(g, *o, cmd->count("--format") > 0); });
 }
 
-VOLPERF_COMMAND("export", setup);
+VOLPERF_COMMAND("export", setup_export);
 
 }  // namespace
 }  // namespace volperf::cli

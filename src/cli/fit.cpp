@@ -83,7 +83,7 @@ void run_fit(const Globals& g, FitOptions o) {
   for (const auto& w : fit.warnings) log::warn(o.csv + ": " + w);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_fit(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<FitOptions>();
   CLI::App* cmd = parent.add_subcommand("fit", "Ordinary least squares on CSV columns, with rank and conditioning");
   cmd->add_option("--csv", o->csv, "input table (header row, comma-separated, RFC 4180)")->required();
@@ -96,7 +96,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_fit(g, *o); });
 }
 
-VOLPERF_COMMAND("fit", setup);
+VOLPERF_COMMAND("fit", setup_fit);
 
 }  // namespace
 }  // namespace volperf::cli

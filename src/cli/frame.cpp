@@ -243,7 +243,7 @@ void refit_frame(const Globals& g, FrameOptions o) {
   print_text(o, r, "(refit from " + g.db_path + ")", uuid, settings);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_frame(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<FrameOptions>();
   CLI::App* cmd = parent.add_subcommand("frame", "Predict the next frame's time from cheap per-frame features (thesis 3.2)");
   auto* volume = cmd->add_option("--volume", o->volume, "volume file (.dat, .nhdr, .nrrd)");
@@ -282,7 +282,7 @@ void setup(CLI::App& parent, Globals& g) {
   });
 }
 
-VOLPERF_COMMAND("frame", setup);
+VOLPERF_COMMAND("frame", setup_frame);
 
 }  // namespace
 }  // namespace volperf::cli

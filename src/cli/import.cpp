@@ -42,7 +42,7 @@ void run_import(const Globals& g, const ImportOptions& o) {
               data.source.c_str(), g.db_path.c_str());
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_import(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<ImportOptions>();
   CLI::App* cmd = parent.add_subcommand("import", "Import external device specifications and timings (all or nothing)");
   cmd->add_option("--devices", o->devices,
@@ -61,7 +61,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_import(g, *o); });
 }
 
-VOLPERF_COMMAND("import", setup);
+VOLPERF_COMMAND("import", setup_import);
 
 }  // namespace
 }  // namespace volperf::cli

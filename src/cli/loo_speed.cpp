@@ -118,7 +118,7 @@ void run(const Globals& g, const LooSpeedOptions& o) {
   if (g.json) print_json(out);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_loo_speed(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<LooSpeedOptions>();
   // Not a micro-benchmark of bench/: the speed of the models' leave-one-out shortcuts.
   CLI::App* cmd = parent.add_subcommand("loo-speed", "Speed of the leave-one-out shortcuts on synthetic data");
@@ -132,7 +132,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run(g, *o); });
 }
 
-VOLPERF_COMMAND("loo-speed", setup);
+VOLPERF_COMMAND("loo-speed", setup_loo_speed);
 
 }  // namespace
 }  // namespace volperf::cli

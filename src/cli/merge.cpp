@@ -26,7 +26,7 @@ void run_merge(const Globals& g, const std::vector<std::string>& sources) {
     table.print();
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_merge(CLI::App& parent, Globals& g) {
   auto sources = std::make_shared<std::vector<std::string>>();
   CLI::App* cmd = parent.add_subcommand(
       "merge", "Merge databases of other machines into --db (idempotent; keyed by UUIDs and fingerprints)");
@@ -34,7 +34,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, sources] { run_merge(g, *sources); });
 }
 
-VOLPERF_COMMAND("merge", setup);
+VOLPERF_COMMAND("merge", setup_merge);
 
 }  // namespace
 }  // namespace volperf::cli

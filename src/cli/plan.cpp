@@ -190,7 +190,7 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
   for (const auto& w : result.warnings) log::warn(w);
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_plan(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* cmd = parent.add_subcommand(
       "plan", "Which GPUs render a volume at a frame rate: every catalog GPU and measured device ranked by predicted "
@@ -218,7 +218,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0, cmd->count("--gpus") > 0); });
 }
 
-VOLPERF_COMMAND("plan", setup);
+VOLPERF_COMMAND("plan", setup_plan);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -231,7 +231,7 @@ void run_sweep(const Globals& g, const RenderOptions& o, render::Renderer& rende
   t.print();
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_render(CLI::App& parent, Globals& g) {
   auto o = std::make_shared<RenderOptions>();
   auto& c = o->config;
   CLI::App* cmd = parent.add_subcommand("render", "Render a volume with the OpenCL ray caster and time it");
@@ -276,7 +276,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->callback([&g, o] { run_render(g, *o); });
 }
 
-VOLPERF_COMMAND("render", setup);
+VOLPERF_COMMAND("render", setup_render);
 
 }  // namespace
 }  // namespace volperf::cli

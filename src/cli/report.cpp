@@ -162,7 +162,7 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
   cmd->callback([&g, o, scheme] { run_report(g, *o, scheme); });
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_report(CLI::App& parent, Globals& g) {
   CLI::App* report = parent.add_subcommand("report", "Reports: the collection (summary) and the models' cross-validated accuracy (logo, lovo)");
   report->require_subcommand(1, 1);
   add_scheme(report, g, "logo", "Leave one GPU out: how well each model predicts an unseen GPU", model::Scheme::UnseenGpu);
@@ -175,7 +175,7 @@ void setup(CLI::App& parent, Globals& g) {
   add_summary(report, g);
 }
 
-VOLPERF_COMMAND("report", setup);
+VOLPERF_COMMAND("report", setup_report);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -247,7 +247,7 @@ void run_list(const Globals& g) {
   table.print();
 }
 
-void setup(CLI::App& parent, Globals& g) {
+void setup_volumes(CLI::App& parent, Globals& g) {
   CLI::App* cmd = parent.add_subcommand("volumes", "Inspect, generate and store volume data sets");
   cmd->require_subcommand(1, 1);
 
@@ -284,7 +284,7 @@ void setup(CLI::App& parent, Globals& g) {
   cmd->add_subcommand("list", "Volumes in the database with their statistics")->callback([&g] { run_list(g); });
 }
 
-VOLPERF_COMMAND("volumes", setup);
+VOLPERF_COMMAND("volumes", setup_volumes);
 
 }  // namespace
 }  // namespace volperf::cli

@@ -14,7 +14,7 @@ namespace {
 
 using svg::escape;
 
-const char* style = R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+const char* report_css = R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:1em 0;font-size:13px}th,td{border:1px solid #ccc;padding:3px 8px}
 td.n{text-align:right}th{background:#f3f3f3}details{margin:.5em 0}figure{margin:1.5em 0}
 figcaption{font-size:13px;color:#555;max-width:760px}.note{color:#555;font-size:13px})";
@@ -158,7 +158,7 @@ void detail_tables(std::ostringstream& s, const Report& r) {
 std::string to_html(const Report& r) {
   std::ostringstream s;
   s << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(title(r))
-    << "</title><style>" << style << "</style></head><body>\n<h1>" << escape(title(r)) << "</h1>\n";
+    << "</title><style>" << report_css << "</style></head><body>\n<h1>" << escape(title(r)) << "</h1>\n";
   s << "<p class=note>" << r.data->devices.size() << " devices, " << r.data->workloads.size() << " workloads, "
     << r.data->rows.size() << " timings from " << escape(r.database) << (r.filter.empty() ? "" : " (" + escape(r.filter) + ")")
     << ". Generated " << escape(r.generated_at) << " by volperf " << escape(r.tool_version) << ".</p>\n<p>"

@@ -6,7 +6,7 @@
 namespace volperf::report {
 namespace {
 
-std::string join(const std::vector<std::string>& items) {
+std::string comma_list_or_none(const std::vector<std::string>& items) {
   std::string s;
   for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
   return s.empty() ? "(none)" : s;
@@ -26,7 +26,7 @@ std::string to_markdown(const Report& r) {
   for (const auto& dev : d.devices) vendors.insert(dev.vendor);
   std::ostringstream s;
   s << "# " << title(r) << "\n\n";
-  s << "Data: " << d.devices.size() << " devices (" << join({vendors.begin(), vendors.end()}) << "), "
+  s << "Data: " << d.devices.size() << " devices (" << comma_list_or_none({vendors.begin(), vendors.end()}) << "), "
     << d.workloads.size() << " workloads, " << d.rows.size() << " timings from `" << r.database << "`"
     << (r.filter.empty() ? "" : " (" + r.filter + ")") << ". Generated " << r.generated_at << " by volperf "
     << r.tool_version << ".\n\n" << how_to_read(r) << "\n\n";
@@ -49,13 +49,13 @@ std::string to_markdown(const Report& r) {
   }
   if (const auto* best = r.best()) s << "\nBest model: **" << best->summary.model << "**.\n";
   if (!r.not_applicable.empty())
-    s << "\nNot applicable to this question (their form cannot predict it): " << join(r.not_applicable) << ".\n";
+    s << "\nNot applicable to this question (their form cannot predict it): " << comma_list_or_none(r.not_applicable) << ".\n";
 
   s << "\n## Features kept per fold\n\n| model | held out | kept features | train R^2 | test R^2 | median rel. error |\n"
        "|---|---|---|---:|---:|---:|\n";
   for (const auto& v : r.validations)
     for (const auto& f : v.folds)
-      s << "| " << v.summary.model << " | " << cell(f.held_out) << " | " << cell(join(f.kept)) << " | "
+      s << "| " << v.summary.model << " | " << cell(f.held_out) << " | " << cell(comma_list_or_none(f.kept)) << " | "
         << fixed(f.train_r2, 3) << " | " << fixed(f.test_r2, 3) << " | " << percent(f.median_rel_error) << " |\n";
 
   if (!r.ablation.empty()) {

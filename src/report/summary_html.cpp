@@ -12,13 +12,13 @@ namespace {
 
 using svg::escape;
 
-const char* style = R"(body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}
+const char* summary_css = R"(body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:1em 0;font-size:13px}th,td{border:1px solid #ccc;padding:3px 8px}
 td.n{text-align:right}th{background:#f3f3f3}figure{margin:1.5em 0;overflow-x:auto}
 figcaption{font-size:13px;color:#555;max-width:900px}.note{color:#555;font-size:13px}
 .warn{background:#fff4e0;border-left:4px solid #E69F00;padding:.5em 1em})";
 
-std::string join(const std::vector<std::string>& items) {
+std::string comma_list(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
   return out;
@@ -46,7 +46,7 @@ void figure(std::ostringstream& s, const std::string& attributes, const std::str
 std::string summary_html(const Summary& r) {
   std::ostringstream s;
   const char* title = "volperf collection report";
-  s << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << title << "</title><style>" << style
+  s << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << title << "</title><style>" << summary_css
     << "</style></head><body>\n<h1>" << title << "</h1>\n<p>" << escape(collection_summary(r)) << "</p>\n"
     << "<p class=note>Database " << escape(r.database) << (r.filter.empty() ? "" : " (" + escape(r.filter) + ")")
     << ". Generated " << escape(r.generated_at) << " by volperf " << escape(r.tool_version) << ".</p>\n<p>"
@@ -66,7 +66,7 @@ std::string summary_html(const Summary& r) {
     figure(s, "class=\"volume-plot\" id=\"fig-volume-" + std::to_string(index++) + "\"", svg::render(comparison_chart(r, c)),
            "Measured (first bar) and held-out predictions of " + c.volume +
                "; a negative bar is a negative predicted time, a known weakness of the thesis's linear model." +
-               (c.silent.empty() ? "" : " No prediction here from: " + join(c.silent) + "."));
+               (c.silent.empty() ? "" : " No prediction here from: " + comma_list(c.silent) + "."));
   }
 
   s << "<h2>Relative error per GPU</h2>\n";

@@ -66,14 +66,14 @@ std::vector<CollectedAverage> collected_averages(const Database& db, std::option
   return out;
 }
 
-std::vector<ExternalTiming> external_timings(const Database& db, const std::optional<std::string>& source) {
+std::vector<StoredExternalTiming> external_timings(const Database& db, const std::optional<std::string>& source) {
   Statement s = db.prepare(R"(
     SELECT src.name, t.device_id, t.workload, t.workload_bytes, t.time_ms
     FROM external_timing t JOIN external_source src USING (source_id)
     WHERE ?1 IS NULL OR src.name = ?1
     ORDER BY src.name, t.workload, t.device_id)");
   s.bind(1, source);
-  std::vector<ExternalTiming> out;
+  std::vector<StoredExternalTiming> out;
   while (s.step()) out.push_back({s.text(0), s.int64(1), s.text(2), s.real_or_null(3), s.real(4)});
   return out;
 }

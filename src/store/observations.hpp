@@ -47,14 +47,14 @@ std::vector<CollectedAverage> collected_averages(const Database& db, std::option
                                                  double default_pixels);
 
 // Imported timings, of one source or of all; ordered by source, workload, device id.
-struct ExternalTiming {
+struct StoredExternalTiming {
   std::string source;
   std::int64_t device_id = 0;
   std::string workload;
   std::optional<double> workload_bytes;
   double time_ms = 0;
 };
-std::vector<ExternalTiming> external_timings(const Database& db, const std::optional<std::string>& source);
+std::vector<StoredExternalTiming> external_timings(const Database& db, const std::optional<std::string>& source);
 
 // The image size (pixels) most collect runs used; none without a run that records one.
 std::optional<double> most_common_collect_pixels(const Database& db);

@@ -66,7 +66,7 @@ std::vector<std::string> dump(const std::string& path, const std::string& table)
   return rows;
 }
 
-std::map<std::string, std::int64_t> counts(const std::string& path) { return test::table_counts_of(path); }
+std::map<std::string, std::int64_t> counts_of(const std::string& path) { return test::table_counts_of(path); }
 
 }  // namespace
 
@@ -121,11 +121,11 @@ TEST_CASE("a volperf frame run merges with every frame, feature and model, mergi
       INFO(table);
       CHECK(dump(target, table) == dump(source, table));
     }
-    const auto once = counts(target);
+    const auto once = counts_of(target);
     const auto again = run_volperf("--json --db " + target + " merge " + source);
     REQUIRE(again.exit_code == 0);
     CHECK(nlohmann::json::parse(again.out)["merged"][0]["runs_skipped"] == 1);
-    CHECK(counts(target) == once);
+    CHECK(counts_of(target) == once);
     CHECK(dump(target, "frame_feature") == dump(source, "frame_feature"));
   }
   // The merged database alone refits the run's model.

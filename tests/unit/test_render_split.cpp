@@ -21,17 +21,17 @@ namespace {
 // unsplit image.
 constexpr double kRmse = test::kRmseTrilinear;
 
-struct Case {
+struct SplitCase {
   Mode mode;
   int packet;  // 0: one ray per work-item; 16: SIMD packets (iso has only the first)
   bool shading = false;
 };
 
-const Case kCases[] = {{Mode::Dvr, 16}, {Mode::Dvr, 0}, {Mode::Dvr, 16, true}, {Mode::Dvr, 0, true},
+const SplitCase kCases[] = {{Mode::Dvr, 16}, {Mode::Dvr, 0}, {Mode::Dvr, 16, true}, {Mode::Dvr, 0, true},
                        {Mode::Mip, 16}, {Mode::Mip, 0}, {Mode::Los, 16},       {Mode::Los, 0},
                        {Mode::Iso, 0}};
 
-scene::RenderConfig case_config(const Case& k) {
+scene::RenderConfig split_case_config(const SplitCase& k) {
   auto c = test::small_config(k.mode, 40);
   c.rotate_x_deg = 23;
   c.rotate_y_deg = -37;  // oblique rays through every face and every split plane
@@ -58,11 +58,11 @@ std::uint64_t samples(const render::FrameResult& r) { return r.counters->samples
 
 TEST_CASE("split: one part renders the unsplit image bit for bit in every mode", "[render][split]") {
   const auto vol = test_volume();
-  for (const Case& k : kCases) {
+  for (const SplitCase& k : kCases) {
     INFO(scene::to_string(k.mode) << " packet " << k.packet << " shading " << k.shading);
     render::Renderer whole(test::render_session(), vol);
     whole.packet = k.packet;
-    const auto c = case_config(k);
+    const auto c = split_case_config(k);
     render::SplitRenderer split(test::render_session(), vol, 1, c, render::ghost_margin(c), &whole);
     const auto unsplit = whole.render(c, {.counters = true});
     const auto parts = split.render(c, {.counters = true});
@@ -76,10 +76,10 @@ TEST_CASE("split: one part renders the unsplit image bit for bit in every mode",
 
 TEST_CASE("split: the composite of 2, 4 and 8 parts matches the unsplit image in every mode", "[render][split]") {
   const auto vol = test_volume();
-  for (const Case& k : kCases) {
+  for (const SplitCase& k : kCases) {
     render::Renderer whole(test::render_session(), vol);
     whole.packet = k.packet;
-    const auto c = case_config(k);
+    const auto c = split_case_config(k);
     const auto unsplit = whole.render(c);
     for (int n : {2, 4, 8}) {
       INFO(scene::to_string(k.mode) << " packet " << k.packet << " shading " << k.shading << ", " << n << " parts");
@@ -104,10 +104,10 @@ TEST_CASE("split: without ERT and ESS the parts take exactly the unsplit ray's s
   // own, with bricks from its first voxel), and skipping takes other samples; with ERT a part beyond an
   // opaque one still samples; iso takes one sample before each part's first. Those are not compared here.
   const auto vol = test_volume();
-  for (const Case& k : {Case{Mode::Dvr, 16}, Case{Mode::Dvr, 0}, Case{Mode::Mip, 16}, Case{Mode::Los, 0}}) {
+  for (const SplitCase& k : {SplitCase{Mode::Dvr, 16}, SplitCase{Mode::Dvr, 0}, SplitCase{Mode::Mip, 16}, SplitCase{Mode::Los, 0}}) {
     render::Renderer whole(test::render_session(), vol);
     whole.packet = k.packet;
-    auto c = case_config(k);
+    auto c = split_case_config(k);
     c.ert = false;
     c.ess = false;
     if (k.packet == 16) {
@@ -135,7 +135,7 @@ TEST_CASE("split: an empty part takes no sample and costs about an empty render"
     return x < 12 ? 0.3 + 0.4 * std::sin(0.3 * y) * std::cos(0.2 * z) : 0.0;
   });
   const auto nothing = test::make_volume({32, 32, 32}, [](double, double, double) { return 0.0; });
-  auto c = case_config({Mode::Dvr, 16});
+  auto c = split_case_config({Mode::Dvr, 16});
   c.rotate_x_deg = c.rotate_y_deg = 0;
   c.width = c.height = 64;
   render::Renderer empty(test::render_session(), nothing);
@@ -162,10 +162,10 @@ TEST_CASE("split: an empty part takes no sample and costs about an empty render"
 TEST_CASE("split: the empty part view takes no sample and leaves every pixel without colour", "[render][split]") {
   const auto vol = test_volume();
   const render::PartView view = render::empty_part_view(vol.dims);
-  for (const Case& k : kCases) {
+  for (const SplitCase& k : kCases) {
     render::Renderer r(test::render_session(), vol);
     r.packet = k.packet;
-    const auto c = case_config(k);
+    const auto c = split_case_config(k);
     INFO(scene::to_string(k.mode) << " packet " << k.packet << " shading " << k.shading);
     REQUIRE(samples(r.render(c, {.counters = true})) > 0);  // the same view without the clip samples
     const auto empty = r.render(c, {.counters = true, .part = &view});
@@ -202,7 +202,7 @@ TEST_CASE("split: compositing is over for DVR, max for MIP, a clamped sum for LO
 
 TEST_CASE("split series: per-part medians, the slowest part, imbalance and frame time", "[render][split]") {
   const auto vol = test_volume();
-  const auto c = case_config({Mode::Dvr, 16});
+  const auto c = split_case_config({Mode::Dvr, 16});
   render::SplitRenderer split(test::render_session(), vol, 4, c, 0);
   const auto s = render::run_split_series(split, c, {.frames = 3, .warmup = 0});
   const auto sum = render::summarize(split, s);
@@ -253,7 +253,7 @@ TEST_CASE("split: down-sampling, 16-bit voxels, nearest sampling and the image p
     render::Renderer whole(test::render_session(), *v.vol);
     whole.packet = v.packet;
     whole.path = v.path;
-    auto c = case_config({Mode::Dvr, v.packet, true});
+    auto c = split_case_config({Mode::Dvr, v.packet, true});
     c.downsample = v.downsample;
     c.sampling = v.sampling;
     const auto unsplit = whole.render(c);
@@ -276,8 +276,8 @@ TEST_CASE("split: down-sampling, 16-bit voxels, nearest sampling and the image p
 
 TEST_CASE("split: a part holds the one layout its configuration reads", "[render][split]") {
   const auto vol = test_volume();
-  auto dvr = case_config({Mode::Dvr, 16});
-  auto iso = case_config({Mode::Iso, 0});
+  auto dvr = split_case_config({Mode::Dvr, 16});
+  auto iso = split_case_config({Mode::Iso, 0});
   render::Renderer whole(test::render_session(), vol);
   whole.packet = 16;
   render::SplitRenderer split(test::render_session(), vol, 2, dvr, render::ghost_margin(iso), &whole);
