@@ -22,9 +22,18 @@ FeatureRanges FeatureRanges::from(const std::vector<FrameRecord>& train) {
   return r;
 }
 
+FeatureRanges FeatureRanges::watching(const std::vector<int>& features) const {
+  FeatureRanges r = *this;
+  r.watched.fill(false);
+  r.watched[Alpha] = true;
+  for (int f : features) r.watched.at(f) = true;
+  return r;
+}
+
 double feature_change(const FeatureVector& a, const FeatureVector& b, const FeatureRanges& ranges) {
   double worst = 0;
   for (int f = 0; f < feature_count; ++f) {
+    if (!ranges.watched[f]) continue;
     double d = std::abs(b[f] - a[f]);
     if (f == RotX || f == RotY) d = std::min(std::fmod(d, 360.0), 360.0 - std::fmod(d, 360.0));
     if (d == 0) continue;

@@ -3,8 +3,13 @@
 // changes little, so that the (mostly right) predictions after big changes are not distorted.
 //
 // Residuals are multiplicative, r = log(measured / predicted). A change from the last measured frame to the
-// next one is *small* when every feature moves by at most `small_change` of the range it spans in the
-// training sequence (rotations compared on the circle). Small changes extend the current run of frames;
+// next one is *small* when every watched feature moves by at most `small_change` of the range it spans in
+// the training sequence (rotations compared on the circle). The watched features are the model's own terms
+// and the transfer function's mean alpha (watch_model_features): only they move the model's prediction,
+// and alpha marks a transfer-function switch, which changes the per-sample cost mix. Watching every
+// feature let the probe-quantised geometry (footprint and thickness from 16 x 16 rays, which jump by
+// several probe rays on a small camera step) end runs the model's error carried over
+// (docs/measurements.md, "Dynamic frame prediction"). Small changes extend the current run of frames;
 // a big change (a transfer-function switch, a jump of the camera) ends it: the window is cleared and the
 // next frame gets no correction. Within a run the correction is the mean residual of the last `window`
 // frames: predicted = max(floor, model x exp(mean r)).
@@ -23,11 +28,18 @@ struct CorrectionOptions {
 
 struct FeatureRanges {
   FeatureVector range{};  // max - min over the training frames (rotations: 360)
+  std::array<bool, feature_count> watched = [] {  // the features feature_change compares (default: all)
+    std::array<bool, feature_count> all;
+    all.fill(true);
+    return all;
+  }();
   static FeatureRanges from(const std::vector<FrameRecord>& train);
+  // The same ranges, watching only the given features and Alpha.
+  FeatureRanges watching(const std::vector<int>& features) const;
 };
 
-// Largest |change| / range over the features (0 for a feature that is constant in training and here).
-// A feature that changes but was constant in training counts as a big change (infinity).
+// Largest |change| / range over the watched features (0 for one that is constant in training and here).
+// A watched feature that changes but was constant in training counts as a big change (infinity).
 double feature_change(const FeatureVector& from, const FeatureVector& to, const FeatureRanges& ranges);
 
 struct Corrected {

@@ -10,7 +10,9 @@ namespace volperf::frame {
 
 std::vector<FramePrediction> predict_sequence(const FramePredictor& model, const FeatureRanges& ranges,
                                               const CorrectionOptions& correction, const std::vector<FrameRecord>& frames) {
-  ErrorCorrector corrector(ranges, correction, model.spec().floor ? model.floor_ms() : -INFINITY);
+  std::vector<int> used;
+  for (const Term& t : model.spec().terms) used.push_back(t.feature);
+  ErrorCorrector corrector(ranges.watching(used), correction, model.spec().floor ? model.floor_ms() : -INFINITY);
   std::vector<FramePrediction> out;
   for (const auto& f : frames) {
     FramePrediction p;

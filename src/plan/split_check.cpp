@@ -19,7 +19,8 @@ double mean(const std::vector<double>& v) {
 
 // One part as an unseen workload: its counted work in the frame of the whole configuration (the part is
 // seen through the whole volume's camera, so it keeps the configuration's sampling density and image).
-model::Workload part_workload(const store::SplitPartRow& part, const model::Workload& whole, int seq) {
+model::Workload part_workload(const store::SplitPartRow& part, const model::Workload& whole,
+                              const model::FrameWork& frame) {
   model::Workload w;
   w.name = whole.name + " part";
   w.family = whole.family;
@@ -29,7 +30,7 @@ model::Workload part_workload(const store::SplitPartRow& part, const model::Work
   w.rays = part.rays.value_or(model::missing);
   w.samples = part.samples.value_or(model::missing);
   w.working_set = part.working_set_bytes.value_or(model::missing);
-  model::FrameWork f = whole.frames[std::size_t(seq)];
+  model::FrameWork f = frame;
   f.rays = w.rays;
   f.samples = w.samples;
   f.bricks_visited = part.bricks_visited.value_or(model::missing);
@@ -60,12 +61,12 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
     c.parts = parts;
     c.device = device == data.devices.end() ? fingerprint : device->name;
     std::vector<double> slowest, imbalance, composite, unsplit, predicted, predicted_imbalance;
-    for (const auto* s : members) {
-      slowest.push_back(s->slowest_ms);
-      if (s->mean_part_ms > 0) imbalance.push_back(s->slowest_ms / s->mean_part_ms);
-      composite.push_back(s->composite_ms);
-      if (s->unsplit_ms) unsplit.push_back(*s->unsplit_ms);
-    }
+    auto measured = [&](const store::SplitResult& s) {
+      slowest.push_back(s.slowest_ms);
+      if (s.mean_part_ms > 0) imbalance.push_back(s.slowest_ms / s.mean_part_ms);
+      composite.push_back(s.composite_ms);
+      if (s.unsplit_ms) unsplit.push_back(*s.unsplit_ms);
+    };
     if (w >= 0 && device != data.devices.end()) {
       auto& fit = fits[volume];
       if (!fit) {
@@ -77,11 +78,14 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
       }
       const model::Workload& whole = data.workloads[std::size_t(w)];
       for (const auto* s : members) {
-        if (s->seq < 0 || std::size_t(s->seq) >= whole.frames.size()) continue;
+        // By sequence position, not by index: a failed configuration leaves no frame behind.
+        const auto frame = std::find_if(whole.frames.begin(), whole.frames.end(),
+                                        [&](const model::FrameWork& f) { return f.seq == s->seq; });
+        if (frame == whole.frames.end()) continue;
         std::vector<double> ms;
         for (const auto& part : s->part) {
           // As the plan predicts a part (plan/split_step.hpp): its work, and the measured empty frame.
-          const model::Workload one = part_workload(part, whole, s->seq);
+          const model::Workload one = part_workload(part, whole, *frame);
           const double work = fit->predict_ms(*device, one);
           ms.push_back(part_time_ms(std::size_t(parts), work, fit->predict_ms(*device, without_work(one)),
                                     device->empty_frame_ms));
@@ -90,10 +94,15 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
         const double top = *std::max_element(ms.begin(), ms.end());
         predicted.push_back(top);
         predicted_imbalance.push_back(top / mean(ms));
+        measured(*s);
       }
     }
-    if (predicted.empty()) skipped.push_back(volume + " (" + std::to_string(parts) + " parts)");
+    if (predicted.empty()) {
+      skipped.push_back(volume + " (" + std::to_string(parts) + " parts)");
+      for (const auto* s : members) measured(*s);
+    }
     c.configs = int(members.size());
+    c.predicted_configs = int(predicted.size());
     c.measured_slowest_ms = mean(slowest);
     c.measured_imbalance = mean(imbalance);
     c.composite_ms = mean(composite);

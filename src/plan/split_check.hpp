@@ -13,7 +13,10 @@ namespace volperf::plan {
 
 struct SplitCheck {
   std::string device, volume;
-  int parts = 0, configs = 0;  // configurations averaged over
+  int parts = 0, configs = 0;  // configurations measured
+  // Configurations predicted (their frame's work is known). When any is, the measured means are over those
+  // same configurations, so measured and predicted compare like with like.
+  int predicted_configs = 0;
   double measured_slowest_ms = model::missing, predicted_slowest_ms = model::missing;
   double measured_imbalance = model::missing, predicted_imbalance = model::missing;
   double composite_ms = model::missing, unsplit_ms = model::missing;  // means over the configurations

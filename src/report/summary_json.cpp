@@ -53,6 +53,7 @@ nlohmann::json summary_json(const Summary& s) {
   nlohmann::json splits = nlohmann::json::array();
   for (const auto& c : s.splits)
     splits.push_back({{"device", c.device}, {"volume", c.volume}, {"parts", c.parts}, {"configurations", c.configs},
+                      {"predicted_configurations", c.predicted_configs},
                       {"unsplit_ms", json_number(c.unsplit_ms)}, {"slowest_part_ms", json_number(c.measured_slowest_ms)},
                       {"predicted_slowest_part_ms", json_number(c.predicted_slowest_ms)},
                       {"imbalance", json_number(c.measured_imbalance)},

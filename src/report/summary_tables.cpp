@@ -164,7 +164,11 @@ TextTable split_table(const Summary& s) {
               {},
               {false, false, true, true, true, true, true, true, true, true, true}};
   for (const auto& c : s.splits)
-    t.rows.push_back({c.device, c.volume, std::to_string(c.parts), std::to_string(c.configs), ms(c.unsplit_ms),
+    t.rows.push_back({c.device, c.volume, std::to_string(c.parts),
+                      c.predicted_configs < c.configs && c.predicted_configs > 0
+                          ? std::to_string(c.predicted_configs) + " of " + std::to_string(c.configs)
+                          : std::to_string(c.configs),
+                      ms(c.unsplit_ms),
                       ms(c.measured_slowest_ms), ms(c.predicted_slowest_ms),
                       percent(model::relative_error(c.predicted_slowest_ms, c.measured_slowest_ms)), fixed(c.measured_imbalance, 2),
                       fixed(c.predicted_imbalance, 2), ms(c.composite_ms)});
@@ -173,8 +177,8 @@ TextTable split_table(const Summary& s) {
 
 std::string split_guide() {
   return "Each configuration collected with --split N was also rendered as N kd parts, one after another on the "
-         "same device. Slowest part and imbalance (slowest / mean part) are means over the configurations; the "
-         "prediction is the work model's from each part's counted work, fitted without the volume (unseen "
+         "same device. Slowest part and imbalance (slowest / mean part) are means over the configurations "
+         "(\"3 of 4\": over the 3 whose work is known, measured and predicted alike); the prediction is the work model's from each part's counted work, fitted without the volume (unseen "
          "volume), with the device's measured empty frame as each part's fixed cost where it has one. "
          "Compositing ran in host memory and is not what the planner's interconnect term models.";
 }

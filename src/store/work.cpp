@@ -37,7 +37,7 @@ std::vector<CollectedFrames> collected_frame_work(const Database& db) {
            cr.median_ms, v.dim_x, v.dim_y, v.dim_z, v.spacing_x, v.spacing_y, v.spacing_z,
            json_extract(c.params, '$.fov_y_deg'), json_extract(c.params, '$.distance'),
            json_extract(c.params, '$.width'), json_extract(c.params, '$.height'),
-           coalesce(json_extract(c.params, '$.downsample'), 1)
+           coalesce(json_extract(c.params, '$.downsample'), 1), cr.seq
     FROM config_result cr JOIN run r USING (run_id) JOIN volume v USING (volume_id)
          JOIN configuration c USING (configuration_id)
     WHERE r.kind = 'collect' AND r.status IN ('complete', 'partial') AND r.device_id IS NOT NULL
@@ -54,7 +54,8 @@ std::vector<CollectedFrames> collected_frame_work(const Database& db) {
     const double height = value(17);
     const double vpp = voxels_per_pixel({s.int64(8), s.int64(9), s.int64(10)}, {value(11), value(12), value(13)},
                                         value(14), value(15), std::isfinite(height) ? int(height) : 0, int(value(18)));
-    out.back().frames.push_back({value(3), value(4), value(5), value(6), vpp, value(16) * height, value(7)});
+    out.back().frames.push_back({value(3), value(4), value(5), value(6), vpp, value(16) * height, value(7),
+                                  int(s.int64(19))});
   }
   return out;
 }

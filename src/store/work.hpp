@@ -30,6 +30,7 @@ struct FrameWork {
   double voxels_per_pixel = unknown;  // core/footprint.hpp, from the configuration and the volume's grid
   double pixels = unknown;            // the configuration's image
   double ms = unknown;                // unknown for work that was estimated, not timed
+  int seq = -1;                       // the configuration's position in its run's sequence (-1: estimated)
 };
 
 struct CollectedFrames {

@@ -165,6 +165,49 @@ TEST_CASE("frame correction: applies to small changes only, from the last frames
   CHECK(low.correct(a, 6).predicted_ms == 5.0);
 }
 
+TEST_CASE("frame correction: a change is judged on the model's own features and alpha only", "[frame]") {
+  FeatureRanges all;
+  for (double& r : all.range) r = 1.0;
+  all.range[RotX] = all.range[RotY] = 360;
+  const FeatureRanges ranges = all.watching({EstSamplesErt});
+  FeatureVector a{}, b{};
+  b[Footprint] = 0.5;  // half the training range, but the model does not use it
+  b[Thickness] = 0.3;
+  CHECK(feature_change(a, b, ranges) == 0.0);
+  CHECK(feature_change(a, b, all) == Approx(0.5));
+  b[EstSamplesErt] = 0.05;
+  CHECK(feature_change(a, b, ranges) == Approx(0.05));
+  b[Alpha] = 0.4;  // a transfer-function switch ends the run whatever the model uses
+  CHECK(feature_change(a, b, ranges) == Approx(0.4));
+  // Through predict_sequence: a model on est_samples_ert alone keeps correcting while footprint jumps.
+  std::vector<FrameRecord> train;
+  for (int i = 0; i < 12; ++i) {
+    FrameRecord f;
+    f.features[EstSamplesErt] = 1 + i;
+    f.features[Footprint] = 0.1 * (i % 2);
+    f.ms = 2 + 3 * f.features[EstSamplesErt];
+    train.push_back(f);
+  }
+  ModelSpec spec;
+  spec.form = Form::NonNegative;
+  spec.terms = {parse_term("est_samples_ert")};
+  const FramePredictor model = FramePredictor::fit(spec, train);
+  std::vector<FrameRecord> test;
+  for (int i = 0; i < 6; ++i) {
+    FrameRecord f;
+    f.features[EstSamplesErt] = 5 + 0.01 * i;             // small steps of the model's feature
+    f.features[Footprint] = i % 2 == 0 ? 0.0 : 0.1;       // the whole training range, every frame
+    f.ms = 1.2 * (2 + 3 * f.features[EstSamplesErt]);     // the model is 20 % low
+    test.push_back(f);
+  }
+  const auto p = predict_sequence(model, FeatureRanges::from(train), {.window = 3, .small_change = 0.1}, test);
+  CHECK_FALSE(p[0].correction.applied);
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    CHECK(p[i].correction.applied);
+    CHECK(p[i].predicted_ms == Approx(test[i].ms).epsilon(0.01));
+  }
+}
+
 TEST_CASE("frame correction: on a realistic sequence it acts within runs of small changes, never on a big one", "[frame]") {
   // Real features from the pre-pass over a generated volume, a constructed time.
   const auto vol = volume::generate("phantom", {48, 48, 48}, 4);

@@ -260,4 +260,28 @@ TEST_CASE("report summary compares each volume's split frames with the work mode
     CHECK(r["low_ms"].get<double>() <= predicted * std::min(1.0, lowest) * (1 + 1e-9));
   }
   CHECK(rows > 0);
+
+  // A failed configuration leaves no frame behind: each split is still predicted from its own
+  // configuration's frame (found by sequence position, not by index). phantom's split of configuration 0
+  // goes first, so both summaries predict configurations 1-3; then configuration 0 itself fails.
+  auto phantom_split = [&] {
+    REQUIRE(test::run_volperf("--db " + db_path + " report summary --format json --out " + dir.file("gap")).exit_code == 0);
+    const auto g = nlohmann::json::parse(test::read_file(dir.file("gap/summary.json")));
+    for (const auto& c : g["splits"])
+      if (c["volume"] == "phantom") return c;
+    FAIL("no split of phantom in the summary");
+    return nlohmann::json();
+  };
+  auto db = store::Database::open(db_path);
+  const std::string phantom_seq0 =
+      "SELECT result_id FROM config_result JOIN volume USING (volume_id) WHERE name = 'phantom' AND seq = 0";
+  db.prepare("DELETE FROM split_result WHERE result_id IN (" + phantom_seq0 + ")").run();
+  const auto before = phantom_split();
+  CHECK(before["configurations"] == 3);
+  CHECK(before["predicted_configurations"] == 3);
+  db.prepare("UPDATE config_result SET status = 'failed', reason = 'test' WHERE result_id IN (" + phantom_seq0 + ")").run();
+  const auto after = phantom_split();
+  CHECK(after["predicted_configurations"] == 3);
+  CHECK(after["predicted_slowest_part_ms"].get<double>() == Approx(before["predicted_slowest_part_ms"].get<double>()).epsilon(1e-12));
+  CHECK(after["slowest_part_ms"] == before["slowest_part_ms"]);
 }
