@@ -103,7 +103,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     volume = req.part_work.empty()
                  ? volume_step_by_work(cache, collected, request, work_pixels / reference_pixels)
                  : split_volume_step(cache, collected, req.part_work, work_pixels / reference_pixels,
-                                     pixels / reference_pixels, request, r.parts);
+                                     pixels / reference_pixels, req.split_factor, request, r.parts);
     r.basis.work_model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     r.basis.work_estimate_ms = work->estimate_ms;
     r.basis.volume_basis = "work";

@@ -13,6 +13,7 @@
 // Times are computed at reference_pixels and scaled to the requested image by pixel count.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ struct PlanRequest {
     double file_bytes = 0, voxels = 0;  // the part's, ghost layer included
   };
   std::vector<PartWork> part_work;
+  // Per measured device (by name): the factor measured split parts took over the work model's prediction of
+  // them (plan/split_check.hpp, split_calibration); step 1 multiplies each part's time by it.
+  std::map<std::string, double> split_factor;
   int width = 512, height = 512;
   std::optional<double> budget_ms;  // from --fps or --budget-ms
   std::optional<double> fps;        // as given

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "core/stats.hpp"
 #include "model/model.hpp"
 #include "plan/split_step.hpp"
 
@@ -40,6 +41,9 @@ model::Workload part_workload(const store::SplitPartRow& part, const model::Work
   w.frames_scale = whole.frames_scale;
   return w;
 }
+
+bool both(const SplitCheck& c) { return c.predicted_slowest_ms > 0 && c.measured_slowest_ms > 0; }
+double log_error(const SplitCheck& c) { return std::log(c.measured_slowest_ms / c.predicted_slowest_ms); }
 
 }  // namespace
 
@@ -111,6 +115,7 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
     c.predicted_imbalance = mean(predicted_imbalance);
     out.push_back(c);
   }
+  calibrate_leaving_volume_out(out);
   if (!skipped.empty()) {
     note = "not predicted (no counted work of the other volumes on that device, or of the configuration):";
     for (const auto& s : skipped) note += " " + s;
@@ -122,6 +127,35 @@ std::vector<double> split_log_errors(const std::vector<SplitCheck>& checks) {
   std::vector<double> out;
   for (const auto& c : checks)
     if (c.predicted_slowest_ms > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.predicted_slowest_ms));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::map<std::string, double> split_calibration(const std::vector<SplitCheck>& checks) {
+  std::map<std::string, std::vector<double>> by_device;
+  for (const auto& c : checks)
+    if (both(c)) by_device[c.device].push_back(log_error(c));
+  std::map<std::string, double> out;
+  for (const auto& [device, errors] : by_device)
+    if (errors.size() >= min_calibration_groups) out[device] = std::exp(stats::median(errors));
+  return out;
+}
+
+void calibrate_leaving_volume_out(std::vector<SplitCheck>& checks) {
+  for (auto& c : checks) {
+    c.calibrated_slowest_ms = model::missing;
+    if (!both(c)) continue;
+    std::vector<double> others;
+    for (const auto& o : checks)
+      if (both(o) && o.device == c.device && o.volume != c.volume) others.push_back(log_error(o));
+    if (others.size() + 1 >= min_calibration_groups) c.calibrated_slowest_ms = c.predicted_slowest_ms * std::exp(stats::median(others));
+  }
+}
+
+std::vector<double> calibrated_split_log_errors(const std::vector<SplitCheck>& checks) {
+  std::vector<double> out;
+  for (const auto& c : checks)
+    if (c.calibrated_slowest_ms > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.calibrated_slowest_ms));
   std::sort(out.begin(), out.end());
   return out;
 }

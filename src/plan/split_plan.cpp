@@ -64,33 +64,46 @@ const PlanResult* SplitPlanResult::first_plan() const {
   return nullptr;
 }
 
-// Split frames measured in this database are the only check of the split prediction itself (the one-GPU band
-// is the error of whole frames): where there are some, every N > 1 interval is widened to hold at least the
-// conformal band of their slowest-part errors (plan/split_check.hpp: leave one volume out). Without any,
-// the answer says the split prediction is unchecked.
-void widen_by_split_checks(const store::Database& db, std::map<std::string, std::vector<SplitRow>>& by_gpu,
-                           const PlanRequest& req, std::vector<std::string>& warnings) {
-  const double coverage = req.coverage;
+// Split frames measured in this database (collect --split) are the only check of the split prediction itself
+// (the one-GPU band is the error of whole frames), fitted on the other volumes (plan/split_check.hpp).
+std::vector<SplitCheck> measured_split_checks(const store::Database& db) {
   const auto splits = store::split_results(db);
-  std::vector<double> errors;
-  if (!splits.empty()) {  // the dataset and the fits only where there is something to check
-    const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
-                                               .image_pixels = model::common_collect_pixels(db)});
-    std::string note;
-    errors = split_log_errors(split_checks(splits, data, note));
-  }
+  if (splits.empty()) return {};  // the dataset and the fits only where there is something to check
+  const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
+                                             .image_pixels = model::common_collect_pixels(db)});
+  std::string note;
+  return split_checks(splits, data, note);
+}
+
+// Where a device has enough checks, its parts are calibrated (split_calibration) and every N > 1 interval
+// is widened to hold at least the conformal band of the calibrated errors (leave one volume out). Without
+// enough, the raw errors' band, or, without any, the answer says the split prediction is unchecked.
+void widen_by_split_checks(const std::vector<SplitCheck>& checks, const std::map<std::string, double>& factors,
+                           std::map<std::string, std::vector<SplitRow>>& by_gpu, const PlanRequest& req,
+                           std::vector<std::string>& warnings) {
+  const double coverage = req.coverage;
+  const std::vector<double> errors = factors.empty() ? split_log_errors(checks) : calibrated_split_log_errors(checks);
   if (errors.size() < 3) {
     warnings.push_back("the split prediction (slowest part, imbalance) is not checked against split frames measured in "
                        "this database" + std::string(errors.empty() ? "" : " (fewer than 3 volume x N groups)") +
                        "; 'volperf collect --split N' measures them, and the intervals then include their errors");
     return;
   }
+  for (const auto& [device, factor] : factors) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "split calibration: parts measured on %s took %.2fx the work model's prediction (median over its "
+                  "measured split frames); its parts are predicted with that factor",
+                  device.c_str(), factor);
+    warnings.push_back(text);
+  }
   const auto [lo, hi] = stats::conformal_band(errors, coverage);
-  char text[240];
+  char text[320];
   std::snprintf(text, sizeof text,
                 "split frames measured in this database (%zu volume x N groups, leave one volume out): the slowest part "
-                "was %+.0f %% to %+.0f %% off the prediction (%.0f %% band); the N > 1 intervals hold that band",
-                errors.size(), 100 * std::expm1(lo), 100 * std::expm1(hi), 100 * coverage);
+                "was %+.0f %% to %+.0f %% off the %sprediction (%.0f %% band); the N > 1 intervals hold that band",
+                errors.size(), 100 * std::expm1(lo), 100 * std::expm1(hi), factors.empty() ? "" : "calibrated ",
+                100 * coverage);
   warnings.push_back(text);
   for (auto& [key, rows] : by_gpu)
     for (auto& s : rows) {
@@ -106,7 +119,10 @@ void widen_by_split_checks(const store::Database& db, std::map<std::string, std:
 }
 
 SplitPlanResult plan_split(const store::Database& db, bool writable, const std::vector<CatalogGpu>& catalog,
-                           const PlanRequest& req, const SplitRequest& split) {
+                           const PlanRequest& request, const SplitRequest& split) {
+  const std::vector<SplitCheck> checks = measured_split_checks(db);
+  PlanRequest req = request;
+  req.split_factor = split_calibration(checks);
   SplitPlanResult out;
   out.request = req;
   out.gpus = split.gpus;
@@ -174,7 +190,7 @@ SplitPlanResult plan_split(const store::Database& db, bool writable, const std::
       by_gpu[key].push_back(std::move(s));
     }
   }
-  widen_by_split_checks(db, by_gpu, req, out.warnings);
+  widen_by_split_checks(checks, req.split_factor, by_gpu, req, out.warnings);
   std::set<std::string> seen;
   for (const auto& o : out.options)
     if (o.plan)

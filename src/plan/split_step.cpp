@@ -33,7 +33,8 @@ model::Workload without_work(model::Workload w) {
 }
 
 VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const std::vector<PlanRequest::PartWork>& parts,
-                             double work_ratio, double pixel_scale, model::Workload& request, PartTimes& out) {
+                             double work_ratio, double pixel_scale, const std::map<std::string, double>& split_factor,
+                             model::Workload& request, PartTimes& out) {
   std::vector<model::Workload> requests;
   for (const auto& p : parts) {
     model::Workload w = request;
@@ -60,6 +61,7 @@ VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const s
     double sum = 0;
     std::size_t n = 0;
     const double empty = data.devices[d].empty_frame_ms;
+    const auto factor = parts.size() > 1 ? split_factor.find(data.devices[d].name) : split_factor.end();
     for (std::size_t p = 0; p < parts.size(); ++p) {
       DeviceTime& t = steps[p].times[d];
       if (!(t.ms > 0)) continue;
@@ -67,6 +69,10 @@ VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const s
         t.ms = part_time_ms(parts.size(), t.ms, no_work[d].ms, empty);
         t.how += "; the measured empty frame (" + ms3(empty) + " ms) in place of the fitted launch (" +
                  ms3(std::isfinite(no_work[d].ms) ? no_work[d].ms : 0.0) + " ms)";
+      }
+      if (factor != split_factor.end()) {
+        t.ms *= factor->second;
+        t.how += "; x " + ms3(factor->second) + ", the split calibration of this device";
       }
       const double ms = t.ms;
       out.ms[p][d] = ms * pixel_scale;

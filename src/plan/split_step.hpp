@@ -25,7 +25,9 @@ model::Workload without_work(model::Workload w);
 // the part slowest on the most devices, which step 2 predicts the catalog GPUs from. `work_ratio`: the
 // estimate's pixels / reference_pixels; `pixel_scale`: the requested image's. Fills `out`; the returned
 // step's time per device is that device's slowest part.
+// `split_factor`: PlanRequest::split_factor, applied to every part of the devices it names.
 VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const std::vector<PlanRequest::PartWork>& parts,
-                             double work_ratio, double pixel_scale, model::Workload& request, PartTimes& out);
+                             double work_ratio, double pixel_scale, const std::map<std::string, double>& split_factor,
+                             model::Workload& request, PartTimes& out);
 
 }  // namespace volperf::plan

@@ -56,6 +56,7 @@ nlohmann::json summary_json(const Summary& s) {
                       {"predicted_configurations", c.predicted_configs},
                       {"unsplit_ms", json_number(c.unsplit_ms)}, {"slowest_part_ms", json_number(c.measured_slowest_ms)},
                       {"predicted_slowest_part_ms", json_number(c.predicted_slowest_ms)},
+                      {"calibrated_slowest_part_ms", json_number(c.calibrated_slowest_ms)},
                       {"imbalance", json_number(c.measured_imbalance)},
                       {"predicted_imbalance", json_number(c.predicted_imbalance)},
                       {"composite_ms", json_number(c.composite_ms)}});

@@ -160,9 +160,9 @@ std::string summary_guide() {
 
 TextTable split_table(const Summary& s) {
   TextTable t{{"device", "volume", "parts", "configurations", "unsplit ms", "slowest part ms", "predicted",
-               "error", "imbalance", "predicted", "compositing ms (host)"},
+               "error", "calibrated", "error", "imbalance", "predicted", "compositing ms (host)"},
               {},
-              {false, false, true, true, true, true, true, true, true, true, true}};
+              {false, false, true, true, true, true, true, true, true, true, true, true, true}};
   for (const auto& c : s.splits)
     t.rows.push_back({c.device, c.volume, std::to_string(c.parts),
                       c.predicted_configs < c.configs && c.predicted_configs > 0
@@ -170,7 +170,9 @@ TextTable split_table(const Summary& s) {
                           : std::to_string(c.configs),
                       ms(c.unsplit_ms),
                       ms(c.measured_slowest_ms), ms(c.predicted_slowest_ms),
-                      percent(model::relative_error(c.predicted_slowest_ms, c.measured_slowest_ms)), fixed(c.measured_imbalance, 2),
+                      percent(model::relative_error(c.predicted_slowest_ms, c.measured_slowest_ms)),
+                      ms(c.calibrated_slowest_ms), percent(model::relative_error(c.calibrated_slowest_ms, c.measured_slowest_ms)),
+                      fixed(c.measured_imbalance, 2),
                       fixed(c.predicted_imbalance, 2), ms(c.composite_ms)});
   return t;
 }
@@ -179,7 +181,9 @@ std::string split_guide() {
   return "Each configuration collected with --split N was also rendered as N kd parts, one after another on the "
          "same device. Slowest part and imbalance (slowest / mean part) are means over the configurations "
          "(\"3 of 4\": over the 3 whose work is known, measured and predicted alike); the prediction is the work model's from each part's counted work, fitted without the volume (unseen "
-         "volume), with the device's measured empty frame as each part's fixed cost where it has one. "
+         "volume), with the device's measured empty frame as each part's fixed cost where it has one. Calibrated: that "
+         "prediction times the median measured/predicted ratio of the device's other volumes (the split calibration "
+         "plan --gpus applies, here left one volume out). "
          "Compositing ran in host memory and is not what the planner's interconnect term models.";
 }
 

@@ -3,7 +3,8 @@
 # needs the shared volumes and `volperf render --split`, the render half of issue 19).
 # For every real volume of the shared folder (bench_volumes.sh, generated ones left out):
 #   1. collect every volume in one collection, timed together (once, kept in $work; ALONE=1: each volume in
-#      a collection of its own, one after another, as before the collector interleaved volumes);
+#      a collection of its own, one after another, as before the collector interleaved volumes), with split
+#      frames of COLLECT_SPLIT parts (default 4; 0: none), from which the plan calibrates its parts;
 #   2. a copy of that database without the held-out volume (ALONE=1: the other volumes' databases merged):
 #      the held-out volume is never in the data its prediction rests on;
 #   3. predict with `plan --volume V --gpus N --json` for N in $SPLITS: each part's time on the measured
@@ -16,7 +17,8 @@
 #      model's (the model is a GPU interconnect's, PoCL composites in host memory, so it is stated, not scored).
 # PREDICT_ONLY=1 stops after step 3 and prints the predictions (runs without the render half).
 #   tests/bench/split_validate.sh   env: VOLPERF, BENCH_DIR, VOLPERF_SHARED, IMAGE (256x256), BUDGET_MS (100),
-#                                   ROUNDS (2), SPLITS ("2 4 8"), FRAMES (3 timed frames per configuration), NO_LOCK, ALONE
+#                                   ROUNDS (2), SPLITS ("2 4 8"), FRAMES (3 timed frames per configuration), NO_LOCK, ALONE,
+#                                   COLLECT_SPLIT (4)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 volperf=${VOLPERF:-$root/build/volperf}
@@ -41,6 +43,9 @@ if [ -z "${NO_LOCK:-}" ]; then exec 9>/tmp/volperf-bench.lock; flock 9; fi
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg); ${#real[@]} volumes, image $image, splits $splits"
 name_of() { basename "$1" .nhdr; }
 collect_args=(--image "$image" --budget-ms "$budget" --rounds "$rounds" --min-reps 3)
+# The collection also measures split frames (COLLECT_SPLIT parts, 0: none): the plan's split calibration
+# comes from the other volumes' (the held-out volume's are deleted with it).
+[ "${COLLECT_SPLIT:-4}" = 0 ] || collect_args+=(--split "${COLLECT_SPLIT:-4}")
 if [ -n "${ALONE:-}" ]; then  # each volume in a collection of its own, one after another
   for v in "${real[@]}"; do
     one=$work/one_$(name_of "$v").sqlite

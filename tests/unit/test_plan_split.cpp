@@ -8,6 +8,7 @@
 
 #include "plan/interconnect.hpp"
 #include "plan/memory.hpp"
+#include "plan/split_check.hpp"
 #include "plan_support.hpp"
 #include "scene/split.hpp"
 #include "store/database.hpp"
@@ -172,4 +173,32 @@ TEST_CASE("plan --gpus prints a table with N, memory per GPU, the total price an
   CHECK_THAT(r.out, Catch::Contains("dominant"));
   CHECK_THAT(r.out, Catch::Contains("8000"));  // 8 x Test A's $1000
   CHECK_THAT(r.out, Catch::Contains("with 8 GPUs each"));
+}
+
+TEST_CASE("split calibration: the median measured/predicted factor per device, errors leave one volume out", "[plan][split]") {
+  auto check = [](std::string device, std::string volume, int parts, double measured, double predicted) {
+    plan::SplitCheck c;
+    c.device = std::move(device), c.volume = std::move(volume), c.parts = parts;
+    c.measured_slowest_ms = measured, c.predicted_slowest_ms = predicted;
+    return c;
+  };
+  std::vector<plan::SplitCheck> checks = {
+      check("a", "v1", 2, 1.1, 1.0), check("a", "v2", 2, 2.4, 2.0), check("a", "v3", 2, 1.3, 1.0),
+      check("a", "v4", 4, 4.0, 2.0),
+      check("b", "v1", 2, 3.0, 1.0), check("b", "v2", 2, 3.0, 1.0),  // too few groups for a factor
+      check("a", "v5", 2, 1.0, model::missing)};             // not predicted: no part in either
+  const auto factors = plan::split_calibration(checks);
+  REQUIRE(factors.size() == 1);
+  // log ratios of a: 1.1, 1.2, 1.3, 2.0; the median of four is the mean of the middle two logs.
+  CHECK(factors.at("a") == Approx(std::sqrt(1.2 * 1.3)));
+  plan::calibrate_leaving_volume_out(checks);
+  CHECK(checks[0].calibrated_slowest_ms == Approx(1.0 * 1.3));  // v1 of a: 1.0 x the median of 1.2, 1.3, 2.0
+  CHECK_FALSE(checks[4].calibrated_slowest_ms > 0);           // b: one other volume only
+  const auto errors = plan::calibrated_split_log_errors(checks);
+  REQUIRE(errors.size() == 4);  // b's groups have one other each, too few
+  // v4 against the median of 1.1, 1.2, 1.3 (the other volumes'): log(2.0 / 1.2).
+  CHECK(errors.back() == Approx(std::log(2.0 / 1.2)));
+  // v1 against the median of 1.2, 1.3, 2.0: log(1.1 / 1.3).
+  CHECK(errors.front() == Approx(std::log(1.1 / 1.3)));
+  CHECK(std::is_sorted(errors.begin(), errors.end()));
 }

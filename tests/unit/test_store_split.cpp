@@ -2,6 +2,8 @@
 // `collect --split`, kept by the migration of an older database, and carried by merge.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -225,17 +227,27 @@ TEST_CASE("report summary compares each volume's split frames with the work mode
     CHECK(c["configurations"] == 4);
     CHECK(c["slowest_part_ms"].get<double>() > 0);
     CHECK(c["predicted_slowest_part_ms"].get<double>() > 0);
+    CHECK(c["calibrated_slowest_part_ms"].get<double>() > 0);  // by the other two volumes
     CHECK(c["imbalance"].get<double>() >= 1);
     CHECK(c["predicted_imbalance"].get<double>() >= 1);
   }
   REQUIRE(test::run_volperf("--db " + db_path + " report summary --format md --out " + dir.file("out")).exit_code == 0);
   CHECK_THAT(test::read_file(dir.file("out/summary.md")), Catch::Contains("## Split frames: measured vs. predicted"));
 
-  // plan --gpus: every N > 1 interval holds the band of those errors (3 groups: the extremes), and says so.
+  // plan --gpus: the device's parts are calibrated by the median of those 3 errors, and every N > 1 interval
+  // holds the band of the calibrated errors, each group's against the median of the other two (leave one
+  // volume out; 3 groups: the extremes), and says so.
+  std::vector<double> log_ratio;
+  for (const auto& c : j["splits"])
+    log_ratio.push_back(std::log(c["slowest_part_ms"].get<double>() / c["predicted_slowest_part_ms"].get<double>()));
+  REQUIRE(log_ratio.size() == 3);
+  std::vector<double> sorted = log_ratio;
+  std::sort(sorted.begin(), sorted.end());
+  const double factor = std::exp(sorted[1]);
   double lowest = 1e300, highest = 0;
-  for (const auto& c : j["splits"]) {
-    const double ratio = c["slowest_part_ms"].get<double>() / c["predicted_slowest_part_ms"].get<double>();
-    lowest = std::min(lowest, ratio), highest = std::max(highest, ratio);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double others = (log_ratio[(i + 1) % 3] + log_ratio[(i + 2) % 3]) / 2;
+    lowest = std::min(lowest, std::exp(log_ratio[i] - others)), highest = std::max(highest, std::exp(log_ratio[i] - others));
   }
   {  // the collection skipped the micro-benchmarks: a bandwidth for the catalog step, as bench would store it
     auto db = store::Database::open(db_path);
@@ -248,9 +260,24 @@ TEST_CASE("report summary compares each volume's split frames with the work mode
   INFO(p.err);
   REQUIRE(p.exit_code == 0);
   const auto k = nlohmann::json::parse(p.out);
-  bool said = false;
-  for (const auto& w : k["warnings"]) said = said || w.get<std::string>().find("split frames measured in this database (3 volume x N") != std::string::npos;
+  bool said = false, calibrated = false;
+  for (const auto& w : k["warnings"]) {
+    said = said || w.get<std::string>().find("split frames measured in this database (3 volume x N") != std::string::npos;
+    char factor_text[16];
+    std::snprintf(factor_text, sizeof factor_text, "%.2fx", factor);
+    calibrated = calibrated || (w.get<std::string>().find("split calibration: parts measured on") != std::string::npos &&
+                                w.get<std::string>().find(factor_text) != std::string::npos);
+  }
   CHECK(said);
+  CHECK(calibrated);
+  // The measured device's parts carry the factor.
+  bool measured_row = false;
+  for (const auto& r : k["rows"])
+    if (r["gpus"] == 2 && r["source"] == "measured") {
+      measured_row = true;
+      CHECK_THAT(r["detail"].get<std::string>(), Catch::Contains("the split calibration of this device"));
+    }
+  CHECK(measured_row);
   int rows = 0;
   for (const auto& r : k["rows"]) {
     if (r["gpus"] != 2 || !r["low_ms"].is_number()) continue;
