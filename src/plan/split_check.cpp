@@ -123,12 +123,21 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
   return out;
 }
 
-std::vector<double> split_log_errors(const std::vector<SplitCheck>& checks) {
+namespace {
+
+// log(measured / prediction) of the slowest part, sorted, over the checks that have both.
+std::vector<double> sorted_log_errors(const std::vector<SplitCheck>& checks, double SplitCheck::*prediction) {
   std::vector<double> out;
   for (const auto& c : checks)
-    if (c.predicted_slowest_ms > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.predicted_slowest_ms));
+    if (c.*prediction > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.*prediction));
   std::sort(out.begin(), out.end());
   return out;
+}
+
+}  // namespace
+
+std::vector<double> split_log_errors(const std::vector<SplitCheck>& checks) {
+  return sorted_log_errors(checks, &SplitCheck::predicted_slowest_ms);
 }
 
 std::map<std::string, double> split_calibration(const std::vector<SplitCheck>& checks) {
@@ -153,11 +162,7 @@ void calibrate_leaving_volume_out(std::vector<SplitCheck>& checks) {
 }
 
 std::vector<double> calibrated_split_log_errors(const std::vector<SplitCheck>& checks) {
-  std::vector<double> out;
-  for (const auto& c : checks)
-    if (c.calibrated_slowest_ms > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.calibrated_slowest_ms));
-  std::sort(out.begin(), out.end());
-  return out;
+  return sorted_log_errors(checks, &SplitCheck::calibrated_slowest_ms);
 }
 
 }  // namespace volperf::plan
