@@ -83,12 +83,6 @@ void widen_by_split_checks(const std::vector<SplitCheck>& checks, const std::map
                            std::vector<std::string>& warnings) {
   const double coverage = req.coverage;
   const std::vector<double> errors = factors.empty() ? split_log_errors(checks) : calibrated_split_log_errors(checks);
-  if (errors.size() < 3) {
-    warnings.push_back("the split prediction (slowest part, imbalance) is not checked against split frames measured in "
-                       "this database" + std::string(errors.empty() ? "" : " (fewer than 3 volume x N groups)") +
-                       "; 'volperf collect --split N' measures them, and the intervals then include their errors");
-    return;
-  }
   for (const auto& [device, factor] : factors) {
     char text[320];
     std::snprintf(text, sizeof text,
@@ -96,6 +90,12 @@ void widen_by_split_checks(const std::vector<SplitCheck>& checks, const std::map
                   "measured split frames); its parts are predicted with that factor",
                   device.c_str(), factor);
     warnings.push_back(text);
+  }
+  if (errors.size() < 3) {
+    warnings.push_back("the split prediction (slowest part, imbalance) is not checked against split frames measured in "
+                       "this database" + std::string(errors.empty() ? "" : " (fewer than 3 volume x N groups)") +
+                       "; 'volperf collect --split N' measures them, and the intervals then include their errors");
+    return;
   }
   const auto [lo, hi] = stats::conformal_band(errors, coverage);
   char text[320];
