@@ -67,8 +67,9 @@ VolumeStep split_volume_step(CvCache& cache, const model::Dataset& data, const s
       if (!(t.ms > 0)) continue;
       if (parts.size() > 1 && std::isfinite(empty)) {
         t.ms = part_time_ms(parts.size(), t.ms, no_work[d].ms, empty);
-        t.how += "; the measured empty frame (" + ms3(empty) + " ms) in place of the fitted launch (" +
-                 ms3(std::isfinite(no_work[d].ms) ? no_work[d].ms : 0.0) + " ms)";
+        // Both at the requested image, as the part's time is reported (the dataset holds reference pixels).
+        t.how += "; the measured empty frame (" + ms3(empty * pixel_scale) + " ms) in place of the fitted launch (" +
+                 ms3((std::isfinite(no_work[d].ms) ? no_work[d].ms : 0.0) * pixel_scale) + " ms)";
       }
       if (factor != split_factor.end()) {
         t.ms *= factor->second;

@@ -157,6 +157,18 @@ TEST_CASE("plan --volume --gpus: each part pays the measured empty frame in plac
     CHECK(p1[i] - p0[i] == Approx(p1[0] - p0[0]).epsilon(1e-9));
   }
   CHECK(times(one1) == times(one0));  // a whole-volume frame keeps the fitted launch
+  // At a quarter of the pixels the empty frame is stated as it enters the part's time, a quarter of 1.5 ms.
+  const auto quarter = run_volperf("--db " + w.db + " --json plan --volume " + w.volume + " --image 256x256 --catalog " +
+                                   w.catalog + " --gpus 4");
+  REQUIRE(quarter.exit_code == 0);
+  const Json q = Json::parse(quarter.out);
+  bool stated = false;
+  for (const auto& r : q["rows"])
+    if (r["source"] == "measured" && r["gpus"] == 4) {
+      stated = true;
+      CHECK_THAT(r["detail"].get<std::string>(), Catch::Contains("the measured empty frame (0.375 ms)"));
+    }
+  CHECK(stated);
 }
 
 // The start-up probe chooses a kernel layout per volume; where one device's volumes differ, the answer says the
