@@ -271,7 +271,7 @@ void setup_frame(CLI::App& parent, Globals& g) {
   cmd->add_option("--form", o->form, "model form: auto (the better of nonnegative and log by cross-validation), nonnegative, log or linear")
       ->capture_default_str();
   cmd->add_option("--window", o->window, "error correction: residuals averaged (0: off)")->capture_default_str();
-  cmd->add_option("--small-change", o->small_change, "error correction: largest change of a feature the model uses (or of alpha), as a fraction of its training range")
+  cmd->add_option("--small-change", o->small_change, "error correction: largest change of a feature the model uses, the camera or alpha, as a fraction of its training range")
       ->capture_default_str();
   cmd->callback([&g, o, probe] {
     o->probe_given = probe->count() > 0;

@@ -25,7 +25,7 @@ FeatureRanges FeatureRanges::from(const std::vector<FrameRecord>& train) {
 FeatureRanges FeatureRanges::watching(const std::vector<int>& features) const {
   FeatureRanges r = *this;
   r.watched.fill(false);
-  r.watched[Alpha] = true;
+  r.watched[Alpha] = r.watched[RotX] = r.watched[RotY] = r.watched[Distance] = true;
   for (int f : features) r.watched.at(f) = true;
   return r;
 }

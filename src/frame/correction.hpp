@@ -4,12 +4,13 @@
 //
 // Residuals are multiplicative, r = log(measured / predicted). A change from the last measured frame to the
 // next one is *small* when every watched feature moves by at most `small_change` of the range it spans in
-// the training sequence (rotations compared on the circle). The watched features are the model's own terms
-// and the transfer function's mean alpha (watch_model_features): only they move the model's prediction,
-// and alpha marks a transfer-function switch, which changes the per-sample cost mix. Watching every
-// feature let the probe-quantised geometry (footprint and thickness from 16 x 16 rays, which jump by
-// several probe rays on a small camera step) end runs the model's error carried over
-// (docs/measurements.md, "Dynamic frame prediction"). Small changes extend the current run of frames;
+// the training sequence (rotations compared on the circle). The watched features are the model's own terms,
+// the camera (rotations and distance) and the transfer function's mean alpha (FeatureRanges::watching): the
+// model's error carries over while its inputs, the view and the transfer function change little (a
+// transfer-function switch changes the per-sample cost mix; a camera jump with similar model inputs still
+// changes the unmodelled view-dependent cost). Watching every feature let the probe-quantised geometry
+// (footprint and thickness from 16 x 16 rays, which jump by several probe rays on a small camera step) end
+// runs the model's error carried over (docs/measurements.md, "Dynamic frame prediction"). Small changes extend the current run of frames;
 // a big change (a transfer-function switch, a jump of the camera) ends it: the window is cleared and the
 // next frame gets no correction. Within a run the correction is the mean residual of the last `window`
 // frames: predicted = max(floor, model x exp(mean r)).
@@ -34,7 +35,7 @@ struct FeatureRanges {
     return all;
   }();
   static FeatureRanges from(const std::vector<FrameRecord>& train);
-  // The same ranges, watching only the given features and Alpha.
+  // The same ranges, watching only the given features, the camera (RotX, RotY, Distance) and Alpha.
   FeatureRanges watching(const std::vector<int>& features) const;
 };
 

@@ -25,7 +25,7 @@ struct Scores {
   int floored = 0;               // predictions raised to the floor
 };
 
-// The correction judges a change on the model's own features and alpha (FeatureRanges::watching).
+// The correction judges a change on the model's own features, the camera and alpha (FeatureRanges::watching).
 std::vector<FramePrediction> predict_sequence(const FramePredictor& model, const FeatureRanges& ranges,
                                               const CorrectionOptions& correction, const std::vector<FrameRecord>& frames);
 Scores score(const std::vector<FrameRecord>& frames, const std::vector<double>& predicted, double floor_ms = 0);

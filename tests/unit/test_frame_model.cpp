@@ -165,7 +165,7 @@ TEST_CASE("frame correction: applies to small changes only, from the last frames
   CHECK(low.correct(a, 6).predicted_ms == 5.0);
 }
 
-TEST_CASE("frame correction: a change is judged on the model's own features and alpha only", "[frame]") {
+TEST_CASE("frame correction: a change is judged on the model's own features, the camera and alpha only", "[frame]") {
   FeatureRanges all;
   for (double& r : all.range) r = 1.0;
   all.range[RotX] = all.range[RotY] = 360;
@@ -179,6 +179,12 @@ TEST_CASE("frame correction: a change is judged on the model's own features and 
   CHECK(feature_change(a, b, ranges) == Approx(0.05));
   b[Alpha] = 0.4;  // a transfer-function switch ends the run whatever the model uses
   CHECK(feature_change(a, b, ranges) == Approx(0.4));
+  FeatureVector c{};
+  c[RotY] = 90;  // so does a camera jump, with the model's inputs unchanged
+  CHECK(feature_change(a, c, ranges) == Approx(0.25));
+  c = {};
+  c[Distance] = 0.3;
+  CHECK(feature_change(a, c, ranges) == Approx(0.3));
   // Through predict_sequence: a model on est_samples_ert alone keeps correcting while footprint jumps.
   std::vector<FrameRecord> train;
   for (int i = 0; i < 12; ++i) {
