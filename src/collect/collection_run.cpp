@@ -144,10 +144,8 @@ CollectionRun resume_run(const store::Database& db, const std::string& ref, cons
   p.run_uuid = q->uuid;
   if (q->status == "complete") fail_usage("run " + p.run_uuid + " is already complete; nothing to resume");
   if (!settings_given.empty()) {
-    std::string given;
-    for (const auto& s : settings_given) given += (given.empty() ? "" : ", ") + s;
     fail_usage("--resume continues run " + p.run_uuid + " with its own settings (" +
-               settings_text(nlohmann::json::parse(q->parameters)) + "); leave out " + given);
+               settings_text(nlohmann::json::parse(q->parameters)) + "); leave out " + util::join(settings_given, ", "));
   }
   const std::string fingerprint = q->device_fingerprint;
   bool found = false;

@@ -15,6 +15,17 @@ std::string host_name();
 std::string os_description();       // uname: sysname release machine
 std::string machine_id();           // /etc/machine-id, empty when absent
 
+// The items (strings) with `separator` between them, none before the first non-empty text.
+template <class Range>
+std::string join(const Range& items, std::string_view separator) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += separator;
+    out += item;
+  }
+  return out;
+}
+
 std::string to_lower(std::string s);
 std::string trim(std::string_view s);
 bool contains_icase(std::string_view haystack, std::string_view needle);

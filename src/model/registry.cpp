@@ -3,6 +3,7 @@
 // known weaknesses (negative predictions for small volumes, the AMD failure).
 #include <stdexcept>
 
+#include "core/util.hpp"
 #include "model/linear_model.hpp"
 #include "model/model_impl.hpp"
 
@@ -82,9 +83,7 @@ std::unique_ptr<Model> make_model(const std::string& name) {
     auto m = make();
     if (m->name() == name) return m;
   }
-  std::string known;
-  for (const auto& n : model_names()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown model '" + name + "' (known: " + known + ")");
+  throw std::invalid_argument("unknown model '" + name + "' (known: " + util::join(model_names(), ", ") + ")");
 }
 
 }  // namespace volperf::model

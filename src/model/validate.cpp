@@ -8,6 +8,7 @@
 
 #include "core/progress.hpp"
 #include "core/stats.hpp"
+#include "core/util.hpp"
 #include "model/ablation_loo.hpp"
 #include "model/features.hpp"
 #include "model/linear_model.hpp"
@@ -133,7 +134,7 @@ std::vector<AblationRow> ablation(const Dataset& data, Scheme scheme, bool exact
         for (std::size_t i = 0; i < run->folds.size(); ++i) progress::advance("");  // its folds, done at once
       }
       AblationRow row;
-      for (const auto& f : features) row.label += (row.label.empty() ? "" : ", ") + f;
+      row.label = util::join(features, ", ");
       row.features = features;
       row.log_time = log_time;
       row.folds = run->folds;

@@ -57,9 +57,7 @@ class Row {
   std::string one_of(const std::string& column, const std::vector<std::string>& allowed) const {
     const std::string value = text(column);
     if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(column, "'" + value + "' is not one of " + list);
+    fail(column, "'" + value + "' is not one of " + util::join(allowed, ", "));
   }
 
   std::string date(const std::string& column) const {
@@ -86,9 +84,7 @@ class Row {
       static const std::set<std::string> known = {"fp32_mismatch", "dual_issue", "packed_fp32",      "multi_gpu",
                                                   "corrected",     "bandwidth_disputed", "date_approximate", "thesis"};
       if (!known.count(token)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        fail(column, "'" + token + "' is not a known flag (" + list + ")");
+        fail(column, "'" + token + "' is not a known flag (" + util::join(known, ", ") + ")");
       }
       out.push_back(token);
     }

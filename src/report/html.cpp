@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/stats.hpp"
+#include "core/util.hpp"
 #include "report/report.hpp"
 #include "report/svg.hpp"
 
@@ -136,9 +137,7 @@ void detail_tables(std::ostringstream& s, const Report& r) {
     s << "<details><summary>" << escape(v.summary.model) << "</summary><table><tr><th>held out</th><th>kept features"
       << "</th><th>train R&sup2;</th><th>test R&sup2;</th><th>median rel. error</th></tr>\n";
     for (const auto& f : v.folds) {
-      std::string kept;
-      for (const auto& k : f.kept) kept += (kept.empty() ? "" : ", ") + k;
-      s << "<tr><td>" << escape(f.held_out) << "</td><td>" << escape(kept) << "</td><td class=n>" << fixed(f.train_r2, 3)
+      s << "<tr><td>" << escape(f.held_out) << "</td><td>" << escape(util::join(f.kept, ", ")) << "</td><td class=n>" << fixed(f.train_r2, 3)
         << "</td><td class=n>" << fixed(f.test_r2, 3) << "</td><td class=n>" << percent(f.median_rel_error) << "</td></tr>\n";
     }
     s << "</table><table><tr><th>device</th><th>workload</th><th>measured ms</th><th>predicted ms</th><th>80 % interval ms</th><th>rel. error</th></tr>\n";

@@ -1,14 +1,14 @@
 #include <set>
 #include <sstream>
 
+#include "core/util.hpp"
 #include "report/report.hpp"
 
 namespace volperf::report {
 namespace {
 
 std::string comma_list_or_none(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
+  const std::string s = util::join(items, ", ");
   return s.empty() ? "(none)" : s;
 }
 

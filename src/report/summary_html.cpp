@@ -1,6 +1,7 @@
 // The collection report as one self-contained HTML file: inline CSS and SVG, no scripts, nothing fetched.
 #include <sstream>
 
+#include "core/util.hpp"
 #include "report/report.hpp"
 #include "report/summary.hpp"
 #include "report/summary_figures.hpp"
@@ -17,12 +18,6 @@ table{border-collapse:collapse;margin:1em 0;font-size:13px}th,td{border:1px soli
 td.n{text-align:right}th{background:#f3f3f3}figure{margin:1.5em 0;overflow-x:auto}
 figcaption{font-size:13px;color:#555;max-width:900px}.note{color:#555;font-size:13px}
 .warn{background:#fff4e0;border-left:4px solid #E69F00;padding:.5em 1em})";
-
-std::string comma_list(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
-  return out;
-}
 
 void table(std::ostringstream& s, const TextTable& t) {
   s << "<table><tr>";
@@ -66,7 +61,7 @@ std::string summary_html(const Summary& r) {
     figure(s, "class=\"volume-plot\" id=\"fig-volume-" + std::to_string(index++) + "\"", svg::render(comparison_chart(r, c)),
            "Measured (first bar) and held-out predictions of " + c.volume +
                "; a negative bar is a negative predicted time, a known weakness of the thesis's linear model." +
-               (c.silent.empty() ? "" : " No prediction here from: " + comma_list(c.silent) + "."));
+               (c.silent.empty() ? "" : " No prediction here from: " + util::join(c.silent, ", ") + "."));
   }
 
   s << "<h2>Relative error per GPU</h2>\n";

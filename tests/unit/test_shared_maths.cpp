@@ -1,10 +1,14 @@
 // The pieces several modules share (docs/architecture.md): forward selection, the interval from held-out
-// log errors, and the interleaved timing rounds.
+// log errors, the interleaved timing rounds, and the joined lists of messages and reports.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <set>
+#include <string>
+#include <vector>
 #include <utility>
 
+#include "core/util.hpp"
 #include "model/predictor.hpp"
 #include "model/selection.hpp"
 #include "render/rounds.hpp"
@@ -91,4 +95,13 @@ TEST_CASE("run_rounds gives every item one slice per round, in order, and stops 
   render::run_rounds(3, 3, {.slice = [&](int r, std::size_t i) { order.emplace_back(r, i); },
                             .stop = [&] { return order.size() == 4; }});
   CHECK(order.size() == 4);
+}
+
+TEST_CASE("util::join: the items with the separator between them, from any range of strings", "[shared]") {
+  CHECK(util::join(std::vector<std::string>{}, ", ").empty());
+  CHECK(util::join(std::vector<std::string>{"a"}, ", ") == "a");
+  CHECK(util::join(std::vector<std::string>{"a", "b", "c"}, ", ") == "a, b, c");
+  CHECK(util::join(std::set<std::string>{"z", "y"}, " | ") == "y | z");
+  // As the loops it replaced: no separator before the first non-empty text.
+  CHECK(util::join(std::vector<std::string>{"", "a", "b"}, ", ") == "a, b");
 }
