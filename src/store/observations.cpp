@@ -1,6 +1,7 @@
 #include "store/observations.hpp"
 
 #include "store/measurements.hpp"
+#include "store/run_pixels.hpp"
 
 namespace volperf::store {
 
@@ -16,10 +17,7 @@ std::map<std::int64_t, double> measured_bandwidths(const Database& db) {
 std::map<std::int64_t, double> empty_frame_times(const Database& db, std::optional<double> image_pixels,
                                                 double default_pixels) {
   Statement s = db.prepare(R"(
-    SELECT m.device_id,
-           avg(CASE WHEN ?1 IS NULL THEN m.value
-                    ELSE m.value * ?1 / coalesce(json_extract(r.parameters, '$.image[0]') *
-                                                 json_extract(r.parameters, '$.image[1]'), ?2) END)
+    SELECT m.device_id, avg(CASE WHEN ?1 IS NULL THEN m.value ELSE m.value * ?1 / )" + run_image_pixels_sql + R"( END)
     FROM device_measurement m JOIN run r USING (run_id)
     WHERE m.metric = ?3 AND m.status = 'ok' AND r.kind = 'collect' AND r.status IN ('complete', 'partial')
     GROUP BY m.device_id)");
@@ -51,9 +49,7 @@ std::vector<CollectedAverage> collected_averages(const Database& db, std::option
   // Several collect runs of one device and volume are averaged into one observation.
   Statement s = db.prepare(R"(
     SELECT va.device_id, v.volume_id, v.name, v.file_bytes, v.dim_x * v.dim_y * v.dim_z, v.fill_fraction,
-           avg(CASE WHEN ?1 IS NULL THEN va.mean_ms
-                    ELSE va.mean_ms * ?1 / coalesce(json_extract(r.parameters, '$.image[0]') *
-                                                    json_extract(r.parameters, '$.image[1]'), ?2) END)
+           avg(CASE WHEN ?1 IS NULL THEN va.mean_ms ELSE va.mean_ms * ?1 / )" + run_image_pixels_sql + R"( END)
     FROM volume_average va JOIN run r USING (run_id) JOIN volume v USING (volume_id)
     WHERE r.kind = 'collect' AND r.status IN ('complete', 'partial') AND va.device_id IS NOT NULL
     GROUP BY va.device_id, v.volume_id

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/footprint.hpp"
+#include "store/run_pixels.hpp"
 
 namespace volperf::store {
 
@@ -12,9 +13,7 @@ std::map<std::int64_t, VolumeWork> collected_volume_work(const Database& db, std
   auto s = db.prepare(R"(
     WITH scaled AS (
       SELECT vw.volume_id, vw.rays, vw.samples, vw.bricks_visited, vw.bricks_skipped, vw.working_set_bytes,
-             CASE WHEN ?1 IS NULL THEN 1.0
-                  ELSE ?1 / coalesce(json_extract(r.parameters, '$.image[0]') * json_extract(r.parameters, '$.image[1]'),
-                                     ?2) END AS f
+             CASE WHEN ?1 IS NULL THEN 1.0 ELSE ?1 / )" + run_image_pixels_sql + R"( END AS f
       FROM volume_work vw JOIN run r USING (run_id)
       WHERE r.kind = 'collect' AND r.status IN ('complete', 'partial'))
     SELECT volume_id, avg(rays * f), avg(samples * f), avg(bricks_visited * f), avg(bricks_skipped * f),
