@@ -87,6 +87,12 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   const float dt = prm.dt;
   const vi kmax = VI(fmax(t_exit - t_enter, 0.0f) / dt);
 
+#if defined(MODE_DVR) && defined(TF_SEGMENTS)
+  // The transfer function's numbers, read once (private, so they stay in registers or the stack).
+  float tfv[TF_VALUES];
+  for (int i = 0; i < TF_VALUES; ++i) tfv[i] = tf[i];
+#endif
+
   vi active = hit, k = 0;
 #ifdef SPLIT
   vi kmax_part = kmax;
@@ -195,7 +201,48 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
     n_samples -= active;
     const vi counts = active & (s >= prm.noise);
 #if defined(MODE_DVR)
-#ifdef TF_PACKED
+#ifdef TF_SEGMENTS
+    // The transfer function evaluated from its piecewise-linear form instead of read from a table: no
+    // gather, one operation per hinge and per term (render/layout.hpp, kernel_tf_segments; the host
+    // chooses it at one sample per voxel, where the table holds no opacity correction). Lanes below the
+    // first opaque value skip it.
+    const vi above = counts & (s >= prm.tf_floor);
+    if (ANY(above)) {
+      const vf sc = clamp(s, tfv[4], tfv[5]);
+      const vf tf_h0 = sc - tfv[4];
+#if TF_KNOTS >= 1
+      const vf tf_h1 = fmax(sc - tfv[6], 0.0f);
+#endif
+#if TF_KNOTS >= 2
+      const vf tf_h2 = fmax(sc - tfv[7], 0.0f);
+#endif
+#if TF_KNOTS >= 3
+      const vf tf_h3 = fmax(sc - tfv[8], 0.0f);
+#endif
+#if TF_KNOTS >= 4
+      const vf tf_h4 = fmax(sc - tfv[9], 0.0f);
+#endif
+#if TF_KNOTS >= 5
+      const vf tf_h5 = fmax(sc - tfv[10], 0.0f);
+#endif
+#if TF_KNOTS >= 6
+      const vf tf_h6 = fmax(sc - tfv[11], 0.0f);
+#endif
+#if TF_KNOTS > 6
+#error at most 6 knots (max_kernel_tf_knots)
+#endif
+#define TF_NONE
+#define T(h, d) +tf_h##h * tfv[d]
+#define J(k, d) +select((vf)(0.0f), (vf)(tfv[d]), s >= tfv[k])
+      // Between control points in 0..1 the opacity stays in 0..1 (to float rounding), and lanes not above
+      // the floor get no weight below, so neither a clamp nor a select is needed.
+      const vf a = (vf)(tfv[3]) TF_A;
+      const vi visible = above;
+      vf cr = ((vf)(tfv[0]) TF_R) * a, cg = ((vf)(tfv[1]) TF_G) * a, cb = ((vf)(tfv[2]) TF_B) * a;  // premultiplied, as the table
+#undef T
+#undef J
+#undef TF_NONE
+#elif defined(TF_PACKED)
     // Lanes below the table's transparent floor read entries of zero opacity: when no lane is above it,
     // the read is left out (every sample is still taken; this is not empty-space skipping).
     const vi above = counts & (s >= prm.tf_floor);

@@ -10,7 +10,8 @@
 //     a sample is 2 gathers, at twice the volume's bytes.
 // Transfer function: TF_PACKED reads one 64-bit entry per sample (RGBA as unorm16: one gather instead of
 // four float gathers, a 32 KB table that stays in L1); otherwise float RGBA (used when the table holds a
-// NaN or infinity, which unorm16 cannot carry to the image).
+// NaN or infinity, which unorm16 cannot carry to the image). TF_SEGMENTS: no table but the function's
+// linear segments and steps (render/layout.hpp, kernel_tf_segments), evaluated per sample.
 
 #if PACKET == 16
 typedef float16 vf;
@@ -63,6 +64,9 @@ typedef ulong8 vul;
 
 #define INLINE inline __attribute__((always_inline))
 
+#if defined(TF_PACKED) && defined(TF_SEGMENTS)
+#error TF_PACKED and TF_SEGMENTS exclude each other
+#endif
 #ifdef TF_PACKED
 typedef ulong tf_entry_t;  // RGBA unorm16, R in the low bits
 #else

@@ -26,7 +26,7 @@ using nlohmann::json;
 
 struct RenderOptions {
   std::string volume, device, out, tf = "ramp", mode = "dvr", sampling = "trilinear", image = "512x512";
-  std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group, volume_path = "auto";
+  std::string rotate = "0,0", sweep, sweep_steps = "0.25,0.5,1,2,4", work_group, volume_path = "auto", tf_path = "auto";
   RawOptions raw;
   scene::RenderConfig config;
   bool no_ert = false, no_ess = false, compare_reference = false;
@@ -110,6 +110,13 @@ void run_render(const Globals& g, RenderOptions& o) {
       fail_usage(std::string("--volume-path: ") + e.what());
     }
   }
+  if (o.tf_path != "auto") {
+    try {
+      renderer.tf_path_request = render::parse_tf_path(o.tf_path);
+    } catch (const std::invalid_argument& e) {
+      fail_usage(std::string("--tf-path: ") + e.what());
+    }
+  }
   render::PathChoice choice = render::current_path(renderer, config);
   if (o.volume_path == "auto" && o.packet < 0) {
     log::progress("probing kernel variants and volume paths");
@@ -140,6 +147,7 @@ void run_render(const Globals& g, RenderOptions& o) {
                           {"volume_path", render::to_string(renderer.volume_path(config))},
                           {"bytes_per_voxel", render::bytes_per_voxel(renderer.volume_path(config), vol.storage)},
                           {"path_choice", choice.to_json()},
+                          {"tf_path", render::to_string(renderer.tf_path(config))},
                           {"build_options", renderer.build_options(config)}}},
               {"config", scene::to_json(config)},
               {"config_hash", scene::config_hash(config)},
@@ -173,9 +181,10 @@ void run_render(const Globals& g, RenderOptions& o) {
               vol.dims[2], volume::to_string(vol.storage).c_str(), o.mode.c_str(), o.sampling.c_str(),
               config.tf.name().c_str(), config.width, config.height, config.step, config.ert ? "on" : "off",
               config.ess ? "on" : "off");
-  std::printf("device %s '%s', kernel %s, volume path %s (%s)\n", info.selector().c_str(), info.name.c_str(),
-              doc["kernel"]["variant"].get<std::string>().c_str(), doc["kernel"]["volume_path"].get<std::string>().c_str(),
-              choice.how.c_str());
+  std::printf("device %s '%s', kernel %s, volume path %s (%s), transfer function from the %s\n", info.selector().c_str(),
+              info.name.c_str(), doc["kernel"]["variant"].get<std::string>().c_str(),
+              doc["kernel"]["volume_path"].get<std::string>().c_str(), choice.how.c_str(),
+              doc["kernel"]["tf_path"].get<std::string>().c_str());
   std::printf("frame ms over %d frames: median %.2f, min %.2f, MAD %.2f\n", o.frames, summary.median, summary.min, summary.mad);
   std::printf("samples %.3g per frame, %.1f M samples/s; rays terminated early %.0f per frame; bricks visible %zu of %zu\n",
               s.mean_samples(), s.samples_per_second() / 1e6,
@@ -267,6 +276,11 @@ void setup_render(CLI::App& parent, Globals& g) {
       ->check(CLI::IsMember({-1, 0, 8, 16}));
   cmd->add_option("--volume-path", o->volume_path,
                   "auto (measured probe at start-up, unless --packet is given), plain, pairs or image")
+      ->capture_default_str();
+  cmd->add_option("--tf-path", o->tf_path,
+                  "packet kernel, DVR: auto (segments for short piecewise-linear functions at step 1, else the "
+                  "table), table or segments")
+      ->check(CLI::IsMember({"auto", "table", "segments"}))
       ->capture_default_str();
   cmd->add_option("--tile-width", o->tile_width, "packet kernel: pixels per tile row (1, 2, 4, 8 or 16)")
       ->check(CLI::IsMember({1, 2, 4, 8, 16}))

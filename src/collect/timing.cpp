@@ -69,6 +69,7 @@ void finish_timing(render::Renderer& renderer, const scene::RenderConfig& config
     t.counters = counted.counters;
     t.kernel_variant = renderer.packet_width(config) ? "packet" : "scalar";
     t.volume_path = render::to_string(renderer.volume_path(config));
+    t.tf_path = render::to_string(renderer.tf_path(config));
     t.summary = stats::summarize(t.samples_ms);
     t.outliers = stats::outliers(t.samples_ms);
   });
@@ -112,6 +113,7 @@ void store_configuration(const store::Database& db, std::int64_t run_id, std::in
   }
   if (!t.kernel_variant.empty()) r.kernel_variant = t.kernel_variant;
   if (!t.volume_path.empty()) r.volume_path = t.volume_path;
+  if (!t.tf_path.empty()) r.tf_path = t.tf_path;
   r.samples_ms = t.samples_ms;
   r.sample_outliers = t.outliers;
   store::insert_config_result(db, r);

@@ -32,7 +32,7 @@ struct ConfigTiming {
   std::vector<bool> outliers;      // flagged, kept
   stats::Summary summary;
   std::optional<render::FrameCounters> counters;  // from one extra, untimed frame
-  std::string kernel_variant, volume_path;        // provenance: scalar/packet, plain/pairs/image
+  std::string kernel_variant, volume_path, tf_path;  // provenance: scalar/packet, plain/pairs/image, table/segments
 };
 
 ConfigTiming time_configuration(render::Renderer& renderer, const scene::RenderConfig& config,

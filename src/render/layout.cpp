@@ -1,6 +1,7 @@
 #include "render/layout.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -104,6 +105,80 @@ TfTable kernel_tf_table(std::vector<float> rgba, bool packed) {
   while (first < n && (t.packed[first] >> 48) == 0) ++first;
   t.floor = first == 0 ? -1.0f : first == n ? 2.0f : float((double(first) - 0.5) / double(n - 1));
   return t;
+}
+
+std::string to_string(TfPath p) { return p == TfPath::Segments ? "segments" : "table"; }
+
+TfPath parse_tf_path(const std::string& t) {
+  for (TfPath p : {TfPath::Table, TfPath::Segments})
+    if (t == to_string(p)) return p;
+  throw std::invalid_argument("transfer-function path must be table or segments, got '" + t + "'");
+}
+
+TfSegments kernel_tf_segments(const scene::TransferFunction& tf) {
+  const auto& k = tf.points();
+  auto channel = [](const scene::ControlPoint& p, int ch) { return ch == 0 ? p.r : ch == 1 ? p.g : ch == 2 ? p.b : p.a; };
+  const double first = k.front().value, last = k.back().value;
+  struct Term {
+    double knot, d;
+    bool step;
+  };
+  std::array<std::vector<Term>, 4> terms;
+  std::vector<double> knots;  // above `first`, sorted, distinct
+  for (int ch = 0; ch < 4; ++ch) {
+    double slope = 0;
+    for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+      const double p = channel(k[i], ch), q = channel(k[i + 1], ch), w = k[i + 1].value - k[i].value;
+      if (w <= 0) {
+        if (q != p) terms[ch].push_back({k[i].value, q - p, true});
+        continue;
+      }
+      // `slope` is the one the terms so far represent; a change below 1e-6 per unit of value (the merged
+      // presets' rounding) is left out, so the function is off by less than 1e-6 (the table: 7.6e-6).
+      const double next = (q - p) / w;
+      if (std::abs(next - slope) > 1e-6) {
+        terms[ch].push_back({k[i].value, next - slope, false});
+        slope = next;
+      }
+    }
+    for (const Term& t : terms[ch])
+      if (t.step || t.knot > first) knots.push_back(t.knot);
+  }
+  std::sort(knots.begin(), knots.end());
+  knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+
+  TfSegments out;
+  out.knots = int(knots.size());
+  out.values = {float(k.front().r), float(k.front().g), float(k.front().b), float(k.front().a), float(first), float(last)};
+  for (double x : knots) out.values.push_back(float(x));
+  std::string lists[4];
+  for (int ch = 0; ch < 4; ++ch) {
+    for (const Term& t : terms[ch]) {
+      const int d = int(out.values.size());
+      out.values.push_back(float(t.d));
+      const int at = int(std::lower_bound(knots.begin(), knots.end(), t.knot) - knots.begin());
+      // Hinge 0 is s' - first; hinge i >= 1 is max(s' - knot i, 0). A step compares with its knot's value.
+      lists[ch] += t.step ? "J(" + std::to_string(6 + at) + "," + std::to_string(d) + ")"
+                          : "T(" + std::to_string(t.knot > first ? at + 1 : 0) + "," + std::to_string(d) + ")";
+      ++out.terms;
+    }
+  }
+  out.options = " -D TF_SEGMENTS -D TF_VALUES=" + std::to_string(out.values.size()) +
+                " -D TF_KNOTS=" + std::to_string(out.knots);
+  const char* names[4] = {"TF_R", "TF_G", "TF_B", "TF_A"};
+  for (int ch = 0; ch < 4; ++ch) out.options += std::string(" -D ") + names[ch] + "=" + (lists[ch].empty() ? "TF_NONE" : lists[ch]);
+  // Opacity is piecewise linear and non-negative: zero up to the point where it first leaves zero.
+  if (k.front().a > 0) {
+    out.floor = -1;
+  } else {
+    out.floor = 2;
+    for (std::size_t i = 0; i + 1 < k.size(); ++i)
+      if (k[i + 1].a > 0) {
+        out.floor = float(k[i].value);
+        break;
+      }
+  }
+  return out;
 }
 
 cl::Image3D upload_image(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "device/session.hpp"
+#include "scene/transfer_function.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::render {
@@ -39,6 +40,36 @@ struct TfTable {
   std::size_t bytes() const { return packed.empty() ? rgba.size() * sizeof(float) : packed.size() * sizeof(cl_ulong); }
 };
 TfTable kernel_tf_table(std::vector<float> rgba, bool packed);
+
+// How the packet kernel reads the transfer function in DVR (recorded as the configuration result's
+// tf_path): `table`, the entries above; `segments`, no table but the piecewise-linear function itself,
+// evaluated per sample from its segments and steps (a few vector operations per segment instead of the
+// table's gather). The function is the same; the image differs from the table's by the table's own
+// rounding (nearest of 4096 entries, unorm16).
+enum class TfPath { Table, Segments };
+std::string to_string(TfPath path);             // table, segments
+TfPath parse_tf_path(const std::string& text);  // throws std::invalid_argument
+
+// The transfer function as the kernel evaluates it on the segments path: per channel (r, g, b, a) its value
+// at the first control point plus terms d * max(s' - k, 0) (where the channel's slope changes by d at knot
+// k; s' is the value clamped to the control points' range, so the function is constant beyond them) and
+// d * (s >= k) (a step of d at k). Which terms each channel has is compiled into the kernel
+// (build_options: a few distinct shapes in any sequence), their numbers are read from the buffer:
+// values = r, g, b, a at the first point, the first and last point's value, the knots, the coefficients.
+// `floor`: the value below which the opacity is zero (-1 if it never is, 2 if it always is), as TfTable's.
+// Colour is premultiplied by the kernel, as in the table.
+struct TfSegments {
+  std::vector<float> values;
+  int knots = 0;  // distinct knots above the first value (hinges the kernel computes)
+  int terms = 0;  // terms over all four channels
+  std::string options;  // -D TF_SEGMENTS -D TF_VALUES=... -D TF_KNOTS=... -D TF_R=... (no spaces in a value)
+  float floor = -1;
+};
+TfSegments kernel_tf_segments(const scene::TransferFunction& tf);
+// The most terms (and knots) the kernel evaluates instead of reading the table: beyond them the work per
+// sample costs more than the gather it saves (measured on the PoCL CPU device,
+// docs/ray-caster-performance.md).
+inline constexpr int max_kernel_tf_terms = 10, max_kernel_tf_knots = 6;
 cl::Image3D upload_image(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
 
 }  // namespace volperf::render

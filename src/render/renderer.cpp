@@ -158,6 +158,16 @@ bool Renderer::packed_tf(const RenderConfig& c) const {
 // loosen the image bound.
 int Renderer::table_entries(const RenderConfig&) const { return kernel_table_size; }
 
+TfPath Renderer::tf_path(const RenderConfig& c) const {
+  // The table folds the opacity correction 1 - (1 - a)^step into its entries; segments would need a power
+  // per sample, so they are used at one sample per voxel only, where the correction is the identity.
+  const bool possible = packet_width(c) > 0 && c.mode == Mode::Dvr && c.step == 1.0 && packed_tf(c);
+  if (!possible) return TfPath::Table;
+  if (tf_path_request) return *tf_path_request;
+  const TfSegments t = kernel_tf_segments(c.tf);
+  return t.terms <= max_kernel_tf_terms && t.knots <= max_kernel_tf_knots ? TfPath::Segments : TfPath::Table;
+}
+
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
 
 std::string Renderer::build_options(const RenderConfig& c) const {
@@ -165,7 +175,10 @@ std::string Renderer::build_options(const RenderConfig& c) const {
   if (const int w = packet_width(c)) {
     o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
     if (volume_path(c) == VolumePath::Pairs) o += " -D LAYOUT_PAIRS";
-    if (c.mode == Mode::Dvr && packed_tf(c)) o += " -D TF_PACKED";
+    if (tf_path(c) == TfPath::Segments)
+      o += kernel_tf_segments(c.tf).options;
+    else if (c.mode == Mode::Dvr && packed_tf(c))
+      o += " -D TF_PACKED";
   } else if (volume_path(c) == VolumePath::Image) {
     o += " -D VOLUME_IMAGE";
   }
@@ -191,14 +204,22 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   cl::Context& ctx = session_.context();
 
   const int lanes = packet_width(c);
-  const bool packed = lanes && c.mode == Mode::Dvr && packed_tf(c);
-  const std::string tf_key =
-      util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step) + (packed ? "|unorm16" : "")));
+  const bool segments = tf_path(c) == TfPath::Segments;
+  const bool packed = !segments && lanes && c.mode == Mode::Dvr && packed_tf(c);
+  const std::string tf_key = util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step) +
+                                                       (segments ? "|segments" : packed ? "|unorm16" : "")));
   if (tf_key != tf_key_) {
-    const TfTable t = kernel_tf_table(c.tf.kernel_table(table_entries(c), c.step), packed);
-    tf_floor_ = t.floor;
-    tf_bytes_ = t.bytes();
-    tf_buffer_ = upload(ctx, t.data(), tf_bytes_, "transfer-function table");
+    if (segments) {
+      const TfSegments t = kernel_tf_segments(c.tf);
+      tf_floor_ = t.floor;
+      tf_bytes_ = t.values.size() * sizeof(float);
+      tf_buffer_ = upload(ctx, t.values.data(), tf_bytes_, "transfer-function segments");
+    } else {
+      const TfTable t = kernel_tf_table(c.tf.kernel_table(table_entries(c), c.step), packed);
+      tf_floor_ = t.floor;
+      tf_bytes_ = t.bytes();
+      tf_buffer_ = upload(ctx, t.data(), tf_bytes_, "transfer-function table");
+    }
     tf_key_ = tf_key;
   }
   if (pixels != image_pixels_) {

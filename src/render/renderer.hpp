@@ -87,12 +87,18 @@ class Renderer {
   // The volume path a configuration renders with (render/layout.hpp): the requested one where the kernel
   // variant has it, else plain. Unrequested: pairs for the packet kernel on uint8 volumes, else plain.
   VolumePath volume_path(const RenderConfig& config) const;
+  // How the packet kernel reads the transfer function (render/layout.hpp): segments in DVR at one sample
+  // per voxel when the function has at most max_kernel_tf_terms terms and max_kernel_tf_knots knots and a finite table,
+  // else the table; the scalar kernel and the other modes always read the table. tf_path_request
+  // overrides the choice where segments are possible (Table is always possible).
+  TfPath tf_path(const RenderConfig& config) const;
   std::string build_options(const RenderConfig& config) const;
   // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); path unset chooses as above (or
   // set both from a measured probe, render/probe.hpp); a packet covers packet_tile_width x
   // (lanes / packet_tile_width) pixels; work_group is in work-items.
   int packet = -1;
   std::optional<VolumePath> path;
+  std::optional<TfPath> tf_path_request;
   int packet_tile_width = 4;
   std::array<std::size_t, 2> work_group{8, 8};
 
@@ -116,7 +122,7 @@ class Renderer {
   mutable bool finite_ = true;
   std::size_t image_pixels_ = 0, counter_pixels_ = 0, touched_bricks_ = 0;
   std::uint64_t tf_bytes_ = 0;
-  float tf_floor_ = -1;  // values below it read transparent entries of the packed table (KernelParams)
+  float tf_floor_ = -1;  // values below it are transparent: packed table or segments (KernelParams)
 };
 
 }  // namespace volperf::render

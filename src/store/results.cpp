@@ -19,12 +19,13 @@ void insert_config_result(const Database& db, const ConfigResultRow& r) {
   Statement insert = db.prepare(R"(
     INSERT INTO config_result (run_id, volume_id, configuration_id, seq, status, reason, n, median_ms, min_ms,
                                mad_ms, mean_ms, outliers, samples_taken, rays_terminated, bricks_skipped,
-                               finished_at, rays, bricks_visited, working_set_bytes, kernel_variant, volume_path)
-    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
+                               finished_at, rays, bricks_visited, working_set_bytes, kernel_variant, volume_path,
+                               tf_path)
+    VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?))");
   insert.bind_all(r.run_id, r.volume_id, r.configuration_id, r.seq, std::string(r.ok ? "ok" : "failed"), r.reason,
                   r.n, r.median_ms, r.min_ms, r.mad_ms, r.mean_ms, r.outliers, r.samples_taken, r.rays_terminated,
                   r.bricks_skipped, util::utc_now_iso8601(), r.rays, r.bricks_visited, r.working_set_bytes,
-                  r.kernel_variant, r.volume_path);
+                  r.kernel_variant, r.volume_path, r.tf_path);
   insert.run();
   const std::int64_t result_id = db.last_insert_id();
   Statement sample = db.prepare("INSERT INTO sample (result_id, idx, ms, outlier) VALUES (?, ?, ?, ?)");

@@ -25,7 +25,7 @@ struct ConfigResultRow {
   // From the untimed counters frame, where there was one.
   std::optional<std::int64_t> samples_taken, rays_terminated, bricks_skipped, rays, bricks_visited, working_set_bytes;
   // The kernel variant and volume path it was timed with (schema 12; render/probe chooses them).
-  std::optional<std::string> kernel_variant, volume_path;
+  std::optional<std::string> kernel_variant, volume_path, tf_path;
   std::vector<double> samples_ms;
   std::vector<bool> sample_outliers;
 };

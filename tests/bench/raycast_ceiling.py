@@ -69,7 +69,7 @@ def ceiling(a):
         for image in a.images:
             # Native without (the yardstick) and with the transparent-floor skip volperf's packet
             # kernel does, volperf between them, in every round.
-            nat, nat_skip, ours, ratio, ratio_skip = [], [], [], [], []
+            nat, nat_skip, ours, ratio, ratio_skip, also, also_ratio = [], [], [], [], [], [], []
             for r in range(a.rounds):
                 l0 = load()
                 g_native, s_native, _ = native(native_bin, raw, dims, image, a.frames, a.native_layout, a.native_tf, 0)
@@ -77,14 +77,22 @@ def ceiling(a):
                             ["--no-ert", "--no-ess", *a.path, *(target if volume == raw else [])])
                 g_skip, _, _ = native(native_bin, raw, dims, image, a.frames, a.native_layout, a.native_tf, 1)
                 g_ours = j["samples_per_s"] * 1e-9
+                if a.also:  # the same build with other options (e.g. --tf-path table), in the same round
+                    k = volperf(a.volperf, volume, image, a.frames,
+                                ["--no-ert", "--no-ess", *a.path, *a.also, *(target if volume == raw else [])])
+                    also.append(k["samples_per_s"] * 1e-9), also_ratio.append(also[-1] / g_native)
+                    print(f"  {name} {image} round {r + 1}: volperf {' '.join(a.also)} {also[-1]:.3f} G/s "
+                          f"({k['kernel']['tf_path']}), ratio {also_ratio[-1]:.3f}", flush=True)
                 nat.append(g_native), nat_skip.append(g_skip), ours.append(g_ours)
                 ratio.append(g_ours / g_native), ratio_skip.append(g_ours / g_skip)
                 print(f"  {name} {image} round {r + 1}: native {g_native:.3f} G/s ({s_native:.0f} samples), volperf "
                       f"{g_ours:.3f} G/s ({j['samples_per_frame']:.0f} samples, {j['kernel']['variant']}/"
-                      f"{j['kernel']['volume_path']}), native with skip {g_skip:.3f} G/s; ratios {g_ours / g_native:.3f}, "
+                      f"{j['kernel']['volume_path']}, tf {j['kernel'].get('tf_path', '-')}), native with skip {g_skip:.3f} G/s; ratios {g_ours / g_native:.3f}, "
                       f"{g_ours / g_skip:.3f}; load {l0}/{load()}", flush=True)
             print(f"{name} {image}: native G/s {spread(nat)}; native+skip G/s {spread(nat_skip)}; volperf G/s "
                   f"{spread(ours)}; volperf/native {spread(ratio)}; volperf/(native+skip) {spread(ratio_skip)}")
+            if a.also:
+                print(f"{name} {image} volperf {' '.join(a.also)}: G/s {spread(also)}; /native {spread(also_ratio)}")
 
 
 def today(a):
@@ -116,11 +124,14 @@ def main():
     p.add_argument("--frames", type=int, default=10)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--volperf-args", default="", help="extra volperf render options (write --volperf-args='--volume-path pairs')")
+    p.add_argument("--also-args", default="", help="--ceiling: also time volperf with these options in each round "
+                   "(write --also-args='--tf-path table')")
     p.add_argument("--native-layout", default="pairs")
     p.add_argument("--native-tf", default="permute")
     p.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "volperf-ceiling"))
     a = p.parse_args()
     a.path = shlex.split(a.volperf_args)
+    a.also = shlex.split(a.also_args)
     os.makedirs(a.work, exist_ok=True)
     lock = open("/tmp/volperf-bench.lock", "w")
     fcntl.flock(lock, fcntl.LOCK_EX)

@@ -136,7 +136,7 @@ TEST_CASE("a collection stores every configuration of every volume with its samp
   CHECK(count(db, "SELECT count(*) FROM config_result WHERE samples_taken > 0") == 8);
   // Provenance of the probe's choice: every result names its kernel variant and volume path.
   CHECK(count(db, "SELECT count(*) FROM config_result WHERE kernel_variant IN ('scalar', 'packet') AND "
-                  "volume_path IN ('plain', 'pairs', 'image')") == 8);
+                  "volume_path IN ('plain', 'pairs', 'image') AND tf_path IN ('table', 'segments')") == 8);
   CHECK(count(db, "SELECT count(*) FROM volume") == 2);
   CHECK(count(db, "SELECT count(*) FROM volume_average") == 2);
   // The empty frame (collect/empty_frame.hpp): once per run, verified to take no sample, in ms.

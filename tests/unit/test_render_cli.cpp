@@ -49,6 +49,8 @@ TEST_CASE("volperf render --json reports timing, samples, memory and the referen
   CHECK(k["path_choice"]["variant"] == k["variant"]);
   CHECK(k["path_choice"]["probe"].size() >= 2);
   CHECK(k["bytes_per_voxel"].get<int>() >= 1);
+  // The transfer function's path: segments for the default ramp on the packet kernel, else the table.
+  CHECK(k["tf_path"] == (k["variant"] == "packet" ? "segments" : "table"));
   CHECK(j["memory_bytes"]["volume"].get<double>() <= double(k["bytes_per_voxel"].get<int>()) * 24 * 24 * 20 + 8);
   const std::string image = volperf::test::read_file(png);
   REQUIRE(image.size() > 8);

@@ -194,7 +194,15 @@ TEST_CASE("device memory is accounted for", "[render]") {
   const auto path = renderer.volume_path(c);
   CHECK(m.volume == vol.voxel_count() * std::uint64_t(render::bytes_per_voxel(path, vol.storage)) + 8);
   CHECK(m.image == 32u * 32u * 16u);
-  CHECK(m.transfer_function == 4096u * (lanes ? 8u : 16u));  // the packet kernel's entries are unorm16 RGBA
+  // The packet kernel evaluates the default ramp from its segments (16 floats, render/layout.hpp); with
+  // the table its entries are unorm16 RGBA, the scalar kernel's float RGBA.
+  const bool segments = renderer.tf_path(c) == render::TfPath::Segments;
+  CHECK(segments == (lanes > 0));
+  CHECK(m.transfer_function == (segments ? render::kernel_tf_segments(c.tf).values.size() * 4u : 4096u * 16u));
+  auto half = c;
+  half.step = 0.5;  // the table: the opacity correction is in its entries
+  renderer.render(half);
+  CHECK(renderer.memory().transfer_function == 4096u * (lanes ? 8u : 16u));
   CHECK(m.bricks == renderer.brick_grid(1, 16).count() * 4);
   CHECK(m.total() == m.volume + m.bricks + m.image + m.transfer_function + m.counters);
 }

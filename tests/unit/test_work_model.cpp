@@ -103,12 +103,12 @@ TEST_CASE("work: counted work is stored per configuration and read per volume, a
     auto db = store::Database::open(path);
     test::insert_collection(db, {{"pocl-cpu", "AuthenticAMD", "cpu"}}, {{"a"}, {"b", "", 128, 128, 128}},
                             [](std::size_t, std::size_t v) { return v == 0 ? 10.0 : 30.0; });
-    // What a database written before schema 9 looks like: no work (or later, schema 12's path) columns, no
+    // What a database written before schema 9 looks like: no work (or later, schema 12's and 14's path) columns, no
     // view, no split tables (schema 13), version 8.
     db.exec("DROP TABLE split_part");
     db.exec("DROP TABLE split_result");
     db.exec("DROP VIEW volume_work");
-    for (const char* column : {"rays", "bricks_visited", "working_set_bytes", "kernel_variant", "volume_path"})
+    for (const char* column : {"rays", "bricks_visited", "working_set_bytes", "kernel_variant", "volume_path", "tf_path"})
       db.exec(std::string("ALTER TABLE config_result DROP COLUMN ") + column);
     db.exec("PRAGMA user_version = 8");
   }
@@ -116,6 +116,7 @@ TEST_CASE("work: counted work is stored per configuration and read per volume, a
   CHECK(db.schema_version() == store::latest_schema_version());
   CHECK(db.scalar_int("SELECT count(*) FROM config_result") == 4);
   CHECK(db.scalar_int("SELECT count(*) FROM config_result WHERE rays IS NULL AND working_set_bytes IS NULL") == 4);
+  CHECK(db.scalar_int("SELECT count(*) FROM config_result WHERE tf_path IS NULL AND volume_path IS NULL") == 4);
   auto old = model::load_dataset(db);
   REQUIRE(old.workloads.size() == 2);
   CHECK(std::isnan(old.workloads[0].samples));
