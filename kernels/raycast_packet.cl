@@ -46,7 +46,8 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
                              const int4 brick_dims, __global const tf_entry_t* tf, __global float4* image,
                              const int width, const int height, const float4 eye, const float4 forward,
                              const float4 right, const float4 up, const float4 inv_spacing, const params_t prm,
-                             __global uint4* counters, __global uchar* touched
+                             __global uint4* counters, __global uchar* touched, const float16 tf_v0,
+                             const float16 tf_v1
 #ifdef SPLIT
                              , const int4 org, const int4 whole_dims, const float4 clip_lo, const float4 clip_hi
 #endif
@@ -86,12 +87,6 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   const vi hit = live & (t_enter <= t_exit);
   const float dt = prm.dt;
   const vi kmax = VI(fmax(t_exit - t_enter, 0.0f) / dt);
-
-#if defined(MODE_DVR) && defined(TF_SEGMENTS)
-  // The transfer function's numbers, read once (private, so they stay in registers or the stack).
-  float tfv[TF_VALUES];
-  for (int i = 0; i < TF_VALUES; ++i) tfv[i] = tf[i];
-#endif
 
   vi active = hit, k = 0;
 #ifdef SPLIT
@@ -208,40 +203,43 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
     // first opaque value skip it.
     const vi above = counts & (s >= prm.tf_floor);
     if (ANY(above)) {
-      const vf sc = clamp(s, tfv[4], tfv[5]);
-      const vf tf_h0 = sc - tfv[4];
+// The numbers come as two by-value arguments (read once per work-group, not per work-item).
+#define TFV(i) ((i) < 16 ? tf_v0[(i) & 15] : tf_v1[(i) & 15])
+      const vf sc = clamp(s, TFV(4), TFV(5));
+      const vf tf_h0 = sc - TFV(4);
 #if TF_KNOTS >= 1
-      const vf tf_h1 = fmax(sc - tfv[6], 0.0f);
+      const vf tf_h1 = fmax(sc - TFV(6), 0.0f);
 #endif
 #if TF_KNOTS >= 2
-      const vf tf_h2 = fmax(sc - tfv[7], 0.0f);
+      const vf tf_h2 = fmax(sc - TFV(7), 0.0f);
 #endif
 #if TF_KNOTS >= 3
-      const vf tf_h3 = fmax(sc - tfv[8], 0.0f);
+      const vf tf_h3 = fmax(sc - TFV(8), 0.0f);
 #endif
 #if TF_KNOTS >= 4
-      const vf tf_h4 = fmax(sc - tfv[9], 0.0f);
+      const vf tf_h4 = fmax(sc - TFV(9), 0.0f);
 #endif
 #if TF_KNOTS >= 5
-      const vf tf_h5 = fmax(sc - tfv[10], 0.0f);
+      const vf tf_h5 = fmax(sc - TFV(10), 0.0f);
 #endif
 #if TF_KNOTS >= 6
-      const vf tf_h6 = fmax(sc - tfv[11], 0.0f);
+      const vf tf_h6 = fmax(sc - TFV(11), 0.0f);
 #endif
 #if TF_KNOTS > 6
 #error at most 6 knots (max_kernel_tf_knots)
 #endif
 #define TF_NONE
-#define T(h, d) +tf_h##h * tfv[d]
-#define J(k, d) +select((vf)(0.0f), (vf)(tfv[d]), s >= tfv[k])
+#define T(h, d) +tf_h##h * TFV(d)
+#define J(k, d) +select((vf)(0.0f), (vf)(TFV(d)), s >= TFV(k))
       // Between control points in 0..1 the opacity stays in 0..1 (to float rounding), and lanes not above
       // the floor get no weight below, so neither a clamp nor a select is needed.
-      const vf a = (vf)(tfv[3]) TF_A;
+      const vf a = (vf)(TFV(3)) TF_A;
       const vi visible = above;
-      vf cr = ((vf)(tfv[0]) TF_R) * a, cg = ((vf)(tfv[1]) TF_G) * a, cb = ((vf)(tfv[2]) TF_B) * a;  // premultiplied, as the table
+      vf cr = ((vf)(TFV(0)) TF_R) * a, cg = ((vf)(TFV(1)) TF_G) * a, cb = ((vf)(TFV(2)) TF_B) * a;  // premultiplied, as the table
 #undef T
 #undef J
 #undef TF_NONE
+#undef TFV
 #elif defined(TF_PACKED)
     // Lanes below the table's transparent floor read entries of zero opacity: when no lane is above it,
     // the read is left out (every sample is still taken; this is not empty-space skipping).

@@ -66,10 +66,11 @@ struct TfSegments {
   float floor = -1;
 };
 TfSegments kernel_tf_segments(const scene::TransferFunction& tf);
-// The most terms (and knots) the kernel evaluates instead of reading the table: beyond them the work per
-// sample costs more than the gather it saves (measured on the PoCL CPU device,
-// docs/ray-caster-performance.md).
-inline constexpr int max_kernel_tf_terms = 10, max_kernel_tf_knots = 6;
+// What the kernel holds: 6 hinges, and the numbers (6 + knots + terms) as two float16 arguments. A longer
+// function reads the table. Even at that limit (6 knots, 20 terms) the segments were faster than the table
+// on the PoCL CPU device, so any function that fits takes them (docs/ray-caster-performance.md).
+inline constexpr int max_kernel_tf_knots = 6;
+inline constexpr std::size_t kernel_tf_values = 32;
 cl::Image3D upload_image(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);
 
 }  // namespace volperf::render

@@ -161,11 +161,10 @@ int Renderer::table_entries(const RenderConfig&) const { return kernel_table_siz
 TfPath Renderer::tf_path(const RenderConfig& c) const {
   // The table folds the opacity correction 1 - (1 - a)^step into its entries; segments would need a power
   // per sample, so they are used at one sample per voxel only, where the correction is the identity.
-  const bool possible = packet_width(c) > 0 && c.mode == Mode::Dvr && c.step == 1.0 && packed_tf(c);
-  if (!possible) return TfPath::Table;
-  if (tf_path_request) return *tf_path_request;
-  const TfSegments t = kernel_tf_segments(c.tf);
-  return t.terms <= max_kernel_tf_terms && t.knots <= max_kernel_tf_knots ? TfPath::Segments : TfPath::Table;
+  if (!(packet_width(c) > 0 && c.mode == Mode::Dvr && c.step == 1.0 && packed_tf(c))) return TfPath::Table;
+  const TfSegments t = kernel_tf_segments(c.tf);  // what the kernel can hold (layout.hpp)
+  if (t.knots > max_kernel_tf_knots || t.values.size() > kernel_tf_values) return TfPath::Table;
+  return tf_path_request.value_or(TfPath::Segments);
 }
 
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
@@ -214,6 +213,8 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
       tf_floor_ = t.floor;
       tf_bytes_ = t.values.size() * sizeof(float);
       tf_buffer_ = upload(ctx, t.values.data(), tf_bytes_, "transfer-function segments");
+      tf_values_.fill(0.0f);
+      std::copy(t.values.begin(), t.values.end(), tf_values_.begin());
     } else {
       const TfTable t = kernel_tf_table(c.tf.kernel_table(table_entries(c), c.step), packed);
       tf_floor_ = t.floor;
@@ -277,6 +278,10 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   kernel.setArg(arg++, sizeof(prm), &prm);
   kernel.setArg(arg++, counter_buffer_);
   kernel.setArg(arg++, touched_buffer_);
+  if (lanes) {  // the segments' numbers by value (zeros on the table path)
+    kernel.setArg(arg++, sizeof(cl_float16), &tf_values_[0]);
+    kernel.setArg(arg++, sizeof(cl_float16), &tf_values_[16]);
+  }
   if (part) {
     const auto& [w, o, lo, hi] = *part;
     kernel.setArg(arg++, cl_int4{{cl_int(o[0]), cl_int(o[1]), cl_int(o[2]), 0}});

@@ -88,9 +88,9 @@ class Renderer {
   // variant has it, else plain. Unrequested: pairs for the packet kernel on uint8 volumes, else plain.
   VolumePath volume_path(const RenderConfig& config) const;
   // How the packet kernel reads the transfer function (render/layout.hpp): segments in DVR at one sample
-  // per voxel when the function has at most max_kernel_tf_terms terms and max_kernel_tf_knots knots and a finite table,
-  // else the table; the scalar kernel and the other modes always read the table. tf_path_request
-  // overrides the choice where segments are possible (Table is always possible).
+  // per voxel when the function has a finite table and fits the kernel (max_kernel_tf_knots knots,
+  // kernel_tf_values numbers), else the table; the scalar kernel and the other modes always read the
+  // table. tf_path_request overrides the choice where segments are possible; Table is always possible.
   TfPath tf_path(const RenderConfig& config) const;
   std::string build_options(const RenderConfig& config) const;
   // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); path unset chooses as above (or
@@ -122,6 +122,7 @@ class Renderer {
   mutable bool finite_ = true;
   std::size_t image_pixels_ = 0, counter_pixels_ = 0, touched_bricks_ = 0;
   std::uint64_t tf_bytes_ = 0;
+  std::array<float, kernel_tf_values> tf_values_{};  // the segments' numbers, passed by value (layout.hpp)
   float tf_floor_ = -1;  // values below it are transparent: packed table or segments (KernelParams)
 };
 

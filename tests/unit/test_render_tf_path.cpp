@@ -120,13 +120,23 @@ TEST_CASE("the renderer reads segments only where they are exact and short", "[r
   auto mip = c;
   mip.mode = Mode::Mip;
   CHECK(r.tf_path(mip) == TfPath::Table);
-  // A function with more bends than max_kernel_tf_knots: the table's one gather is cheaper.
+  // A function with more bends than the kernel holds (max_kernel_tf_knots) reads the table.
   std::vector<ControlPoint> zigzag;
   for (int i = 0; i <= 12; ++i) zigzag.push_back({i / 12.0, 1, 1, 1, i % 2 ? 0.8 : 0.1});
   auto many = c;
   many.tf = scene::TransferFunction("zigzag", zigzag);
   CHECK(render::kernel_tf_segments(many.tf).knots > render::max_kernel_tf_knots);
   CHECK(r.tf_path(many) == TfPath::Table);
+  // Few knots but every channel bending at each: more numbers than the kernel's two float16 arguments.
+  std::vector<ControlPoint> bends = {{0, 0, 0, 0, 0}};
+  for (int i = 0; i <= 5; ++i) bends.push_back({0.2 + 0.16 * i, i % 2 ? 0.9 : 0.1, i % 2 ? 0.2 : 0.8, i % 3 ? 0.5 : 0.1, i ? (i % 2 ? 0.7 : 0.2) : 0.0});
+  auto wide = c;
+  wide.tf = scene::TransferFunction("bends", bends);
+  const auto w = render::kernel_tf_segments(wide.tf);
+  CHECK(w.knots <= render::max_kernel_tf_knots);
+  CHECK(w.values.size() > render::kernel_tf_values);
+  r.tf_path_request = TfPath::Segments;
+  CHECK(r.tf_path(wide) == TfPath::Table);
   r.tf_path_request = TfPath::Table;
   CHECK(r.tf_path(c) == TfPath::Table);
   r.tf_path_request = TfPath::Segments;
@@ -142,6 +152,14 @@ TEST_CASE("table and segments render what the CPU reference renders, with and wi
   for (const auto& name : scene::preset_names()) functions.push_back(scene::preset(name));
   functions.push_back(random_function(3));
   functions.push_back(random_function(17));
+  // At the kernel's capacity: 6 knots, about 20 terms, the second float16 argument (nearly) full.
+  std::vector<ControlPoint> full = {{0, 0, 0, 0.5, 0}};
+  const double at[] = {0.2, 0.3, 0.45, 0.55, 0.7, 0.85};
+  for (int i = 0; i < 6; ++i) full.push_back({at[i], i % 2 ? 0.9 : 0.2, i % 2 ? 0.1 : 0.7, 0.5, i ? 0.1 + 0.12 * i : 0.0});
+  full.push_back({1, 0.3, 0.9, 0.5, 0.5});
+  functions.push_back(scene::TransferFunction("capacity", full));
+  REQUIRE(render::kernel_tf_segments(functions.back()).knots == render::max_kernel_tf_knots);
+  REQUIRE(render::kernel_tf_segments(functions.back()).values.size() >= render::kernel_tf_values - 2);
   for (const auto& tf : functions)
     for (bool shading : {false, true}) {
       auto c = test::small_config(Mode::Dvr, 40);
