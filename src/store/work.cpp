@@ -61,7 +61,7 @@ std::vector<CollectedFrames> collected_frame_work(const Database& db) {
 
 std::map<std::string, std::map<std::string, int>> collected_layouts(const Database& db) {
   Statement s = db.prepare(R"(
-    SELECT d.name, cr.kernel_variant || '/' || cr.volume_path, count(DISTINCT cr.volume_id)
+    SELECT d.name, cr.kernel_variant || '/' || cr.volume_path || coalesce('/' || cr.tf_path, ''), count(DISTINCT cr.volume_id)
     FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
     WHERE r.kind = 'collect' AND cr.status = 'ok' AND cr.kernel_variant IS NOT NULL AND cr.volume_path IS NOT NULL
     GROUP BY d.device_id, 2 ORDER BY d.name, 2)");

@@ -42,9 +42,11 @@ struct CollectedFrames {
 // grouped by run and volume, ordered by volume, device, run.
 std::vector<CollectedFrames> collected_frame_work(const Database& db);
 
-// The kernel layouts (kernel_variant/volume_path, schema 12) each device's collected volumes were timed
-// with: per device name, per layout ("packet/pairs") the number of volumes. The start-up probe chooses per
-// volume, so one device's volumes may differ; results before schema 12 record none and are left out.
+// The kernel layouts (kernel_variant/volume_path, schema 12, then /tf_path from schema 14) each device's
+// collected volumes were timed with: per device name, per layout ("packet/pairs/segments", or
+// "packet/pairs" before schema 14) the number of volumes. The start-up probe chooses per volume, so one
+// device's volumes may differ, and a device collected before and after schema 14 shows both forms (its
+// older timings read the table); results before schema 12 record none and are left out.
 std::map<std::string, std::map<std::string, int>> collected_layouts(const Database& db);
 
 }  // namespace volperf::store

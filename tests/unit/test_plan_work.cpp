@@ -177,7 +177,7 @@ TEST_CASE("plan warns when one device's volumes were timed with different kernel
   CountedWork w;
   {
     auto d = store::Database::open(w.db);
-    d.exec("UPDATE config_result SET kernel_variant = 'packet', volume_path = 'pairs'");
+    d.exec("UPDATE config_result SET kernel_variant = 'packet', volume_path = 'pairs', tf_path = 'segments'");
   }
   std::string err;
   w.plan("512x512", &err);
@@ -187,9 +187,23 @@ TEST_CASE("plan warns when one device's volumes were timed with different kernel
     d.exec("UPDATE config_result SET volume_path = 'plain' WHERE volume_id = (SELECT volume_id FROM volume WHERE name = 'v32')");
   }
   const Json j = w.plan("512x512", &err);
-  CHECK_THAT(err, Catch::Contains("measured device 'pocl-cpu' timed its volumes with 2 kernel layouts (packet/pairs for 3 "
-                                  "volume(s), packet/plain for 1 volume(s)"));
+  CHECK_THAT(err, Catch::Contains("measured device 'pocl-cpu' timed its volumes with 2 kernel layouts (packet/pairs/segments "
+                                  "for 3 volume(s), packet/plain/segments for 1 volume(s)"));
   bool in_json = false;
   for (const auto& warning : j["warnings"]) in_json = in_json || warning.get<std::string>().find("kernel layouts") != std::string::npos;
   CHECK(in_json);
+}
+
+// Rows collected before schema 14 record no transfer-function path (they read the table): beside newer
+// rows of the same device they are another layout.
+TEST_CASE("plan warns when one device's volumes were timed with and without the segments path", "[plan]") {
+  CountedWork w;
+  {
+    auto d = store::Database::open(w.db);
+    d.exec("UPDATE config_result SET kernel_variant = 'packet', volume_path = 'pairs', tf_path = 'segments'");
+    d.exec("UPDATE config_result SET tf_path = NULL WHERE volume_id = (SELECT volume_id FROM volume WHERE name = 'v32')");
+  }
+  std::string err;
+  w.plan("512x512", &err);
+  CHECK_THAT(err, Catch::Contains("2 kernel layouts (packet/pairs for 1 volume(s), packet/pairs/segments for 3 volume(s)"));
 }
