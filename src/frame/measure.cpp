@@ -50,7 +50,21 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
       r.mad_ms = s.mad;
       r.min_ms = s.min;
       r.ms = o.statistic == MeasureOptions::Statistic::Min ? s.min : s.median;
-      if (o.count) r.counted = renderer.render(sequences[q][i], {.counters = true}).counters;
+      if (o.count) {
+        const auto& c = sequences[q][i];
+        const render::FrameResult f = renderer.render(c, {.counters = true});
+        r.counted = f.counters;
+        double sum = 0;
+        for (int ty = 0; ty < c.height; ty += 4)
+          for (int tx = 0; tx < c.width; tx += 4) {
+            std::uint32_t longest = 0;
+            for (int y = ty; y < std::min(ty + 4, c.height); ++y)
+              for (int x = tx; x < std::min(tx + 4, c.width); ++x)
+                longest = std::max(longest, f.samples_per_pixel[std::size_t(y) * c.width + x]);
+            sum += 16.0 * longest;
+          }
+        r.counted_packet_samples = sum;
+      }
     }
   return out;
 }

@@ -2,6 +2,7 @@
 // Runs an interaction sequence: per configuration the features first (timed, before anything is rendered),
 // then warm-up renders, then `repeats` kernel timings from OpenCL profiling events taken in rounds over
 // the sequence(s), reported by their median.
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -24,6 +25,10 @@ struct FrameRecord {
   // Diagnostics from an untimed render with the kernel's counters (MeasureOptions::count only): what the
   // sample estimate is trying to predict. Never a model input: it exists only after the frame.
   std::optional<render::FrameCounters> counted;
+  // The same render's sample steps of the packets (4 x 4 pixel tiles): per tile its longest ray's samples,
+  // times 16, summed; a packet steps until its last lane stops, so this is the lanes' work with the idle
+  // ones (diagnostic; NaN without counters).
+  double counted_packet_samples = NAN;
 };
 
 struct MeasureOptions {

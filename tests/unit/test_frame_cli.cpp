@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "frame/features.hpp"
 #include "store/database.hpp"
@@ -150,4 +152,45 @@ TEST_CASE("volperf frame: bad options exit 2, bad volumes exit 3, and no databas
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
   CHECK_FALSE(std::filesystem::exists(db));
+}
+
+TEST_CASE("volperf frame --count-samples writes the kernel's counts and the packets' sample steps", "[frame][cli]") {
+  TempDir dir;
+  const auto vol = write_phantom(dir);
+  const auto csv = dir.file("frames.csv");
+  const auto r = run_volperf("--db " + dir.file("f.sqlite") + " --json frame --volume " + vol + quick +
+                             " --test 6 --count-samples --csv " + csv);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::istringstream in(volperf::test::read_file(csv));
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    if (!s.empty() && s.back() == ',') out.push_back("");
+    return out;
+  };
+  const auto header = split(line);
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return std::size_t(it - header.begin());
+  };
+  const std::size_t samples = column("counted_samples"), packets = column("counted_packet_samples");
+  int rows = 0, idle = 0;
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    REQUIRE(f.size() == header.size());
+    const double s = std::stod(f[samples]), p = std::stod(f[packets]);
+    INFO(line);
+    // A packet steps for its longest ray: at least the lanes' own samples, at most 16 times them.
+    CHECK(p >= s);
+    CHECK(p <= 16 * s);
+    idle += p > s;
+    ++rows;
+  }
+  CHECK(rows == 18);
+  CHECK(idle > 0);  // rays of one tile differ in length somewhere (the phantom's edges)
 }
