@@ -205,30 +205,12 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
     if (ANY(above)) {
 // The numbers come as two by-value arguments (read once per work-group, not per work-item).
 #define TFV(i) ((i) < 16 ? tf_v0[(i) & 15] : tf_v1[(i) & 15])
+#define TF_NONE
       const vf sc = clamp(s, TFV(4), TFV(5));
       const vf tf_h0 = sc - TFV(4);
-#if TF_KNOTS >= 1
-      const vf tf_h1 = fmax(sc - TFV(6), 0.0f);
-#endif
-#if TF_KNOTS >= 2
-      const vf tf_h2 = fmax(sc - TFV(7), 0.0f);
-#endif
-#if TF_KNOTS >= 3
-      const vf tf_h3 = fmax(sc - TFV(8), 0.0f);
-#endif
-#if TF_KNOTS >= 4
-      const vf tf_h4 = fmax(sc - TFV(9), 0.0f);
-#endif
-#if TF_KNOTS >= 5
-      const vf tf_h5 = fmax(sc - TFV(10), 0.0f);
-#endif
-#if TF_KNOTS >= 6
-      const vf tf_h6 = fmax(sc - TFV(11), 0.0f);
-#endif
-#if TF_KNOTS > 6
-#error at most 6 knots (max_kernel_tf_knots)
-#endif
-#define TF_NONE
+#define H(i, k) const vf tf_h##i = fmax(sc - TFV(k), 0.0f);  // hinge i at knot value TFV(k)
+      TF_HINGES
+#undef H
 #define T(h, d) +tf_h##h * TFV(d)
 #define J(k, d) +select((vf)(0.0f), (vf)(TFV(d)), s >= TFV(k))
       // Between control points in 0..1 the opacity stays in 0..1 (to float rounding), and lanes not above

@@ -163,8 +163,9 @@ TfSegments kernel_tf_segments(const scene::TransferFunction& tf) {
       ++out.terms;
     }
   }
-  out.options = " -D TF_SEGMENTS -D TF_VALUES=" + std::to_string(out.values.size()) +
-                " -D TF_KNOTS=" + std::to_string(out.knots);
+  std::string hinges;  // hinge i >= 1 at values[5 + i]
+  for (int i = 1; i <= out.knots; ++i) hinges += "H(" + std::to_string(i) + "," + std::to_string(5 + i) + ")";
+  out.options = " -D TF_SEGMENTS -D TF_HINGES=" + (hinges.empty() ? std::string("TF_NONE") : hinges);
   const char* names[4] = {"TF_R", "TF_G", "TF_B", "TF_A"};
   for (int ch = 0; ch < 4; ++ch) out.options += std::string(" -D ") + names[ch] + "=" + (lists[ch].empty() ? "TF_NONE" : lists[ch]);
   // Opacity is piecewise linear and non-negative: zero up to the point where it first leaves zero.

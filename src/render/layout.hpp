@@ -62,13 +62,14 @@ struct TfSegments {
   std::vector<float> values;
   int knots = 0;  // distinct knots above the first value (hinges the kernel computes)
   int terms = 0;  // terms over all four channels
-  std::string options;  // -D TF_SEGMENTS -D TF_VALUES=... -D TF_KNOTS=... -D TF_R=... (no spaces in a value)
+  std::string options;  // -D TF_SEGMENTS -D TF_HINGES=H(1,6)... -D TF_R=T(0,9)... (no spaces in a value)
   float floor = -1;
 };
 TfSegments kernel_tf_segments(const scene::TransferFunction& tf);
-// What the kernel holds: 6 hinges, and the numbers (6 + knots + terms) as two float16 arguments. A longer
-// function reads the table. Even at that limit (6 knots, 20 terms) the segments were faster than the table
-// on the PoCL CPU device, so any function that fits takes them (docs/ray-caster-performance.md).
+// What the segments path takes: the numbers (6 + knots + terms) as two float16 arguments, and at most 6
+// knots, as far as it was measured: even there (6 knots, 20 terms) the segments were faster than the table
+// on the PoCL CPU device, so any function within both limits takes them (docs/ray-caster-performance.md).
+// A longer function reads the table.
 inline constexpr int max_kernel_tf_knots = 6;
 inline constexpr std::size_t kernel_tf_values = 32;
 cl::Image3D upload_image(device::Session& session, const volume::Volume& v, std::uint64_t& bytes);

@@ -162,7 +162,7 @@ TfPath Renderer::tf_path(const RenderConfig& c) const {
   // The table folds the opacity correction 1 - (1 - a)^step into its entries; segments would need a power
   // per sample, so they are used at one sample per voxel only, where the correction is the identity.
   if (!(packet_width(c) > 0 && c.mode == Mode::Dvr && c.step == 1.0 && packed_tf(c))) return TfPath::Table;
-  const TfSegments t = kernel_tf_segments(c.tf);  // what the kernel can hold (layout.hpp)
+  const TfSegments t = kernel_tf_segments(c.tf);  // within the limits of layout.hpp
   if (t.knots > max_kernel_tf_knots || t.values.size() > kernel_tf_values) return TfPath::Table;
   return tf_path_request.value_or(TfPath::Segments);
 }

@@ -120,7 +120,7 @@ TEST_CASE("the renderer reads segments only where they are exact and short", "[r
   auto mip = c;
   mip.mode = Mode::Mip;
   CHECK(r.tf_path(mip) == TfPath::Table);
-  // A function with more bends than the kernel holds (max_kernel_tf_knots) reads the table.
+  // A function with more bends than max_kernel_tf_knots reads the table.
   std::vector<ControlPoint> zigzag;
   for (int i = 0; i <= 12; ++i) zigzag.push_back({i / 12.0, 1, 1, 1, i % 2 ? 0.8 : 0.1});
   auto many = c;
