@@ -20,7 +20,8 @@ const std::map<std::string, std::string>& queries() {
       {"configs", R"(
         SELECT r.uuid AS run, d.name AS device, v.name AS volume, cr.seq, c.config_hash, cr.status, cr.reason,
                cr.n, cr.median_ms, cr.min_ms, cr.mad_ms, cr.mean_ms, cr.outliers, cr.samples_taken,
-               cr.rays_terminated, cr.bricks_skipped, c.params
+               cr.rays_terminated, cr.bricks_skipped, cr.rays, cr.bricks_visited, cr.working_set_bytes,
+               cr.kernel_variant, cr.volume_path, cr.tf_path, c.params
         FROM config_result cr JOIN run r USING (run_id) JOIN device d ON d.device_id = r.device_id
         JOIN volume v ON v.volume_id = cr.volume_id JOIN configuration c USING (configuration_id)
         ORDER BY r.started_at, v.name, cr.seq)"},
