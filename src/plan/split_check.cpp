@@ -42,8 +42,14 @@ model::Workload part_workload(const store::SplitPartRow& part, const model::Work
   return w;
 }
 
-bool both(const SplitCheck& c) { return c.predicted_slowest_ms > 0 && c.measured_slowest_ms > 0; }
-double log_error(const SplitCheck& c) { return std::log(c.measured_slowest_ms / c.predicted_slowest_ms); }
+// Whether a check has both the measured slowest part and `prediction` of it, and log(measured / prediction).
+using Prediction = double SplitCheck::*;
+bool both(const SplitCheck& c, Prediction p = &SplitCheck::predicted_slowest_ms) {
+  return c.*p > 0 && c.measured_slowest_ms > 0;
+}
+double log_error(const SplitCheck& c, Prediction p = &SplitCheck::predicted_slowest_ms) {
+  return std::log(c.measured_slowest_ms / c.*p);
+}
 
 }  // namespace
 
@@ -126,10 +132,10 @@ std::vector<SplitCheck> split_checks(const std::vector<store::SplitResult>& spli
 namespace {
 
 // log(measured / prediction) of the slowest part, sorted, over the checks that have both.
-std::vector<double> sorted_log_errors(const std::vector<SplitCheck>& checks, double SplitCheck::*prediction) {
+std::vector<double> sorted_log_errors(const std::vector<SplitCheck>& checks, Prediction prediction) {
   std::vector<double> out;
   for (const auto& c : checks)
-    if (c.*prediction > 0 && c.measured_slowest_ms > 0) out.push_back(std::log(c.measured_slowest_ms / c.*prediction));
+    if (both(c, prediction)) out.push_back(log_error(c, prediction));
   std::sort(out.begin(), out.end());
   return out;
 }
