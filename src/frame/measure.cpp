@@ -51,19 +51,9 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
       r.min_ms = s.min;
       r.ms = o.statistic == MeasureOptions::Statistic::Min ? s.min : s.median;
       if (o.count) {
-        const auto& c = sequences[q][i];
-        const render::FrameResult f = renderer.render(c, {.counters = true});
+        const render::FrameResult f = renderer.render(sequences[q][i], {.counters = true});
         r.counted = f.counters;
-        double sum = 0;
-        for (int ty = 0; ty < c.height; ty += 4)
-          for (int tx = 0; tx < c.width; tx += 4) {
-            std::uint32_t longest = 0;
-            for (int y = ty; y < std::min(ty + 4, c.height); ++y)
-              for (int x = tx; x < std::min(tx + 4, c.width); ++x)
-                longest = std::max(longest, f.samples_per_pixel[std::size_t(y) * c.width + x]);
-            sum += 16.0 * longest;
-          }
-        r.counted_packet_samples = sum;
+        r.counted_packet_samples = renderer.packet_samples(sequences[q][i], f);
       }
     }
   return out;

@@ -25,9 +25,8 @@ struct FrameRecord {
   // Diagnostics from an untimed render with the kernel's counters (MeasureOptions::count only): what the
   // sample estimate is trying to predict. Never a model input: it exists only after the frame.
   std::optional<render::FrameCounters> counted;
-  // The same render's sample steps of the packets (4 x 4 pixel tiles): per tile its longest ray's samples,
-  // times 16, summed; a packet steps until its last lane stops, so this is the lanes' work with the idle
-  // ones (diagnostic; NaN without counters).
+  // The same render's samples as the packet kernel steps through them, idle lanes included
+  // (Renderer::packet_samples; diagnostic; NaN without counters or on the scalar kernel).
   double counted_packet_samples = NAN;
 };
 

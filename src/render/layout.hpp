@@ -54,8 +54,10 @@ TfPath parse_tf_path(const std::string& text);  // throws std::invalid_argument
 // at the first control point plus terms d * max(s' - k, 0) (where the channel's slope changes by d at knot
 // k; s' is the value clamped to the control points' range, so the function is constant beyond them) and
 // d * (s >= k) (a step of d at k). Which terms each channel has is compiled into the kernel
-// (build_options: a few distinct shapes in any sequence), their numbers are read from the buffer:
-// values = r, g, b, a at the first point, the first and last point's value, the knots, the coefficients.
+// (build_options: a few distinct shapes in any sequence); their numbers are two by-value float16 kernel
+// arguments (the renderer also uploads them as the transfer-function buffer, which the kernel then does
+// not read; memory() counts it): values = r, g, b, a at the first point, the first and last point's
+// value, the knots, the coefficients.
 // `floor`: the value below which the opacity is zero (-1 if it never is, 2 if it always is), as TfTable's.
 // Colour is premultiplied by the kernel, as in the table.
 struct TfSegments {

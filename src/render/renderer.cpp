@@ -162,12 +162,41 @@ TfPath Renderer::tf_path(const RenderConfig& c) const {
   // The table folds the opacity correction 1 - (1 - a)^step into its entries; segments would need a power
   // per sample, so they are used at one sample per voxel only, where the correction is the identity.
   if (!(packet_width(c) > 0 && c.mode == Mode::Dvr && c.step == 1.0 && packed_tf(c))) return TfPath::Table;
-  const TfSegments t = kernel_tf_segments(c.tf);  // within the limits of layout.hpp
+  const TfSegments& t = tf_segments(c);  // within the limits of layout.hpp
   if (t.knots > max_kernel_tf_knots || t.values.size() > kernel_tf_values) return TfPath::Table;
   return tf_path_request.value_or(TfPath::Segments);
 }
 
+const TfSegments& Renderer::tf_segments(const RenderConfig& c) const {
+  if (!segments_tf_ || !(*segments_tf_ == c.tf)) {
+    segments_ = kernel_tf_segments(c.tf);
+    segments_tf_ = c.tf;
+  }
+  return segments_;
+}
+
+bool Renderer::packed_table(const RenderConfig& c) const {
+  return packet_width(c) > 0 && c.mode == Mode::Dvr && tf_path(c) == TfPath::Table && packed_tf(c);
+}
+
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
+
+double Renderer::packet_samples(const RenderConfig& c, const FrameResult& f) const {
+  const int lanes = packet_width(c);
+  const std::size_t pixels = std::size_t(c.width) * c.height;
+  if (!lanes || f.samples_per_pixel.size() != pixels) return NAN;
+  const int tw = tile_width(lanes), th = lanes / tw;  // a work-item's tile, as render() lays them out
+  double sum = 0;
+  for (int ty = 0; ty < c.height; ty += th)
+    for (int tx = 0; tx < c.width; tx += tw) {
+      std::uint32_t longest = 0;
+      for (int y = ty; y < std::min(ty + th, c.height); ++y)
+        for (int x = tx; x < std::min(tx + tw, c.width); ++x)
+          longest = std::max(longest, f.samples_per_pixel[std::size_t(y) * c.width + x]);
+      sum += double(lanes) * longest;
+    }
+  return sum;
+}
 
 std::string Renderer::build_options(const RenderConfig& c) const {
   std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
@@ -175,8 +204,8 @@ std::string Renderer::build_options(const RenderConfig& c) const {
     o += " -D PACKET=" + std::to_string(w) + " -D TILE_W=" + std::to_string(tile_width(w));
     if (volume_path(c) == VolumePath::Pairs) o += " -D LAYOUT_PAIRS";
     if (tf_path(c) == TfPath::Segments)
-      o += kernel_tf_segments(c.tf).options;
-    else if (c.mode == Mode::Dvr && packed_tf(c))
+      o += tf_segments(c).options;
+    else if (packed_table(c))
       o += " -D TF_PACKED";
   } else if (volume_path(c) == VolumePath::Image) {
     o += " -D VOLUME_IMAGE";
@@ -203,14 +232,15 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   cl::Context& ctx = session_.context();
 
   const int lanes = packet_width(c);
-  const bool segments = tf_path(c) == TfPath::Segments;
-  const bool packed = !segments && lanes && c.mode == Mode::Dvr && packed_tf(c);
+  const bool segments = tf_path(c) == TfPath::Segments, packed = packed_table(c);
   const std::string tf_key = util::hex64(util::fnv1a64(c.tf.to_json().dump() + "|" + std::to_string(c.step) +
                                                        (segments ? "|segments" : packed ? "|unorm16" : "")));
   if (tf_key != tf_key_) {
     if (segments) {
-      const TfSegments t = kernel_tf_segments(c.tf);
+      const TfSegments& t = tf_segments(c);
       tf_floor_ = t.floor;
+      // The kernel reads the by-value copy below; its tf argument must still be a buffer, and this one
+      // holds the same numbers.
       tf_bytes_ = t.values.size() * sizeof(float);
       tf_buffer_ = upload(ctx, t.values.data(), tf_bytes_, "transfer-function segments");
       tf_values_.fill(0.0f);

@@ -93,6 +93,10 @@ class Renderer {
   // table. tf_path_request overrides the choice where segments are possible; Table is always possible.
   TfPath tf_path(const RenderConfig& config) const;
   std::string build_options(const RenderConfig& config) const;
+  // The samples the packet kernel stepped through for `frame` (rendered with counters) of `config`: per
+  // work-item tile its longest ray's samples times the lanes, summed, idle lanes included (a packet steps
+  // until its last lane stops). NaN for the scalar kernel or a frame without counters.
+  double packet_samples(const RenderConfig& config, const FrameResult& frame) const;
   // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); path unset chooses as above (or
   // set both from a measured probe, render/probe.hpp); a packet covers packet_tile_width x
   // (lanes / packet_tile_width) pixels; work_group is in work-items.
@@ -110,6 +114,11 @@ class Renderer {
   int tile_width(int lanes) const;
   // The packet kernel reads unorm16 RGBA entries unless the table holds a NaN or infinity.
   bool packed_tf(const RenderConfig& config) const;
+  // The packet kernel reads the table (not the segments), as unorm16 entries.
+  bool packed_table(const RenderConfig& config) const;
+  // kernel_tf_segments of the configuration's function, computed once per function (tf_path, the build
+  // options and the upload all ask for it on every frame).
+  const TfSegments& tf_segments(const RenderConfig& config) const;
   int table_entries(const RenderConfig& config) const;
 
   device::Session& session_;
@@ -120,6 +129,8 @@ class Renderer {
   std::string tf_key_;
   mutable std::string finite_key_;
   mutable bool finite_ = true;
+  mutable std::optional<scene::TransferFunction> segments_tf_;
+  mutable TfSegments segments_;
   std::size_t image_pixels_ = 0, counter_pixels_ = 0, touched_bricks_ = 0;
   std::uint64_t tf_bytes_ = 0;
   std::array<float, kernel_tf_values> tf_values_{};  // the segments' numbers, passed by value (layout.hpp)
