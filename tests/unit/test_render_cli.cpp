@@ -118,7 +118,7 @@ TEST_CASE("bad render options are usage errors, bad volumes input errors", "[ren
   TempDir dir;
   const auto vol = write_sphere(dir);
   for (const char* bad : {"--image 40", "--image 0x10", "--rotate 5", "--mode xray", "--step 0", "--sweep angle",
-                          "--frames 0", "--downsample 3"}) {
+                          "--frames 0", "--downsample 3", "--tf-path texture"}) {
     const auto r = run_volperf("render " + vol + small + " " + bad);
     INFO(bad << ": " << r.err);
     CHECK(r.exit_code == 2);
@@ -127,4 +127,25 @@ TEST_CASE("bad render options are usage errors, bad volumes input errors", "[ren
   const auto missing = run_volperf("render " + dir.file("none.nhdr") + small);
   CHECK(missing.exit_code == 3);
   CHECK_THAT(missing.err, Catch::Contains("none.nhdr"));
+}
+
+TEST_CASE("volperf render --tf-path chooses how the packet kernel reads the transfer function", "[render][cli]") {
+  TempDir dir;
+  const auto vol = write_sphere(dir);
+  for (const std::string path : {"table", "segments"}) {
+    const auto r = run_volperf("--json render " + vol + small + " --packet 16 --no-ert --tf-path " + path + " --compare-reference");  // the reference has no ERT
+    INFO(path << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["kernel"]["tf_path"] == path);
+    CHECK_THAT(j["kernel"]["build_options"].get<std::string>(),
+               Catch::Contains(path == "table" ? "-D TF_PACKED" : "-D TF_SEGMENTS"));
+    CHECK(j["image_rmse"].get<double>() < 1e-3);
+  }
+  // Where the segments are not possible (half a voxel per sample: the table holds the opacity correction),
+  // a request for them renders from the table and says so.
+  const auto r = run_volperf("--json render " + vol + small + " --packet 16 --step 0.5 --tf-path segments");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.out)["kernel"]["tf_path"] == "table");
 }
