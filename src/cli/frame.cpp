@@ -91,6 +91,28 @@ frame::StudyOptions study_options(const FrameOptions& o) {
 
 std::string fixed(double v, int d) { return std::isfinite(v) ? format_fixed(v, d) : "-"; }
 
+// The device's work-group schedule, stored with the run so --recompute computes est_samples_busiest as
+// the run did.
+nlohmann::json schedule_json(const scene::GroupSchedule& s) {
+  return {{"group", {s.group_width, s.group_height}}, {"units", s.units}, {"dispatch", scene::to_string(s.dispatch)}};
+}
+
+// A run stored before the schedule was: one unit (est_samples_busiest = est_samples_ert).
+scene::GroupSchedule stored_schedule(const nlohmann::json& settings, const std::string& where) {
+  scene::GroupSchedule s;
+  if (!settings.contains("schedule")) return s;
+  try {
+    const auto& j = settings.at("schedule");
+    s.group_width = j.at("group").at(0).get<int>();
+    s.group_height = j.at("group").at(1).get<int>();
+    s.units = j.at("units").get<unsigned>();
+    s.dispatch = scene::parse_group_dispatch(j.at("dispatch").get<std::string>());
+  } catch (const std::exception& e) {
+    throw Error(ErrorKind::Input, where + ": the run's stored schedule is unreadable: " + e.what());
+  }
+  return s;
+}
+
 // 1, 5 and 15 minute load averages: timings on a shared machine mean little without them.
 nlohmann::json load_average() {
   double l[3] = {NAN, NAN, NAN};
@@ -167,6 +189,7 @@ void run_frame(const Globals& g, const FrameOptions& o) {
                       {"image", o.image}, {"repeats", o.repeats}, {"warmup", o.warmup}, {"probe", o.probe},
                       {"window", o.window}, {"small_change", o.small_change}, {"terms", o.terms},
                       {"form", o.form}, {"statistic", o.statistic}};
+  start.parameters["schedule"] = schedule_json(renderer.group_schedule(s.base));
   start.parameters["load_average_start"] = load_average();
   const store::RunRow run = store::begin_run(db, start);
   s.progress = [](const std::string& what, int done, int total) {
@@ -222,9 +245,10 @@ void refit_frame(const Globals& g, FrameOptions o) {
     const volume::Volume source = volume::load(o.recompute);
     // The run's own probe resolution unless one is given (the features must be those the run would compute).
     const int probe = o.probe_given ? o.probe : settings.value("probe", o.probe);
-    frame::recompute_features(r.train, source, probe);
-    frame::recompute_features(r.test, source, probe);
-    settings["recomputed_features"] = {{"volume", o.recompute}, {"probe", probe}};
+    const scene::GroupSchedule schedule = stored_schedule(settings, g.db_path);
+    frame::recompute_features(r.train, source, probe, schedule);
+    frame::recompute_features(r.test, source, probe, schedule);
+    settings["recomputed_features"] = {{"volume", o.recompute}, {"probe", probe}, {"schedule", schedule_json(schedule)}};
   }
   frame::analyse(r, s);
   o.volume = settings.value("volume", std::string("?"));

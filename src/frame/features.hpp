@@ -11,6 +11,7 @@
 
 #include "scene/bricks.hpp"
 #include "scene/config.hpp"
+#include "scene/schedule.hpp"
 #include "scene/work_probe.hpp"
 #include "volume/volume.hpp"
 
@@ -37,6 +38,8 @@ enum Feature : int {
   EstSamplesX,       // EstSamplesErt, each sample weighted by |its ray's direction| along the volume's x axis:
   EstSamplesY,       // the neighbouring rays of a packet lie across the view, so how far apart in memory their
   EstSamplesZ,       // voxels are (x is contiguous, z a slice apart) depends on the view's direction
+  EstSamplesBusiest, // EstSamplesErt of the compute unit that finishes last, times the units: the frame waits for
+                     // it (scene/schedule.hpp); equals EstSamplesErt when the work-groups balance
   feature_count
 };
 
@@ -65,9 +68,12 @@ inline constexpr int default_probe_resolution = 16;
 class FeatureProbe {
  public:
   // `grid` and `volume` (the rendered level) must outlive the probe. resolution: rays along the larger
-  // image side (the other side in proportion, at least 1).
-  FeatureProbe(const volume::Volume& volume, const scene::BrickGrid& grid, int resolution = default_probe_resolution)
-      : volume_(volume), probe_(volume, grid, resolution) {}
+  // image side (the other side in proportion, at least 1). schedule: how the device runs the frame's
+  // work-groups (Renderer::group_schedule); the default, one unit, makes est_samples_busiest equal
+  // est_samples_ert.
+  FeatureProbe(const volume::Volume& volume, const scene::BrickGrid& grid, int resolution = default_probe_resolution,
+               const scene::GroupSchedule& schedule = {})
+      : volume_(volume), probe_(volume, grid, resolution), schedule_(schedule) {}
 
   // Features of the frame `config` will render with brick visibility `visible` (Renderer::visibility,
   // rebuilt only on transfer-function changes; its cost belongs to the renderer, not to prediction).
@@ -78,10 +84,13 @@ class FeatureProbe {
   double last_tf_us() const { return probe_.last_tf_us(); }
   std::size_t tf_updates() const { return probe_.tf_updates(); }
   const std::vector<float>& brick_alpha() const { return probe_.brick_alpha(); }
+  const scene::GroupSchedule& schedule() const { return schedule_; }
 
  private:
   const volume::Volume& volume_;
   scene::WorkProbe probe_;  // the brick-grid walk, shared with the work estimate of plan and inspect
+  scene::GroupSchedule schedule_;
+  std::vector<double> ray_samples_;  // per probe ray, reused across frames
 };
 
 }  // namespace volperf::frame

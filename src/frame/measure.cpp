@@ -41,7 +41,7 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
     if (!f.valid) throw Error(ErrorKind::Runtime, "frame " + std::to_string(i) + ": " + f.invalid_reason);
     out[q][i].kernel_ms.push_back(f.kernel_ms);
     if (o.progress) o.progress(++done, total);
-  }});
+  }, .after_round = {}, .stop = {}});
   for (std::size_t q = 0; q < sequences.size(); ++q)
     for (std::size_t i = 0; i < sequences[q].size(); ++i) {
       FrameRecord& r = out[q][i];
@@ -54,6 +54,11 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
         const render::FrameResult f = renderer.render(sequences[q][i], {.counters = true});
         r.counted = f.counters;
         r.counted_packet_samples = renderer.packet_samples(sequences[q][i], f);
+        const scene::GroupSchedule schedule = renderer.group_schedule(sequences[q][i]);
+        const std::vector<double> pixels(f.samples_per_pixel.begin(), f.samples_per_pixel.end());
+        const scene::RenderConfig& c = sequences[q][i];
+        r.counted_samples_busiest =
+            scene::busiest_unit_cost(scene::group_costs(pixels, c.width, c.height, c.width, c.height, schedule), schedule);
       }
     }
   return out;

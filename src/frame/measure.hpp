@@ -28,6 +28,10 @@ struct FrameRecord {
   // The same render's samples as the packet kernel steps through them, idle lanes included
   // (Renderer::packet_samples; diagnostic; NaN without counters or on the scalar kernel).
   double counted_packet_samples = NAN;
+  // The kernel's samples of the compute unit that finished last, times the units, with the work-groups
+  // handed out as Renderer::group_schedule says (what est_samples_busiest estimates; diagnostic; NaN
+  // without counters).
+  double counted_samples_busiest = NAN;
 };
 
 struct MeasureOptions {

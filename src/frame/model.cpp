@@ -184,7 +184,7 @@ double loo_r2(const ModelSpec& spec, const std::vector<FrameRecord>& train) {
   return std::isfinite(r2) ? r2 : -INFINITY;
 }
 
-Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, const std::vector<FrameRecord>& train,
+Selection select_terms(ModelSpec start, const std::vector<std::vector<Term>>& candidates, const std::vector<FrameRecord>& train,
                        int max_terms, double min_gain) {
   Selection s;
   // model::forward_path minimises, so the score is -R^2; an empty start takes any first term with a finite R^2.
@@ -192,22 +192,36 @@ Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, con
   if (!start.terms.empty()) s.path.push_back({"", start_r2});
   auto with = [&](const std::vector<std::size_t>& chosen) {
     ModelSpec trial = start;
-    for (std::size_t i : chosen) trial.terms.push_back(candidates[i]);
+    for (std::size_t i : chosen) trial.terms.insert(trial.terms.end(), candidates[i].begin(), candidates[i].end());
     return trial;
+  };
+  auto uses = [](const std::vector<Term>& terms, int feature) {
+    return std::any_of(terms.begin(), terms.end(), [&](const Term& t) { return t.feature == feature; });
   };
   const std::size_t room = int(start.terms.size()) < max_terms ? std::size_t(max_terms) - start.terms.size() : 0;
   const model::ForwardPath path = model::forward_path(
       candidates.size(), -start_r2, room,
       [&](const std::vector<std::size_t>& chosen) { return -loo_r2(with(chosen), train); },
-      [&](const std::vector<std::size_t>& chosen, std::size_t i) {  // one form per feature
-        const int feature = candidates[i].feature;
-        return std::none_of(start.terms.begin(), start.terms.end(), [&](const Term& t) { return t.feature == feature; }) &&
-               std::none_of(chosen.begin(), chosen.end(), [&](std::size_t k) { return candidates[k].feature == feature; });
+      [&](const std::vector<std::size_t>& chosen, std::size_t i) {  // one form per feature, at most max_terms terms
+        const ModelSpec so_far = with(chosen);
+        if (so_far.terms.size() + candidates[i].size() > std::size_t(std::max(0, max_terms))) return false;
+        return std::none_of(candidates[i].begin(), candidates[i].end(), [&](const Term& t) { return uses(so_far.terms, t.feature); });
       },
       min_gain);
-  for (std::size_t k = 0; k < path.chosen.size(); ++k) s.path.push_back({candidates[path.chosen[k]].name(), -path.scores[k]});
+  for (std::size_t k = 0; k < path.chosen.size(); ++k) {
+    std::string name;
+    for (const Term& t : candidates[path.chosen[k]]) name += (name.empty() ? "" : "+") + t.name();
+    s.path.push_back({name, -path.scores[k]});
+  }
   s.spec = with(path.chosen);
   return s;
+}
+
+Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, const std::vector<FrameRecord>& train,
+                       int max_terms, double min_gain) {
+  std::vector<std::vector<Term>> singles;
+  for (const Term& t : candidates) singles.push_back({t});
+  return select_terms(std::move(start), singles, train, max_terms, min_gain);
 }
 
 bool nonnegative_term(const Term& t) { return !t.log && t.feature != RotX && t.feature != RotY; }
@@ -227,11 +241,19 @@ std::vector<Term> candidate_terms(Form form) {
     // training range (on neghip, exp(0.09 x est_samples) overpredicted the largest test frames by 37 %),
     // so amounts enter the log form only as power laws.
     const bool amount = f == EstSamples || f == EstSamplesErt || f == EstBrickSteps || f == EstComposited ||
-                        f == EstSampleSpread || f == EstSamplesX || f == EstSamplesY || f == EstSamplesZ ||
+                        f == EstSampleSpread || f == EstSamplesX || f == EstSamplesY || f == EstSamplesZ || f == EstSamplesBusiest ||
                         f == Megapixels;
     if (!(form == Form::Log && amount)) out.push_back({f, false});
     if (form == Form::Log && !rotation) out.push_back({f, true});
   }
+  return out;
+}
+
+std::vector<std::vector<Term>> candidate_blocks(Form form) {
+  std::vector<std::vector<Term>> out;
+  for (const Term& t : candidate_terms(form)) out.push_back({t});
+  const bool log = form == Form::Log;
+  out.push_back({{EstSamplesX, log}, {EstSamplesY, log}, {EstSamplesZ, log}});
   return out;
 }
 

@@ -68,16 +68,19 @@ double median_relative_error(const std::vector<double>& measured, const std::vec
 // the OLS forms, by refitting for the non-negative form.
 double loo_r2(const ModelSpec& spec, const std::vector<FrameRecord>& train);
 
-// Forward selection by leave-one-out R^2: starting from `start`, add the candidate term that raises it
-// most while the gain is at least min_gain and there are fewer than max_terms terms.
+// Forward selection by leave-one-out R^2: starting from `start`, add the candidate that raises it most
+// while the gain is at least min_gain and there are at most max_terms terms. A candidate is one term or
+// a block of terms that enter together (candidate_blocks).
 struct SelectionStep {
-  std::string term;  // added ("" for the starting set)
+  std::string term;  // added ("" for the starting set); a block's terms joined by "+"
   double loo_r2 = 0;
 };
 struct Selection {
   ModelSpec spec;
   std::vector<SelectionStep> path;
 };
+Selection select_terms(ModelSpec start, const std::vector<std::vector<Term>>& candidates, const std::vector<FrameRecord>& train,
+                       int max_terms = 6, double min_gain = 0.01);
 Selection select_terms(ModelSpec start, const std::vector<Term>& candidates, const std::vector<FrameRecord>& train,
                        int max_terms = 6, double min_gain = 0.01);
 
@@ -87,6 +90,11 @@ bool nonnegative_term(const Term& term);
 // Candidate terms of a form: log - every feature plain and (except rotations) as a log term; linear -
 // every feature; nonnegative - the features that measure work or coverage (no rotations, no log terms).
 std::vector<Term> candidate_terms(Form form = Form::Log);
+// The candidates of select_terms for a form: each of candidate_terms on its own, and the samples split by
+// the view's axis (est_samples_x, _y, _z) as one block. The per-sample cost depends on the direction of
+// the view (memory strides), and the three shares only say so together: one alone gains little, so
+// forward selection one term at a time never took them (boston_teapot, docs/measurements.md).
+std::vector<std::vector<Term>> candidate_blocks(Form form = Form::Log);
 
 // The thesis's plain OLS on rotation x/y, depth, footprint and alpha, without floor (the baseline).
 ModelSpec thesis_spec();

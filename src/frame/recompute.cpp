@@ -10,7 +10,8 @@
 
 namespace volperf::frame {
 
-void recompute_features(std::vector<FrameRecord>& frames, const volume::Volume& source, int probe_resolution) {
+void recompute_features(std::vector<FrameRecord>& frames, const volume::Volume& source, int probe_resolution,
+                        const scene::GroupSchedule& schedule) {
   // One level, grid and probe per (down-sampling, brick size), as the renderer keeps them.
   struct Level {
     volume::Volume volume;
@@ -25,7 +26,7 @@ void recompute_features(std::vector<FrameRecord>& frames, const volume::Volume& 
       level = std::make_unique<Level>();
       level->volume = c.downsample == 1 ? source : scene::downsample(source, c.downsample);
       level->grid = scene::build_brick_grid(level->volume, c.brick_size);
-      level->probe = std::make_unique<FeatureProbe>(level->volume, level->grid, probe_resolution);
+      level->probe = std::make_unique<FeatureProbe>(level->volume, level->grid, probe_resolution, schedule);
     }
     const ProbeResult p = level->probe->compute(c, scene::brick_visibility(level->grid, c));
     f.features = p.features;

@@ -139,7 +139,7 @@ void write_csv(const StudyResult& r, const std::string& path) {
                                      "corrected", "correction_factor", "feature_change", "rotate_x", "rotate_y", "distance", "tf"};
   for (const auto& n : feature_names()) header.push_back(n);
   for (const char* n : {"feature_us", "tf_us", "predict_us", "probe_rays", "probe_brick_steps", "counted_samples",
-                        "counted_rays", "counted_bricks_visited", "counted_packet_samples"})
+                        "counted_rays", "counted_bricks_visited", "counted_packet_samples", "counted_samples_busiest"})
     header.push_back(n);
   out << csv::line(header);
   auto fmt = [](double v) {
@@ -161,7 +161,8 @@ void write_csv(const StudyResult& r, const std::string& path) {
       for (double v : f.features) row.push_back(fmt(v));
       for (double v : {f.feature_us, f.tf_us, p.predict_us, double(f.work.rays), double(f.work.brick_steps)}) row.push_back(fmt(v));
       for (double v : {f.counted ? double(f.counted->samples) : NAN, f.counted ? double(f.counted->rays) : NAN,
-                       f.counted ? double(f.counted->bricks_visited) : NAN, f.counted_packet_samples})
+                       f.counted ? double(f.counted->bricks_visited) : NAN, f.counted_packet_samples,
+                       f.counted_samples_busiest})
         row.push_back(fmt(v));
       out << csv::line(row);
     }

@@ -29,7 +29,8 @@ StudyResult run_study(render::Renderer& renderer, const StudyOptions& o) {
   StudyResult r;
   const volume::Volume& rendered = renderer.rendered_volume(o.base.downsample);
   std::tie(r.value_lo, r.value_hi) = value_range(rendered);
-  FeatureProbe probe(rendered, renderer.brick_grid(o.base.downsample, o.base.brick_size), o.probe_resolution);
+  FeatureProbe probe(rendered, renderer.brick_grid(o.base.downsample, o.base.brick_size), o.probe_resolution,
+                     renderer.group_schedule(o.base));
   SequenceOptions train{.kind = SequenceKind::Random, .frames = o.train_frames, .seed = o.seed};
   train.value_lo = r.value_lo;
   train.value_hi = r.value_hi;
@@ -52,7 +53,7 @@ void analyse(StudyResult& r, const StudyOptions& o) {
     r.selection = {};
     double best = -INFINITY;
     for (Form form : o.forms) {
-      Selection s = select_terms({"volperf", form, {}, true}, candidate_terms(form), r.train);
+      Selection s = select_terms({"volperf", form, {}, true}, candidate_blocks(form), r.train);
       const double score = s.path.empty() ? -INFINITY : s.path.back().loo_r2;
       r.form_selections.push_back(s);
       if (score > best) {

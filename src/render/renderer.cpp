@@ -198,6 +198,19 @@ double Renderer::packet_samples(const RenderConfig& c, const FrameResult& f) con
   return sum;
 }
 
+scene::GroupSchedule Renderer::group_schedule(const RenderConfig& c) const {
+  const int lanes = packet_width(c);
+  const int tw = lanes ? tile_width(lanes) : 1, th = lanes ? lanes / tw : 1;
+  const device::DeviceInfo& info = session_.info();
+  scene::GroupSchedule s;
+  s.group_width = tw * int(work_group[0]);
+  s.group_height = th * int(work_group[1]);
+  s.units = std::max(1u, info.compute_units);
+  const bool pocl_cpu = info.type == device::DeviceType::Cpu && info.platform_name == "Portable Computing Language";
+  s.dispatch = pocl_cpu ? scene::GroupDispatch::PoclChunks : scene::GroupDispatch::Single;
+  return s;
+}
+
 std::string Renderer::build_options(const RenderConfig& c) const {
   std::string o = "-cl-fast-relaxed-math -D MODE_" + upper(to_string(c.mode));
   if (const int w = packet_width(c)) {

@@ -13,6 +13,7 @@
 #include "render/image.hpp"
 #include "render/layout.hpp"
 #include "render/scene_names.hpp"
+#include "scene/schedule.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::render {
@@ -97,6 +98,10 @@ class Renderer {
   // work-item tile its longest ray's samples times the lanes, summed, idle lanes included (a packet steps
   // until its last lane stops). NaN for the scalar kernel or a frame without counters.
   double packet_samples(const RenderConfig& config, const FrameResult& frame) const;
+  // How this device runs a frame of `config`: the pixels one work-group covers (a work-item's tile times
+  // work_group), the compute units, and the dispatch (PoCL's CPU driver hands out runs of groups, any
+  // other device is taken to hand them out one at a time).
+  scene::GroupSchedule group_schedule(const RenderConfig& config) const;
   // Overrides: packet = -1 chooses by device type (CPU: 16, else 0); path unset chooses as above (or
   // set both from a measured probe, render/probe.hpp); a packet covers packet_tile_width x
   // (lanes / packet_tile_width) pixels; work_group is in work-items.

@@ -228,11 +228,12 @@ RayTrace trace_ray(const ProbeRay& r, double t0, double t1, const TraceInputs& i
 }  // namespace
 
 ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8_t>& visible,
-                             std::vector<std::uint8_t>* touched) {
+                             std::vector<std::uint8_t>* touched, std::vector<double>* ray_samples) {
   prepare(c);
   if (touched) touched->assign(grid_.count(), 0);
   ProbeTotals out;
   const auto [pw, ph] = probe_size(c.width, c.height);
+  if (ray_samples) ray_samples->assign(std::size_t(pw) * std::size_t(ph), 0.0);
   RenderConfig probe = c;
   probe.width = pw;
   probe.height = ph;
@@ -292,6 +293,7 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
       out.visible_length += rt.visible_length;
       out.entry_samples += rt.entry_samples;
       out.samples += rt.samples;
+      if (ray_samples) (*ray_samples)[std::size_t(j) * std::size_t(pw) + std::size_t(i)] = rt.samples;
       out.composited += rt.composited;
       out.sample_depth += rt.sample_depth;
       for (int a = 0; a < 3; ++a) out.samples_along[std::size_t(a)] += rt.samples * std::abs(d[a]) * inv_norm;

@@ -47,9 +47,10 @@ class WorkProbe {
   WorkProbe(const volume::Volume& volume, const BrickGrid& grid, int resolution);
 
   // Walks the frame `config` renders with brick visibility `visible`. `touched`, when given, gets 1 for
-  // every brick a probe ray took samples in (sized to the grid).
+  // every brick a probe ray took samples in (sized to the grid); `ray_samples` each probe ray's samples
+  // (probe_size, row-major from the image's top-left; 0 where a ray takes none).
   ProbeTotals trace(const RenderConfig& config, const std::vector<std::uint8_t>& visible,
-                    std::vector<std::uint8_t>* touched = nullptr);
+                    std::vector<std::uint8_t>* touched = nullptr, std::vector<double>* ray_samples = nullptr);
 
   // The per-brick opacity for the configuration's transfer function, step and noise threshold; trace calls
   // it too, and it does nothing when they are unchanged.

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -154,7 +155,7 @@ TEST_CASE("volperf frame: bad options exit 2, bad volumes exit 3, and no databas
   CHECK_FALSE(std::filesystem::exists(db));
 }
 
-TEST_CASE("volperf frame --count-samples writes the kernel's counts and the packets' sample steps", "[frame][cli]") {
+TEST_CASE("volperf frame --count-samples writes the kernel's counts, the packets' sample steps and the busiest unit's samples", "[frame][cli]") {
   TempDir dir;
   const auto vol = write_phantom(dir);
   const auto csv = dir.file("frames.csv");
@@ -179,16 +180,27 @@ TEST_CASE("volperf frame --count-samples writes the kernel's counts and the pack
     return std::size_t(it - header.begin());
   };
   const std::size_t samples = column("counted_samples"), packets = column("counted_packet_samples");
+  const std::size_t busiest = column("counted_samples_busiest"), estimate = column("est_samples_busiest"),
+                    ert = column("est_samples_ert");
   int rows = 0, idle = 0;
   while (std::getline(in, line)) {
     const auto f = split(line);
     REQUIRE(f.size() == header.size());
-    const double s = std::stod(f[samples]), p = std::stod(f[packets]);
+    const double s = std::stod(f[samples]), p = std::stod(f[packets]), b = std::stod(f[busiest]);
     INFO(line);
     // A packet steps for its longest ray: at least the lanes' own samples, at most 16 times them.
     CHECK(p >= s);
     CHECK(p <= 16 * s);
     idle += p > s;
+    // The 32 x 24 image is one work-group (32 x 32 pixels on the packet kernel): one unit runs the whole
+    // frame, so the busiest unit's samples times the units are the device's compute units times the
+    // total, in the count and in the estimate alike.
+    if (s > 0) {
+      const double units = std::round(b / s);
+      CHECK(units >= 1);
+      CHECK(b == Approx(units * s).epsilon(1e-9));
+      CHECK(std::stod(f[estimate]) == Approx(units * std::stod(f[ert])).epsilon(1e-5));
+    }
     ++rows;
   }
   CHECK(rows == 18);
