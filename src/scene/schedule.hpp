@@ -3,7 +3,7 @@
 // A frame takes as long as its busiest unit, not as its total work over the units. On this host's PoCL
 // CPU device (2 threads), in 140 random frames of bonsai at 512 x 512, the busiest thread's counted
 // samples times 2 were 1.24x the total at the median and up to 2.0x (all the work in one thread's run of
-// groups); the same view turned upside down, the same samples, took up to 20 % longer with 2 threads and
+// groups); the same view turned upside down, the same samples, took up to 17 % longer with 2 threads and
 // up to 8 % with 1 (docs/measurements.md, "Dynamic frame prediction"). Device-free, so the frame
 // predictor (and plan) can estimate it before anything is rendered.
 #include <cstddef>
