@@ -98,12 +98,31 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
   const auto a = nlohmann::json::parse(again.out);
   REQUIRE(a["frames"].size() == 20);
   for (std::size_t i = 0; i < 20; ++i)
-    for (const char* f : {"est_samples_ert", "footprint", "depth", "est_samples_y"})
+    for (const char* f : {"est_samples_ert", "footprint", "depth", "est_samples_y", "est_samples_busiest"})
       CHECK(a["frames"][i][f].get<double>() == Approx(j["frames"][i][f].get<double>()).epsilon(1e-12));
   CHECK(a["test_r2"].get<double>() == Approx(k["test_r2"].get<double>()).epsilon(1e-12));
   CHECK(a["settings"]["recomputed_features"]["probe"] == volperf::frame::default_probe_resolution);
+  // The device's work-group schedule is stored with the run, and the recompute used it.
+  const auto& schedule = j["settings"]["schedule"];
+  CHECK(schedule["units"].get<unsigned>() >= 1);
+  CHECK(schedule["group"].size() == 2);
+  CHECK(schedule["dispatch"] == "pocl-chunks");  // PoCL's CPU device, the only device tests run on
+  CHECK(a["settings"]["recomputed_features"]["schedule"] == schedule);
   CHECK(volperf::test::read_file(db) == before);
   CHECK(run_volperf("--db " + db + " frame --recompute " + vol).exit_code == 2);  // needs --refit
+
+  // A stored schedule that cannot be read is bad input: one line naming the database, nothing written.
+  {
+    auto w = volperf::store::Database::open(db);
+    w.exec("UPDATE run SET parameters = json_set(parameters, '$.schedule.dispatch', 'bogus') WHERE kind = 'frame'");
+  }
+  const std::string corrupted = volperf::test::read_file(db);
+  const auto bad = run_volperf("--db " + db + " frame --refit latest --recompute " + vol);
+  CHECK(bad.exit_code == 3);
+  CHECK(bad.err.find(db) != std::string::npos);
+  CHECK(bad.err.find("schedule") != std::string::npos);
+  CHECK(std::count(bad.err.begin(), bad.err.end(), '\n') == 1);
+  CHECK(volperf::test::read_file(db) == corrupted);
 }
 
 TEST_CASE("volperf frame prints the summary, cost line and ablation as text", "[frame][cli]") {
