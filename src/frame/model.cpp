@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/stats.hpp"
+#include "core/util.hpp"
 #include "model/nnls.hpp"
 #include "model/selection.hpp"
 
@@ -209,9 +210,9 @@ Selection select_terms(ModelSpec start, const std::vector<std::vector<Term>>& ca
       },
       min_gain);
   for (std::size_t k = 0; k < path.chosen.size(); ++k) {
-    std::string name;
-    for (const Term& t : candidates[path.chosen[k]]) name += (name.empty() ? "" : "+") + t.name();
-    s.path.push_back({name, -path.scores[k]});
+    std::vector<std::string> names;
+    for (const Term& t : candidates[path.chosen[k]]) names.push_back(t.name());
+    s.path.push_back({util::join(names, "+"), -path.scores[k]});
   }
   s.spec = with(path.chosen);
   return s;

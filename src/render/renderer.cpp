@@ -181,11 +181,17 @@ bool Renderer::packed_table(const RenderConfig& c) const {
 
 int Renderer::tile_width(int lanes) const { return std::min(packet_tile_width, lanes); }
 
+std::array<int, 2> Renderer::item_pixels(int lanes) const {
+  if (!lanes) return {1, 1};
+  const int w = tile_width(lanes);
+  return {w, lanes / w};
+}
+
 double Renderer::packet_samples(const RenderConfig& c, const FrameResult& f) const {
   const int lanes = packet_width(c);
   const std::size_t pixels = std::size_t(c.width) * c.height;
   if (!lanes || f.samples_per_pixel.size() != pixels) return NAN;
-  const int tw = tile_width(lanes), th = lanes / tw;  // a work-item's tile, as render() lays them out
+  const auto [tw, th] = item_pixels(lanes);
   double sum = 0;
   for (int ty = 0; ty < c.height; ty += th)
     for (int tx = 0; tx < c.width; tx += tw) {
@@ -199,8 +205,7 @@ double Renderer::packet_samples(const RenderConfig& c, const FrameResult& f) con
 }
 
 scene::GroupSchedule Renderer::group_schedule(const RenderConfig& c) const {
-  const int lanes = packet_width(c);
-  const int tw = lanes ? tile_width(lanes) : 1, th = lanes ? lanes / tw : 1;
+  const auto [tw, th] = item_pixels(packet_width(c));
   const device::DeviceInfo& info = session_.info();
   scene::GroupSchedule s;
   s.group_width = tw * int(work_group[0]);
@@ -334,7 +339,8 @@ FrameResult Renderer::render(const RenderConfig& c, const RenderOptions& options
   }
 
   // Work-items cover 1x1 pixels (scalar) or 4 x lanes/4 (packet); the grid is rounded up to work-groups.
-  const std::size_t tile_w = lanes ? tile_width(lanes) : 1, tile_h = lanes ? lanes / tile_w : 1;
+  const auto [item_w, item_h] = item_pixels(lanes);
+  const std::size_t tile_w = std::size_t(item_w), tile_h = std::size_t(item_h);
   const std::size_t items_x = (std::size_t(c.width) + tile_w - 1) / tile_w, items_y = (std::size_t(c.height) + tile_h - 1) / tile_h;
   const std::size_t gx = (items_x + work_group[0] - 1) / work_group[0] * work_group[0];
   const std::size_t gy = (items_y + work_group[1] - 1) / work_group[1] * work_group[1];

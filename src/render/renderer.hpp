@@ -117,6 +117,10 @@ class Renderer {
   // Sets the kernel's volume argument (none for a null kernel), uploading the path's layout on first use.
   void set_volume_arg(cl::Kernel* kernel, int arg, Level& level, VolumePath path);
   int tile_width(int lanes) const;
+  // Pixels one work-item covers, {width, height}: 1 x 1 on the scalar kernel (lanes 0), a tile of
+  // tile_width x lanes / tile_width on the packet kernel. render() lays the work-items out by it, and
+  // packet_samples and group_schedule count by it.
+  std::array<int, 2> item_pixels(int lanes) const;
   // The packet kernel reads unorm16 RGBA entries unless the table holds a NaN or infinity.
   bool packed_tf(const RenderConfig& config) const;
   // The packet kernel reads the table (not the segments), as unorm16 entries.

@@ -14,9 +14,9 @@ GroupDispatch parse_group_dispatch(const std::string& text) {
 }
 
 std::vector<std::size_t> dispatch_runs(std::size_t groups, const GroupSchedule& s) {
+  if (s.dispatch == GroupDispatch::Single) return std::vector<std::size_t>(groups, 1);
   const std::size_t units = std::max(1u, s.units);
   std::vector<std::size_t> runs;
-  if (s.dispatch == GroupDispatch::Single) return std::vector<std::size_t>(groups, 1);
   for (std::size_t left = groups; left > 0;) {
     const std::size_t limit = left <= 256 * units * units ? 32 * units : 256 * units;
     const std::size_t run = std::min({limit, (left + units - 1) / units, left});
