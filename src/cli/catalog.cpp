@@ -26,12 +26,6 @@ bool matches(const plan::CatalogGpu& gpu, const std::string& search) {
   return true;
 }
 
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const auto& s : items) out += (out.empty() ? "" : separator) + s;
-  return out;
-}
-
 nlohmann::json to_json(const plan::CatalogGpu& g) {
   return {{"vendor", g.vendor},
           {"name", g.name},
@@ -69,7 +63,7 @@ void run_catalog(const Globals& g, const CatalogOptions& o) {
                format_fixed(gpu.boost_clock_mhz, 0), format_fixed(gpu.bandwidth_gbs, 1),
                format_fixed(gpu.fp32_gflops, 0), format_fixed(gpu.vram_gb, gpu.vram_gb == std::floor(gpu.vram_gb) ? 0 : 2),
                gpu.price_usd ? format_fixed(*gpu.price_usd, 0) : "-", gpu.release_date,
-               join(plan::all_flags(gpu), ",")});
+               util::join(plan::all_flags(gpu), ",")});
   }
   const std::string source = path ? *path : "embedded";
   if (g.json) {

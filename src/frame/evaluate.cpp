@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/stats.hpp"
+#include "core/util.hpp"
 
 namespace volperf::frame {
 
@@ -56,9 +57,9 @@ std::vector<double> model_ms(const std::vector<FramePrediction>& p) {
 namespace {
 
 std::string join_terms(const ModelSpec& s) {
-  std::string out;
-  for (const auto& t : s.terms) out += (out.empty() ? "" : " + ") + t.name();
-  return out.empty() ? "(intercept only)" : out;
+  std::vector<std::string> names;
+  for (const auto& t : s.terms) names.push_back(t.name());
+  return names.empty() ? "(intercept only)" : util::join(names, " + ");
 }
 
 ModelSpec without(ModelSpec s, std::vector<int> features, const std::string& name) {
