@@ -29,11 +29,12 @@ struct FrameOptions {
   std::string volume, sequence = "random", image = "512x512", device, csv, terms, form = "auto", statistic = "median";
   std::string refit;      // a stored frame run to refit instead of measuring
   std::string recompute;  // with refit: the run's volume, to recompute the stored frames' features
-  int train = 70, test = -1, repeats = 5, warmup = 1, probe = frame::default_probe_resolution, window = 3;
+  int train = frame::StudyOptions{}.train_frames, test = -1, repeats = 5, warmup = 1, probe = frame::default_probe_resolution, window = 3;
   double small_change = 0.1;
   std::uint64_t seed = 1;
   bool count = false;
   bool probe_given = false;
+  bool train_given = false;  // with refit: fit on the first `train` stored training frames
 };
 
 frame::StudyOptions study_options(const FrameOptions& o) {
@@ -238,6 +239,14 @@ void refit_frame(const Globals& g, FrameOptions o) {
   frame::StudyResult r;
   r.train = frame::load_frames(db, uuid, "train", s.measure.statistic);
   r.test = frame::load_frames(db, uuid, "test", s.measure.statistic);
+  if (o.train_given) {
+    // The first N stored training frames: the same frames a run with --train N would have measured (the
+    // random sequence's frame i depends on the seed and i only), so training sizes compare on the same test frames.
+    if (std::size_t(o.train) > r.train.size())
+      throw Error(ErrorKind::Input, g.db_path + ": frame run " + uuid + " holds " + std::to_string(r.train.size()) +
+                                           " training frames, fewer than --train " + std::to_string(o.train));
+    r.train.resize(std::size_t(o.train));
+  }
   if (r.train.size() < 10 || r.test.size() < 2)
     throw Error(ErrorKind::Input, g.db_path + ": frame run " + uuid + " holds " + std::to_string(r.train.size()) +
                                          " training and " + std::to_string(r.test.size()) + " test frames, too few to refit");
@@ -251,11 +260,12 @@ void refit_frame(const Globals& g, FrameOptions o) {
     settings["recomputed_features"] = {{"volume", o.recompute}, {"probe", probe}, {"schedule", schedule_json(schedule)}};
   }
   frame::analyse(r, s);
+  if (!o.csv.empty()) frame::write_csv(r, o.csv);
   o.volume = settings.value("volume", std::string("?"));
   o.sequence = settings.value("sequence", std::string("?"));
   o.image = settings.value("image", std::string("?"));
   o.repeats = settings.value("repeats", int(r.train.front().kernel_ms.size()));
-  settings["refit"] = {{"terms", o.terms}, {"form", o.form}, {"statistic", o.statistic}, {"window", o.window},
+  settings["refit"] = {{"train", r.train.size()}, {"terms", o.terms}, {"form", o.form}, {"statistic", o.statistic}, {"window", o.window},
                        {"small_change", o.small_change}};
   if (g.json) {
     nlohmann::json doc = frame::study_json(r);
@@ -278,7 +288,8 @@ void setup_frame(CLI::App& parent, Globals& g) {
                   "with --refit: recompute the stored frames' features from this volume file (the run's volume) with "
                   "today's pre-pass, without a device")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--train", o->train, "frames of the random training sequence")->capture_default_str();
+  auto* train = cmd->add_option("--train", o->train, "frames of the random training sequence (with --refit: the first N stored ones)")
+                    ->capture_default_str();
   cmd->add_option("--test", o->test, "frames of the test sequence (default 70 random, 144 realistic)");
   cmd->add_option("--sequence", o->sequence, "test sequence: random or realistic")->capture_default_str();
   cmd->add_option("--image", o->image, "image size WxH")->capture_default_str();
@@ -297,8 +308,9 @@ void setup_frame(CLI::App& parent, Globals& g) {
   cmd->add_option("--window", o->window, "error correction: residuals averaged (0: off)")->capture_default_str();
   cmd->add_option("--small-change", o->small_change, "error correction: largest change of a feature the model uses, the camera or alpha, as a fraction of its training range")
       ->capture_default_str();
-  cmd->callback([&g, o, probe] {
+  cmd->callback([&g, o, probe, train] {
     o->probe_given = probe->count() > 0;
+    o->train_given = train->count() > 0;
     if (!o->recompute.empty() && o->refit.empty()) fail_usage("frame: --recompute needs --refit RUN");
     if (!o->refit.empty()) return refit_frame(g, *o);
     if (o->volume.empty()) fail_usage("frame: --volume FILE is required (or --refit RUN to refit stored frames)");

@@ -122,7 +122,7 @@ std::vector<AblationRow> ablation(const ModelSpec& volperf, const std::vector<Mo
   linear.name = "unconstrained linear form (ms) on the same terms";
   linear.form = Form::Linear;
   run("volperf", linear, train.size());
-  for (std::size_t n : {30, 50, 70}) {
+  for (std::size_t n : {30, 50, 70, 140}) {
     if (n > train.size()) continue;
     run("training size", thesis, n);
     run("training size", volperf, n);

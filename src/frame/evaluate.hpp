@@ -45,7 +45,7 @@ struct AblationRow {
 // Thesis model with every feature, without alpha, without each feature, without depth and footprint,
 // without rotation; volperf's model without each of its terms, the `alternatives` (other forms' choices),
 // the log form on the thesis's five features, the unconstrained linear form on volperf's terms; thesis
-// and volperf at 30/50/70 training frames (the terms stay those chosen on all training frames).
+// and volperf at 30/50/70/140 training frames (the terms stay those chosen on all training frames).
 std::vector<AblationRow> ablation(const ModelSpec& volperf, const std::vector<ModelSpec>& alternatives,
                                   const std::vector<FrameRecord>& train,
                                   const std::vector<FrameRecord>& test, const CorrectionOptions& correction);

@@ -59,11 +59,15 @@ struct ProbeResult {
   double us = 0;  // wall time of the per-frame pre-pass (camera-dependent part)
 };
 
-// Rays along the larger image side. 24 x 24 keeps the samples estimate within 1.4-3 % (median) of the
-// kernel's own count on neghip, hydrogen_atom and bonsai at about 35-80 us per frame; 16 x 16 costs
-// 14-30 us, which keeps prediction under 1 % of a 3 ms PoCL frame (hydrogen_atom at 512 x 512), with
-// test R^2 as good within run-to-run noise (docs/measurements.md, "Dynamic frame prediction").
-inline constexpr int default_probe_resolution = 16;
+// Rays along the larger image side. Most views of a random sequence show the volume small in the image
+// (footprint under a quarter in 197 of 210 boston_teapot frames), so at 16 x 16 fewer than 64 rays land on
+// it, and lobster's edge-on views (a thin slab) on a handful: est_samples_busiest then strayed 5-9 %
+// (median) from a 64 x 64 probe, 1.5-3 % at 32 x 32. Refitted on the same timings (48 stored runs of the
+// 8 shared volumes), 24 x 24 raised the random sequences' test R^2 by 0.004 on average and lifted both
+// sequences below 0.9 (lobster random 0.883 -> 0.933, fuel realistic 0.877 -> 0.909), for 32-62 us per
+// frame against 19-37 us at 16 x 16 (0.5-2 % of a 1.6-12 ms PoCL frame); 32 x 32 gained 0.003 more at
+// 53-100 us (docs/measurements.md, "More training frames, a finer probe").
+inline constexpr int default_probe_resolution = 24;
 
 class FeatureProbe {
  public:

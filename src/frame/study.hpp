@@ -13,7 +13,11 @@ namespace volperf::frame {
 
 struct StudyOptions {
   SequenceKind test_kind = SequenceKind::Random;
-  int train_frames = 70;
+  // Twice the thesis's 70: forward selection among ~35 candidates is noisy on 70 frames. Refitting 48 stored
+  // runs of the 8 shared volumes (3 seeds) on all 140 training frames instead of their first 70 raised the
+  // random test sequences' R^2 by 0.006 on average (16 up, 7 down) and their lowest from 0.907 to 0.926, on
+  // the same test frames (docs/measurements.md, "More training frames, a finer probe").
+  int train_frames = 140;
   int test_frames = 70;
   std::uint64_t seed = 1;  // training sequence; the test sequence uses seed + 1
   scene::RenderConfig base;  // image size, step, mode; camera and transfer function come from the sequences

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Frame-prediction benchmark (not a unit test: the figures depend on the machine and its load).
 #
-# Runs `volperf frame` (random training sequence of 70 frames, an independent test sequence) on three
+# Runs `volperf frame` (random training sequence of 140 frames, an independent test sequence) on three
 # volumes of different size and shape, with both test sequences: random (70 frames) and realistic (144
 # frames of small camera steps and transfer-function switches), and prints per run the test R^2 (on ms),
 # median relative error, prediction cost against the median frame time, the thesis's OLS baseline on the

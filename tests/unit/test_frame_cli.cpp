@@ -75,10 +75,16 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
 
   // Refit from the database alone: other model options, the stored frames, nothing written.
   const std::string before = volperf::test::read_file(db);
-  const auto refit = run_volperf("--db " + db + " --json frame --refit latest --form nonnegative --terms est_samples_ert --window 0");
+  const std::string refit_csv = dir.file("refit.csv");
+  const auto refit = run_volperf("--db " + db + " --json frame --refit latest --form nonnegative --terms est_samples_ert --window 0 --csv " +
+                                 refit_csv);
   INFO(refit.err);
   REQUIRE(refit.exit_code == 0);
   const auto k = nlohmann::json::parse(refit.out);
+  // The refit writes its own frames' CSV too: the stored measurements beside the refitted predictions.
+  const std::string refit_text = volperf::test::read_file(refit_csv);
+  CHECK(refit_text.rfind("role,seq,measured_ms,mad_ms,min_ms,predicted_ms,model_ms,thesis_ms", 0) == 0);
+  CHECK(std::count(refit_text.begin(), refit_text.end(), '\n') == 21);
   CHECK(k["run_uuid"] == j["run_uuid"]);
   CHECK(k["model"]["form"] == "nonnegative");
   REQUIRE(k["frames"].size() == 20);
@@ -89,6 +95,27 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
   CHECK(unknown.exit_code == 3);
   CHECK(unknown.err.find("no frame run '00000000") != std::string::npos);
   CHECK(run_volperf("--db " + db + " frame --refit latest --volume x.nhdr").exit_code == 2);
+
+  // --train N refits on the first N stored training frames (the frames a run with --train N measures), the
+  // same test frames; more than the run holds is bad input naming the database.
+  const auto fewer = run_volperf("--db " + db + " --json frame --refit latest --train 10 --form nonnegative --terms est_samples_ert --window 0");
+  INFO(fewer.err);
+  REQUIRE(fewer.exit_code == 0);
+  const auto fj = nlohmann::json::parse(fewer.out);
+  REQUIRE(fj["frames"].size() == 18);
+  for (std::size_t i = 0; i < 10; ++i) {
+    CHECK(fj["frames"][i]["role"] == "train");
+    CHECK(fj["frames"][i]["measured_ms"] == j["frames"][i]["measured_ms"]);
+  }
+  for (std::size_t i = 10; i < 18; ++i) CHECK(fj["frames"][i]["measured_ms"] == j["frames"][i + 2]["measured_ms"]);
+  CHECK(fj["settings"]["refit"]["train"] == 10);
+  CHECK(fj["model"]["terms"][0]["coefficient"] != k["model"]["terms"][0]["coefficient"]);  // fitted on fewer frames
+  const auto more = run_volperf("--db " + db + " frame --refit latest --train 13");
+  CHECK(more.exit_code == 3);
+  CHECK(more.err.find(db) != std::string::npos);
+  CHECK(more.err.find("holds 12 training frames, fewer than --train 13") != std::string::npos);
+  CHECK(std::count(more.err.begin(), more.err.end(), '\n') == 1);
+  CHECK(volperf::test::read_file(db) == before);
 
   // Recomputed from the run's volume with the same pre-pass, the features are those stored: the same fit.
   const auto again = run_volperf("--db " + db + " --json frame --refit latest --recompute " + vol +
