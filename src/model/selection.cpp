@@ -16,6 +16,17 @@ double median_relative_error(const std::vector<double>& predicted, const std::ve
   return stats::median(std::move(errors));
 }
 
+double rms_log_error(const std::vector<double>& predicted, const std::vector<double>& measured) {
+  if (predicted.empty()) return std::numeric_limits<double>::infinity();
+  double sum = 0;
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    if (!(predicted[i] > 0) || !std::isfinite(predicted[i])) return std::numeric_limits<double>::infinity();
+    const double e = std::log(measured[i] / predicted[i]);
+    sum += e * e;
+  }
+  return std::sqrt(sum / double(predicted.size()));
+}
+
 std::vector<double> log_errors(const std::vector<double>& predicted, const std::vector<double>& measured) {
   std::vector<double> out;
   for (std::size_t i = 0; i < predicted.size(); ++i)

@@ -22,6 +22,11 @@ inline double relative_error(double predicted_ms, double measured_ms) {
 // feature set cannot look good by predicting fewer rows.
 double median_relative_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
+// sqrt(mean(log(measured / predicted)^2)) over all rows: a relative error that, unlike the median, counts
+// every row, so a selection scored by it sees the one held-out volume that is missed by 80 %. +inf where a
+// row has no positive prediction.
+double rms_log_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
+
 // The cross-validation group of a row: its device (UnseenGpu), its workload (UnseenVolume), or for Transfer its
 // workload when the device is of the target type and -1 (never held out, never scored) otherwise.
 int group_of(const Dataset& data, std::size_t row, const FitContext& context);

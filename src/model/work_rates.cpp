@@ -12,8 +12,9 @@
 // voxels), which is what the volume-mean fit could not see. Without configurations (older databases,
 // hand-made data) the fit is on each volume's mean work, where a sample costs more once the working set
 // spills a cache level (samples x log2 working set, or samples beyond a cache size W).
-// Fitted per device on the training volumes only; the terms are chosen by forward selection scored by
-// nested leave-one-volume-out cross-validation on the training volumes.
+// Fitted per device on the training volumes only, each frame weighted by 1 / sqrt(its time) (fit_rates
+// says why); the terms are chosen by forward selection scored by nested leave-one-volume-out
+// cross-validation on the training volumes, by the RMS of the held-out volumes' log errors.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -80,6 +81,15 @@ Rates fit_rates(const Frames& frames, const std::vector<std::string>& terms) {
     }
     y[i] = f.ms;
   }
+  // Each frame weighted by 1 / sqrt(its time), between absolute least squares (the heavy frames of the
+  // large volumes decide the rates, and a small volume's held-out time came out 70-78 % high in every
+  // collection) and relative least squares (each frame's residual over its own time); timing noise grows
+  // with the time, about as its square root for a sum of many small costs.
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double w = y[i] > 0 ? 1.0 / std::sqrt(y[i]) : 0.0;
+    a.row(i) *= w;
+    y[i] *= w;
+  }
   const NnlsFit fit = fit_nnls(a, y, names);
   r.coefficients = fit.coefficients;
   r.converged = fit.converged;
@@ -116,8 +126,9 @@ class WorkRates : public Model {
   std::string name() const override { return "work-rates"; }
   std::string description() const override {
     return "per device t = launch + per-ray x rays + per-sample x samples (+ per-sample x voxels per pixel, + per-brick, "
-           "+ per-sample x log2 working set), rates >= 0 by NNLS on the counted work of every configuration of the other "
-           "volumes; a volume's time is its frames' mean; terms by nested leave-one-volume-out CV";
+           "+ per-sample x log2 working set), rates >= 0 by NNLS (frames weighted by 1/sqrt(ms)) on the counted work of every "
+           "configuration of the other volumes; a volume's time is its frames' mean; terms by nested leave-one-volume-out CV "
+           "(RMS log error)";
   }
   std::vector<std::string> feature_set() const override { return {"rays", "samples", "working_set"}; }
   bool handles(Scheme scheme) const override { return scheme == Scheme::UnseenVolume; }
@@ -205,7 +216,8 @@ class WorkRates : public Model {
   }
 
   // Leave-one-volume-out inside the training data: each volume's time on a device predicted from that
-  // device's other volumes, scored at the unit the outer folds are scored at (the volume's mean time).
+  // device's other volumes, scored at the unit the outer folds are scored at (the volume's mean time), by
+  // the RMS of the log errors: the median of ten inner folds cannot see the volumes it is worst on.
   double score(const std::vector<std::string>& terms) const {
     std::vector<double> predicted, measured;
     for (const auto& [key, points] : cells_)
@@ -215,7 +227,7 @@ class WorkRates : public Model {
         predicted.push_back(predict_volume(fit_rates(rest, terms), terms, held));
         measured.push_back(mean_ms(held));
       }
-    return median_relative_error(predicted, measured);
+    return rms_log_error(predicted, measured);
   }
 
   double in_sample_r2() const {

@@ -105,3 +105,19 @@ TEST_CASE("util::join: the items with the separator between them, from any range
   // As the loops it replaced: no separator before the first non-empty text.
   CHECK(util::join(std::vector<std::string>{"", "a", "b"}, ", ") == "a, b");
 }
+
+TEST_CASE("rms_log_error counts every row: a volume missed by 80 % shows, where the median hides it", "[model][selection]") {
+  CHECK(model::rms_log_error({1, 2, 4}, {1, 2, 4}) == 0.0);
+  // Over and under by the same factor weigh alike.
+  CHECK(model::rms_log_error({2, 0.5}, {1, 1}) == Approx(std::log(2.0)).epsilon(1e-12));
+  std::vector<double> predicted(10, 1.0), measured(10, 1.0);
+  predicted[3] = 1.8;
+  CHECK(model::median_relative_error(predicted, measured) == 0.0);
+  CHECK(model::rms_log_error(predicted, measured) == Approx(std::sqrt(std::log(1.8) * std::log(1.8) / 10)).epsilon(1e-12));
+  // A row without a positive prediction is infinitely wrong, as for the median: a feature set cannot look
+  // good by predicting fewer rows.
+  CHECK(std::isinf(model::rms_log_error({1, NAN}, {1, 1})));
+  CHECK(std::isinf(model::rms_log_error({1, 0}, {1, 1})));
+  CHECK(std::isinf(model::rms_log_error({1, -2}, {1, 1})));
+  CHECK(std::isinf(model::rms_log_error({}, {})));
+}
