@@ -83,8 +83,9 @@ Rates fit_rates(const Frames& frames, const std::vector<std::string>& terms) {
   }
   // Each frame weighted by 1 / sqrt(its time), between absolute least squares (the heavy frames of the
   // large volumes decide the rates, and a small volume's held-out time came out 70-78 % high in every
-  // collection) and relative least squares (each frame's residual over its own time); timing noise grows
-  // with the time, about as its square root for a sum of many small costs.
+  // collection) and relative least squares (each frame's residual over its own time, which cost the large
+  // volumes' R^2): the variance of a sum of many independent small costs grows in proportion to it. Chosen
+  // on three collections and confirmed on a fourth (docs/measurements.md, "weighted rates").
   for (Eigen::Index i = 0; i < n; ++i) {
     const double w = y[i] > 0 ? 1.0 / std::sqrt(y[i]) : 0.0;
     a.row(i) *= w;
