@@ -51,12 +51,12 @@ std::vector<std::vector<FrameRecord>> measure_sequences(render::Renderer& render
       r.min_ms = s.min;
       r.ms = o.statistic == MeasureOptions::Statistic::Min ? s.min : s.median;
       if (o.count) {
-        const render::FrameResult f = renderer.render(sequences[q][i], {.counters = true});
-        r.counted = f.counters;
-        r.counted_packet_samples = renderer.packet_samples(sequences[q][i], f);
-        const scene::GroupSchedule schedule = renderer.group_schedule(sequences[q][i]);
-        const std::vector<double> pixels(f.samples_per_pixel.begin(), f.samples_per_pixel.end());
         const scene::RenderConfig& c = sequences[q][i];
+        const render::FrameResult f = renderer.render(c, {.counters = true});
+        r.counted = f.counters;
+        r.counted_packet_samples = renderer.packet_samples(c, f);
+        const scene::GroupSchedule schedule = renderer.group_schedule(c);
+        const std::vector<double> pixels(f.samples_per_pixel.begin(), f.samples_per_pixel.end());
         r.counted_samples_busiest =
             scene::busiest_unit_cost(scene::group_costs(pixels, c.width, c.height, c.width, c.height, schedule), schedule);
       }
