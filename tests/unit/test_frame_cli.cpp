@@ -109,7 +109,11 @@ TEST_CASE("volperf frame --json reports accuracy, cost, every frame and the abla
   }
   for (std::size_t i = 10; i < 18; ++i) CHECK(fj["frames"][i]["measured_ms"] == j["frames"][i + 2]["measured_ms"]);
   CHECK(fj["settings"]["refit"]["train"] == 10);
-  CHECK(fj["model"]["terms"][0]["coefficient"] != k["model"]["terms"][0]["coefficient"]);  // fitted on fewer frames
+  // Fitted on those 10 frames: the floor is half the fastest of them (a coefficient may sit at the
+  // non-negativity bound, 0, in both fits, so comparing coefficients proves nothing).
+  double fastest = INFINITY;
+  for (std::size_t i = 0; i < 10; ++i) fastest = std::min(fastest, j["frames"][i]["measured_ms"].get<double>());
+  CHECK(fj["model"]["floor_ms"].get<double>() == Approx(0.5 * fastest).epsilon(1e-12));
   const auto more = run_volperf("--db " + db + " frame --refit latest --train 13");
   CHECK(more.exit_code == 3);
   CHECK(more.err.find(db) != std::string::npos);
