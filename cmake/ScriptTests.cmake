@@ -32,3 +32,11 @@ set_tests_properties(layering.forbidden_include PROPERTIES
   PASS_REGULAR_EXPRESSION "device/discovery.hpp: No such file or directory")
 set_tests_properties(layering.includes layering.sql layering.forbidden_include layering.allowed_include
   PROPERTIES LABELS unit TIMEOUT 120)
+
+# The kernels under a second, strict OpenCL implementation: Oclgrind (Debian's oclgrind) checks every memory
+# access, data races and API use on tiny frames (`ctest -L oclgrind`; exit 77 without oclgrind = skipped).
+foreach(group packet16 packet8 scalar split bench)
+  add_test(NAME oclgrind.${group} COMMAND ${BASH_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/oclgrind/oclgrind.sh
+           $<TARGET_FILE:volperf> ${group})
+  set_tests_properties(oclgrind.${group} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS oclgrind)
+endforeach()

@@ -115,9 +115,9 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
 #else
   const vf t_walk = t_enter;
 #endif
-  vi bx = clamp(VI(clamp(ogx + dx * t_walk, 0.0f, gx) * inv_brick), 0, brick_dims.x - 1);
-  vi by = clamp(VI(clamp(ogy + dy * t_walk, 0.0f, gy) * inv_brick), 0, brick_dims.y - 1);
-  vi bz = clamp(VI(clamp(ogz + dz * t_walk, 0.0f, gz) * inv_brick), 0, brick_dims.z - 1);
+  vi bx = CLAMP_VI(VI(clamp(ogx + dx * t_walk, 0.0f, gx) * inv_brick), 0, brick_dims.x - 1);
+  vi by = CLAMP_VI(VI(clamp(ogy + dy * t_walk, 0.0f, gy) * inv_brick), 0, brick_dims.y - 1);
+  vi bz = CLAMP_VI(VI(clamp(ogz + dz * t_walk, 0.0f, gz) * inv_brick), 0, brick_dims.z - 1);
   const vi pos_x = dx > 0.0f, pos_y = dy > 0.0f, pos_z = dz > 0.0f;  // -1 where the ray goes up the axis
   const vi sx = select((vi)(-1), (vi)(1), pos_x), sy = select((vi)(-1), (vi)(1), pos_y),
            sz = select((vi)(-1), (vi)(1), pos_z);
@@ -128,8 +128,8 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
   // Last sample index inside the current brick (t_enter + k * dt < brick exit), and its visibility.
 #define BRICK_END() VI(fmin(ceil((fmin(fmin(tnx, tny), tnz) - t_enter) / dt) - 1.0f, VF(KMAX)))
 #define BRICK_INDEX()                                                                                       \
-  ((clamp(bz, 0, brick_dims.z - 1) * brick_dims.y + clamp(by, 0, brick_dims.y - 1)) * brick_dims.x + \
-   clamp(bx, 0, brick_dims.x - 1))
+  ((CLAMP_VI(bz, 0, brick_dims.z - 1) * brick_dims.y + CLAMP_VI(by, 0, brick_dims.y - 1)) * brick_dims.x + \
+   CLAMP_VI(bx, 0, brick_dims.x - 1))
 #define BRICK_VISIBLE() (GATHER(int, brick_visible, BRICK_INDEX()) != 0)
 #ifdef COUNTERS
   // The working set: flags the bricks of lanes in mask m, which stand in a visible brick with a sample to take.
@@ -227,7 +227,7 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
     // the read is left out (every sample is still taken; this is not empty-space skipping).
     const vi above = counts & (s >= prm.tf_floor);
     if (ANY(above)) {
-      const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1);
+      const vi entry = CLAMP_VI(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1);
       const vul q = GATHER(ulong, tf, entry);
       const vu lo = VU(q), hi = VU(q >> 32);
       const vf a = select((vf)(0.0f), VF(hi >> 16) * (1.0f / 65535.0f), above);
@@ -235,7 +235,7 @@ __kernel void raycast_packet(__global const uchar* vol, const int4 dims, __globa
       vf cr = VF(lo & 0xffffu) * (1.0f / 65535.0f), cg = VF(lo >> 16) * (1.0f / 65535.0f),
          cb = VF(hi & 0xffffu) * (1.0f / 65535.0f);
 #else
-    const vi entry = clamp(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1) * 4;
+    const vi entry = CLAMP_VI(VI(fma(s, (vf)(TF_SIZE - 1), (vf)(0.5f))), 0, TF_SIZE - 1) * 4;
     const vf a = select((vf)(0.0f), GATHER(float, tf, entry + 3), counts);
     // A bit test rather than a > 0: fast-math compares may drop NaN, which must reach the image.
     const vi visible = counts & (AS_VI(a) != 0);

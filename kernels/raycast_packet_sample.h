@@ -85,6 +85,11 @@ INLINE int any_fold8(int8 m) {
 
 INLINE vf lerp(vf a, vf b, vf t) { return fma(t, b - a, a); }
 
+// clamp of an int vector to scalar bounds, with the bounds broadcast first: the same operation, but
+// Oclgrind 21.10 (the strict simulator of tests/oclgrind) returns garbage lanes from the (vector, scalar,
+// scalar) overloads of integer clamp, min and max, which showed as out-of-bounds gathers there.
+#define CLAMP_VI(v, lo, hi) clamp((v), (vi)(lo), (vi)(hi))
+
 INLINE vi voxel_index(int4 dims, vi x, vi y, vi z) { return (z * dims.y + y) * dims.x + x; }
 INLINE vf byte_at(vu w, int shift) { return VF((w >> shift) & 0xffu); }
 
@@ -107,9 +112,14 @@ INLINE vf sample_packet(VOL_ARGS(__global const uchar*), vf x, vf y, vf z) {
 #else
   const int lx = 0, ly = 0, lz = 0;
 #endif
+  // Positions are clamped to the box before they become indices: lanes that are masked off (a ray that
+  // missed, or one past its last sample) may hold positions far outside it, whose conversion to int is
+  // undefined (LLVM makes it poison), so clamping the converted index would not keep the gather inside
+  // the buffer. For a position in the box the index is the same as convert-then-clamp.
 #ifdef SAMPLE_NEAREST
-  const vi i = voxel_index(dims, clamp(VI(x + 0.5f), lx, lx + dims.x - 1) - lx, clamp(VI(y + 0.5f), ly, ly + dims.y - 1) - ly,
-                           clamp(VI(z + 0.5f), lz, lz + dims.z - 1) - lz);
+  const vi i = voxel_index(dims, VI(clamp(x + 0.5f, (float)lx, (float)(lx + dims.x - 1))) - lx,
+                           VI(clamp(y + 0.5f, (float)ly, (float)(ly + dims.y - 1))) - ly,
+                           VI(clamp(z + 0.5f, (float)lz, (float)(lz + dims.z - 1))) - lz);
   const vu w = GATHER_WORD(vol, i * VOXEL_BYTES);
 #ifdef VOXEL_USHORT
   return VF(w & 0xffffu) * VOXEL_SCALE;
@@ -117,8 +127,8 @@ INLINE vf sample_packet(VOL_ARGS(__global const uchar*), vf x, vf y, vf z) {
   return VF(w & 0xffu) * VOXEL_SCALE;
 #endif
 #else
-  const vi ix = clamp(VI(x), lx, lx + dims.x - 2), iy = clamp(VI(y), ly, ly + dims.y - 2),
-           iz = clamp(VI(z), lz, lz + dims.z - 2);
+  const vi ix = VI(clamp(x, (float)lx, (float)(lx + dims.x - 2))), iy = VI(clamp(y, (float)ly, (float)(ly + dims.y - 2))),
+           iz = VI(clamp(z, (float)lz, (float)(lz + dims.z - 2)));
   const vf fx = x - VF(ix), fy = y - VF(iy), fz = z - VF(iz);
   const vi base = voxel_index(dims, ix - lx, iy - ly, iz - lz) * VOXEL_BYTES;
   const int sy = dims.x * VOXEL_BYTES, sz = dims.x * dims.y * VOXEL_BYTES;  // row and slice strides in bytes
