@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/util.hpp"
+#include "scene/brick_summary.hpp"
 
 namespace volperf::scene {
 
@@ -38,66 +39,8 @@ std::uint64_t working_set_bytes(const BrickGrid& grid, const std::vector<std::ui
   return voxels * std::uint64_t(bytes_per_voxel);
 }
 
-namespace {
-
-template <class T>
-void brick_ranges(const volume::Volume& v, const std::vector<T>& data, double scale, BrickGrid& g) {
-  const std::uint32_t B = g.brick_size;
-  std::vector<T> lo(g.count(), std::numeric_limits<T>::max()), hi(g.count(), 0);
-  std::vector<T> row_lo(g.dims[0]), row_hi(g.dims[0]);
-  // Brick b along an axis reads voxels B*b .. min(B*(b + 1), n - 1): its own and one voxel of apron on the
-  // high side (the next brick's first). Rows are reduced per brick span first (contiguous, so the compiler
-  // vectorises it: 256^3 in a few ms), then merged into the one or two bricks each row belongs to per axis.
-  const auto range = [B](std::uint32_t i, std::uint32_t bricks, std::uint32_t& b0, std::uint32_t& b1) {
-    b1 = std::min(i / B, bricks - 1);
-    b0 = (i % B == 0 && i > 0) ? i / B - 1 : b1;
-  };
-  for (std::uint32_t z = 0; z < v.dims[2]; ++z) {
-    std::uint32_t bz0, bz1;
-    range(z, g.dims[2], bz0, bz1);
-    for (std::uint32_t y = 0; y < v.dims[1]; ++y) {
-      std::uint32_t by0, by1;
-      range(y, g.dims[1], by0, by1);
-      const T* row = data.data() + v.index(0, y, z);
-      for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
-        const std::uint32_t x0 = bx * B, x1 = std::min((bx + 1) * B, v.dims[0] - 1);
-        T mn = row[x0], mx = row[x0];
-        for (std::uint32_t x = x0 + 1; x <= x1; ++x) {
-          mn = std::min(mn, row[x]);
-          mx = std::max(mx, row[x]);
-        }
-        row_lo[bx] = mn, row_hi[bx] = mx;
-      }
-      for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
-        for (std::uint32_t by = by0; by <= by1; ++by) {
-          const std::size_t base = g.index(0, by, bz);
-          for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
-            lo[base + bx] = std::min(lo[base + bx], row_lo[bx]);
-            hi[base + bx] = std::max(hi[base + bx], row_hi[bx]);
-          }
-        }
-    }
-  }
-  g.min.resize(g.count());
-  g.max.resize(g.count());
-  for (std::size_t i = 0; i < g.count(); ++i) {
-    g.min[i] = float(lo[i] * scale);
-    g.max[i] = float(hi[i] * scale);
-  }
-}
-
-}  // namespace
-
 BrickGrid build_brick_grid(const volume::Volume& v, int brick_size) {
-  BrickGrid g;
-  g.brick_size = brick_size;
-  g.volume_dims = v.dims;
-  for (int a = 0; a < 3; ++a) g.dims[a] = (v.dims[a] - 1) / brick_size + 1;
-  if (v.storage == volume::ValueType::UInt8)
-    brick_ranges(v, v.data8, 1.0 / 255.0, g);
-  else
-    brick_ranges(v, v.data16, 1.0 / 65535.0, g);
-  return g;
+  return summarize_bricks(v, brick_size, false).grid;
 }
 
 std::vector<std::uint8_t> brick_visibility(const BrickGrid& g, const RenderConfig& c) {

@@ -31,11 +31,23 @@ struct WorkEstimate {
   double estimate_ms = 0;      // wall time of the estimate (brick grid, histograms and the walks)
   double estimate_cpu_ms = 0;  // its CPU time: on a loaded host the part that does not depend on the others' load
   std::size_t frames = 0;
+  // Set when the estimate walked bricks coarser than the frames' (a volume of more than max_summary_bricks
+  // bricks, scene/brick_summary.hpp): samples and working set then come from the coarser visibility, and
+  // the brick steps are scaled by the edge ratio; 0 when it walked the frames' own bricks.
+  int summary_brick_size = 0;
 };
 
 // The mean work of rendering `frames` of `volume` (the source volume; a configuration's down-sampling is
 // applied here as the renderer applies it). Throws std::invalid_argument for an invalid configuration.
 WorkEstimate estimate_work(const volume::Volume& volume, const std::vector<RenderConfig>& frames,
+                           int resolution = work_probe_resolution);
+
+struct BrickSummary;
+
+// The same from a volume's brick summary (scene/brick_summary.hpp), without its voxels: equal to the estimate
+// from the volume when the summary is on the frames' bricks. Throws std::invalid_argument for a down-sampled
+// frame or one whose brick size does not divide the summary's.
+WorkEstimate estimate_work(const BrickSummary& summary, const std::vector<RenderConfig>& frames,
                            int resolution = work_probe_resolution);
 
 }  // namespace volperf::scene

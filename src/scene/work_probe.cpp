@@ -15,51 +15,19 @@ double micros_since(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
-// Histogram bin of every stored value, as int(normalised value x bins): a table lookup per voxel instead of
-// a float multiply, for the 16.7 M voxels of a 256^3 volume inside plan's budget.
-template <class T>
-std::vector<std::uint8_t> bin_table(double max_value) {
-  std::vector<std::uint8_t> bins(std::size_t(max_value) + 1);
-  const float scale = float(1.0 / max_value);
-  const double bins_per_unit = brick_histogram_bins * (1.0 - 1e-9);
-  for (std::size_t v = 0; v < bins.size(); ++v) bins[v] = std::uint8_t(int(float(v) * scale * bins_per_unit));
-  return bins;
-}
-
-template <class T>
-void fill_histograms(const volume::Volume& v, const std::vector<T>& data, const BrickGrid& grid,
-                     std::vector<std::uint32_t>& histograms, std::vector<std::uint32_t>& voxels) {
-  const std::vector<std::uint8_t> bins = bin_table<T>(sizeof(T) == 1 ? 255.0 : 65535.0);
-  const std::uint32_t B = grid.brick_size;
-  // A brick's opacity per sample is an average over its value distribution; above 2^22 voxels every other
-  // row and slice (a quarter of the voxels, still >= 1024 per full brick) estimates it as well, and keeps the
-  // pre-pass of a 256^3 volume inside plan's budget.
-  const std::uint32_t stride = v.voxel_count() > (std::uint64_t(1) << 22) ? 2 : 1;
-  for (std::uint32_t z = 0; z < v.dims[2]; z += stride)
-    for (std::uint32_t y = 0; y < v.dims[1]; y += stride) {
-      const std::size_t row_brick = grid.index(0, std::min(y / B, grid.dims[1] - 1), std::min(z / B, grid.dims[2] - 1));
-      const T* row = data.data() + v.index(0, y, z);
-      for (std::uint32_t bx = 0; bx < grid.dims[0]; ++bx) {
-        std::uint32_t* h = &histograms[(row_brick + bx) * brick_histogram_bins];
-        const std::uint32_t x1 = bx + 1 == grid.dims[0] ? v.dims[0] : (bx + 1) * B;
-        for (std::uint32_t x = bx * B; x < x1; ++x) ++h[bins[row[x]]];
-      }
-    }
-  for (std::size_t b = 0; b < grid.count(); ++b)
-    for (int k = 0; k < brick_histogram_bins; ++k) voxels[b] += histograms[b * brick_histogram_bins + k];
-}
-
 }  // namespace
 
 WorkProbe::WorkProbe(const volume::Volume& v, const BrickGrid& grid, int resolution)
-    : volume_(v), grid_(grid), resolution_(std::max(1, resolution)), camera_dims_(v.dims) {
-  histograms_.assign(grid.count() * brick_histogram_bins, 0);
-  brick_voxels_.assign(grid.count(), 0);
-  if (v.storage == volume::ValueType::UInt8)
-    fill_histograms(v, v.data8, grid, histograms_, brick_voxels_);
-  else
-    fill_histograms(v, v.data16, grid, histograms_, brick_voxels_);
+    : dims_(v.dims), spacing_(v.spacing), grid_(grid), resolution_(std::max(1, resolution)), camera_dims_(v.dims) {
+  // The histograms on the grid's bricks (the grid itself is the caller's).
+  own_ = summarize_bricks(v, grid.brick_size);
+  histograms_ = &own_.histograms;
+  brick_voxels_ = &own_.voxels;
 }
+
+WorkProbe::WorkProbe(const BrickSummary& summary, int resolution)
+    : dims_(summary.dims), spacing_(summary.spacing), grid_(summary.grid), resolution_(std::max(1, resolution)),
+      camera_dims_(summary.dims), histograms_(&summary.histograms), brick_voxels_(&summary.voxels) {}
 
 void WorkProbe::place(const std::array<std::uint32_t, 3>& whole_dims, const std::array<std::uint32_t, 3>& offset) {
   camera_dims_ = whole_dims;
@@ -97,15 +65,16 @@ void WorkProbe::prepare(const RenderConfig& c) {
   brick_log_transmittance_.assign(grid_.count(), 0.0);
   brick_shown_.assign(grid_.count(), 0.0);
   for (std::size_t b = 0; b < grid_.count(); ++b) {
-    if (!brick_voxels_[b]) continue;
+    const std::uint32_t voxels = (*brick_voxels_)[b];
+    if (!voxels) continue;
     double sum = 0, shown = 0;
-    const std::uint32_t* h = &histograms_[b * brick_histogram_bins];
+    const std::uint16_t* h = &(*histograms_)[b * brick_histogram_bins];
     for (int k = 0; k < brick_histogram_bins; ++k) {
       sum += h[k] * bin_alpha[k];
       shown += h[k] * bin_shown[k];
     }
-    brick_shown_[b] = shown / brick_voxels_[b];
-    const double a = std::clamp(sum / brick_voxels_[b], 0.0, 1.0 - 1e-9);
+    brick_shown_[b] = shown / voxels;
+    const double a = std::clamp(sum / voxels, 0.0, 1.0 - 1e-9);
     brick_alpha_[b] = float(a);
     brick_log_transmittance_[b] = std::log1p(-a);
   }
@@ -237,12 +206,12 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
   RenderConfig probe = c;
   probe.width = pw;
   probe.height = ph;
-  const Camera cam = make_camera(probe, camera_dims_, volume_.spacing);
+  const Camera cam = make_camera(probe, camera_dims_, spacing_);
   out.dt = cam.step_world(c.step);
   out.tan_half_fov_y = cam.tan_half_fov_y;
   double half_diagonal = 0, eye_distance = 0;
   for (int a = 0; a < 3; ++a) {
-    const double h = 0.5 * (camera_dims_[a] - 1.0) * volume_.spacing[a];
+    const double h = 0.5 * (camera_dims_[a] - 1.0) * spacing_[a];
     half_diagonal += h * h;
     eye_distance += cam.eye_world[a] * cam.eye_world[a];
   }
@@ -250,13 +219,13 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
 
   const TraceInputs in{grid_, visible, brick_log_transmittance_, brick_shown_, out.dt,
                        std::log(std::max(1e-12, 1.0 - c.ert_threshold)), c.ert && c.mode == Mode::Dvr, touched,
-                       camera_dims_ != volume_.dims || offset_ != std::array<std::uint32_t, 3>{0, 0, 0}};
+                       camera_dims_ != dims_ || offset_ != std::array<std::uint32_t, 3>{0, 0, 0}};
   Vec3 eye = cam.world_to_voxel(cam.eye_world);
   // A part's voxel coordinates start at its first voxel; the whole box lies at -offset in them.
   const double whole_lo[3] = {-double(offset_[0]), -double(offset_[1]), -double(offset_[2])};
   for (int a = 0; a < 3; ++a) eye[a] -= offset_[a];
   const double tan_x = cam.tan_half_fov_y * cam.aspect, tan_y = cam.tan_half_fov_y;
-  const double inv_spacing[3] = {1 / volume_.spacing[0], 1 / volume_.spacing[1], 1 / volume_.spacing[2]};
+  const double inv_spacing[3] = {1 / spacing_[0], 1 / spacing_[1], 1 / spacing_[2]};
   ProbeRay ray{{eye[0], eye[1], eye[2]}, {}, {}};
   for (int j = 0; j < ph; ++j)
     for (int i = 0; i < pw; ++i) {
@@ -275,7 +244,7 @@ ProbeTotals WorkProbe::trace(const RenderConfig& c, const std::vector<std::uint8
         ray.inv[a] = std::abs(dv) < 1e-20 ? std::copysign(1e20, dv) : 1.0 / dv;
       }
       double t0 = 0, t1 = 0;
-      if (!enter_box(ray, volume_.dims, t0, t1)) continue;
+      if (!enter_box(ray, dims_, t0, t1)) continue;
       ++out.box_hits;
       bool sample_at_entry = true;
       if (in.placed) {

@@ -9,15 +9,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "scene/brick_summary.hpp"
 #include "scene/bricks.hpp"
 #include "scene/config.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::scene {
 
-// Per-brick value histograms of the rendered volume (once per volume, like the brick grid), so a
-// transfer-function change can estimate each brick's opacity per sample without touching voxels.
-inline constexpr int brick_histogram_bins = 32;
 
 // Sums over the probe rays of one frame (world units; t along each ray from the eye).
 struct ProbeTotals {
@@ -42,9 +40,11 @@ struct ProbeTotals {
 
 class WorkProbe {
  public:
-  // `grid` and `volume` (the rendered level) must outlive the probe. resolution: rays along the larger
-  // image side (the other side in proportion, at least 1).
+  // `grid` and `volume` (the rendered level) must outlive the probe; it takes the per-brick histograms
+  // from the volume. resolution: rays along the larger image side (the other side in proportion, at least 1).
   WorkProbe(const volume::Volume& volume, const BrickGrid& grid, int resolution);
+  // From a summary (its grid and histograms), which must outlive the probe: no voxels needed.
+  WorkProbe(const BrickSummary& summary, int resolution);
 
   // Walks the frame `config` renders with brick visibility `visible`. `touched`, when given, gets 1 for
   // every brick a probe ray took samples in (sized to the grid); `ray_samples` each probe ray's samples
@@ -71,13 +71,15 @@ class WorkProbe {
   const std::vector<float>& brick_alpha() const { return brick_alpha_; }
 
  private:
-  const volume::Volume& volume_;
+  std::array<std::uint32_t, 3> dims_;
+  std::array<double, 3> spacing_;
   const BrickGrid& grid_;
   int resolution_;
   std::array<std::uint32_t, 3> camera_dims_;       // the volume the camera frames (the whole one for a part)
   std::array<std::uint32_t, 3> offset_{0, 0, 0};  // the probe volume's first voxel in it
-  std::vector<std::uint32_t> histograms_;  // brick_histogram_bins per brick
-  std::vector<std::uint32_t> brick_voxels_;
+  BrickSummary own_;                         // the histograms when built from a volume
+  const std::vector<std::uint16_t>* histograms_;  // brick_histogram_bins per brick
+  const std::vector<std::uint32_t>* brick_voxels_;
   std::vector<float> brick_alpha_;  // expected opacity of one sample in the brick (step-corrected)
   std::vector<double> brick_log_transmittance_;  // log(1 - brick_alpha_)
   std::vector<double> brick_shown_;  // share of the brick's voxels the transfer function gives opacity > 0

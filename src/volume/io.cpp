@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "core/util.hpp"
 #include "volume/header_parsing.hpp"
-#include "volume/voxel_bytes.hpp"
+#include "volume/slabs.hpp"
 
 namespace volperf::volume {
 
@@ -76,8 +76,36 @@ Header read_header(const std::string& path, const std::optional<RawSpec>& raw) {
 
 Volume load(const std::string& path, const std::optional<RawSpec>& raw) {
   const Header h = read_header(path, raw);
-  std::uint64_t disk_bytes = 0;
-  Volume v = detail::decode(h, detail::read_voxel_bytes(h, disk_bytes));
+  SlabReader reader(h);
+  Volume v;
+  v.source_type = h.type;
+  v.storage = reader.storage();
+  Slab slab;
+  if (h.encoding == "raw") {
+    // The file's size matches the header (the reader checked): the voxels go straight into the volume.
+    const std::uint64_t slab_values = std::uint64_t(reader.rows_per_slab()) * h.dims[0];
+    if (v.storage == ValueType::UInt8) v.data8.resize(h.voxel_count());
+    else v.data16.resize(h.voxel_count());
+    for (std::uint64_t at = 0; at < h.voxel_count(); at += slab_values) {
+      void* into = v.storage == ValueType::UInt8 ? static_cast<void*>(v.data8.data() + at) : v.data16.data() + at;
+      reader.next(slab, into);
+    }
+  } else {
+    // Compressed data grows with what it holds, so a header promising more than a small file holds fails on
+    // the data, not on allocating what the header claims.
+    auto append = [&](auto& data, const auto* values) {
+      if (data.size() + slab.values() > data.capacity())
+        data.reserve(std::min<std::uint64_t>(h.voxel_count(), std::max<std::uint64_t>(2 * data.capacity(), 64u << 20)));
+      data.insert(data.end(), values, values + slab.values());
+    };
+    while (reader.next(slab)) {
+      if (v.storage == ValueType::UInt8) append(v.data8, slab.data8);
+      else append(v.data16, slab.data16);
+    }
+  }
+  reader.next(slab);  // past the last row: false, and nothing read
+  v.value_min = reader.value_min();
+  v.value_max = reader.value_max();
   v.name = stem_of(path);
   v.source_path = path;
   v.format = h.format;
@@ -86,7 +114,7 @@ Volume load(const std::string& path, const std::optional<RawSpec>& raw) {
   v.file_bytes = h.voxel_bytes();
   v.data_path = h.data_path;
   v.encoding = h.encoding;
-  v.disk_bytes = disk_bytes;
+  v.disk_bytes = reader.disk_bytes();
   v.generator_kind = h.generator_kind;
   v.generator_seed = h.generator_seed;
   return v;

@@ -1,69 +1,104 @@
 #include "volume/stats.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/util.hpp"
+#include "volume/slabs.hpp"
 
 namespace volperf::volume {
 
 namespace {
 
-// One pass over the voxels: histogram, count above the cut and per-brick maxima together.
-template <class T>
-void scan(const Volume& v, const std::vector<T>& data, unsigned shift, std::uint64_t cut, VolumeStats& s,
-          BrickGrid& grid) {
-  const std::uint32_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2], bs = grid.brick_size;
-  double sum = 0;
-  std::uint64_t i = 0;
-  for (std::uint32_t z = 0; z < nz; ++z)
-    for (std::uint32_t y = 0; y < ny; ++y) {
-      std::uint16_t* row = grid.max.data() + (std::uint64_t(z / bs) * grid.dims[1] + y / bs) * grid.dims[0];
-      std::uint64_t row_sum = 0;
-      for (std::uint32_t x = 0; x < nx; ++x, ++i) {
-        const T value = data[i];
-        ++s.histogram[value >> shift];
-        s.voxels_above += value > cut;
-        row_sum += value;
-        std::uint16_t& m = row[x / bs];
-        if (value > m) m = value;
-      }
-      sum += double(row_sum);
-    }
-  s.mean = v.voxel_count() ? sum / double(v.voxel_count()) / (sizeof(T) == 1 ? 255.0 : 65535.0) : 0.0;
+void check_options(double noise_threshold, unsigned brick_size) {
+  if (!(noise_threshold >= 0 && noise_threshold < 1))
+    fail_usage("noise threshold must be in [0, 1), not " + std::to_string(noise_threshold));
+  if (brick_size < 1 || brick_size > 1024) fail_usage("brick size must be 1..1024, not " + std::to_string(brick_size));
 }
 
-BrickGrid empty_grid(const Volume& v, unsigned brick_size) {
-  if (brick_size < 1 || brick_size > 1024) fail_usage("brick size must be 1..1024, not " + std::to_string(brick_size));
-  BrickGrid g;
-  g.brick_size = brick_size;
-  for (int a = 0; a < 3; ++a) g.dims[a] = (v.dims[a] + brick_size - 1) / brick_size;
-  g.max.assign(std::uint64_t(g.dims[0]) * g.dims[1] * g.dims[2], 0);
-  return g;
+// One row: histogram, count above the cut, sum and the per-brick maxima of its bricks. Four interleaved
+// sub-histograms, so a run of equal values (the empty space of most volumes) does not wait on one counter.
+template <class T>
+void scan_row(const T* row, std::uint32_t nx, unsigned shift, std::uint64_t cut, unsigned bs, std::uint16_t* brick_max,
+              std::array<std::array<std::uint32_t, histogram_bins>, 4>& h, std::uint64_t& above, std::uint64_t& sum) {
+  std::uint64_t n_above = 0, row_sum = 0;
+  std::uint32_t x = 0;
+  for (; x + 4 <= nx; x += 4) {
+    ++h[0][row[x] >> shift], ++h[1][row[x + 1] >> shift], ++h[2][row[x + 2] >> shift], ++h[3][row[x + 3] >> shift];
+  }
+  for (; x < nx; ++x) ++h[0][row[x] >> shift];
+  for (x = 0; x < nx; ++x) {
+    n_above += row[x] > cut;
+    row_sum += row[x];
+  }
+  for (std::uint32_t b = 0, x0 = 0; x0 < nx; ++b, x0 += bs) {
+    const std::uint32_t x1 = std::min(nx, x0 + bs);
+    T m = 0;
+    for (std::uint32_t i = x0; i < x1; ++i) m = std::max(m, row[i]);
+    if (m > brick_max[b]) brick_max[b] = m;
+  }
+  above += n_above;
+  sum += row_sum;
 }
 
 }  // namespace
 
-VolumeStats compute_stats(const Volume& v, double noise_threshold, unsigned brick_size) {
-  if (!(noise_threshold >= 0 && noise_threshold < 1))
-    fail_usage("noise threshold must be in [0, 1), not " + std::to_string(noise_threshold));
-  VolumeStats s;
-  s.noise_threshold = noise_threshold;
-  s.brick_size = brick_size;
-  s.histogram.assign(histogram_bins, 0);
-  BrickGrid grid = empty_grid(v, brick_size);
-  const bool wide = v.storage == ValueType::UInt16;
+StatsAccumulator::StatsAccumulator(const std::array<std::uint32_t, 3>& dims, ValueType storage, double noise_threshold,
+                                   unsigned brick_size)
+    : dims_(dims), storage_(storage) {
+  check_options(noise_threshold, brick_size);
+  s_.noise_threshold = noise_threshold;
+  s_.brick_size = brick_size;
+  s_.histogram.assign(histogram_bins, 0);
   // value / max > threshold  <=>  value > floor(threshold * max) for integer values.
-  const std::uint64_t cut = std::uint64_t(std::floor(noise_threshold * (wide ? 65535.0 : 255.0)));
-  if (wide) scan(v, v.data16, 8, cut, s, grid);
-  else scan(v, v.data8, 0, cut, s, grid);
-  s.bricks = grid.dims;
-  s.bricks_total = grid.max.size();
-  for (std::uint16_t m : grid.max) s.bricks_occupied += m > cut;
-  s.fill_fraction = v.voxel_count() ? double(s.voxels_above) / double(v.voxel_count()) : 0.0;
+  cut_ = std::uint64_t(std::floor(noise_threshold * (storage == ValueType::UInt16 ? 65535.0 : 255.0)));
+  for (int a = 0; a < 3; ++a) grid_[a] = (dims[a] + brick_size - 1) / brick_size;
+  brick_max_.assign(std::uint64_t(grid_[0]) * grid_[1] * grid_[2], 0);
+}
+
+void StatsAccumulator::add(const Slab& slab) {
+  std::array<std::array<std::uint32_t, histogram_bins>, 4> h{};
+  std::uint64_t since_flush = 0;
+  const unsigned bs = s_.brick_size;
+  auto flush = [&] {
+    for (auto& part : h)
+      for (unsigned b = 0; b < histogram_bins; ++b) s_.histogram[b] += part[b], part[b] = 0;
+    since_flush = 0;
+  };
+  for (std::uint64_t r = 0; r < slab.rows; ++r) {
+    const std::uint64_t row = slab.first_row + r;
+    const std::uint32_t y = slab.y_of(row), z = slab.z_of(row);
+    std::uint16_t* bricks = brick_max_.data() + (std::uint64_t(z / bs) * grid_[1] + y / bs) * grid_[0];
+    const std::uint64_t at = r * slab.row_length;
+    if (storage_ == ValueType::UInt16)
+      scan_row(slab.data16 + at, slab.row_length, 8, cut_, bs, bricks, h, s_.voxels_above, sum_);
+    else
+      scan_row(slab.data8 + at, slab.row_length, 0, cut_, bs, bricks, h, s_.voxels_above, sum_);
+    // Sub-histogram counters are 32-bit: flushed long before 2^32 values.
+    if ((since_flush += slab.row_length) > (1u << 30)) flush();
+  }
+  flush();
+}
+
+VolumeStats StatsAccumulator::finish() const {
+  VolumeStats s = s_;
+  const std::uint64_t voxels = std::uint64_t(dims_[0]) * dims_[1] * dims_[2];
+  s.mean = voxels ? double(sum_) / double(voxels) / (storage_ == ValueType::UInt16 ? 65535.0 : 255.0) : 0.0;
+  s.bricks = grid_;
+  s.bricks_total = brick_max_.size();
+  s.bricks_occupied = 0;
+  for (std::uint16_t m : brick_max_) s.bricks_occupied += m > cut_;
+  s.fill_fraction = voxels ? double(s.voxels_above) / double(voxels) : 0.0;
   s.brick_occupancy = s.bricks_total ? double(s.bricks_occupied) / double(s.bricks_total) : 0.0;
   return s;
+}
+
+VolumeStats compute_stats(const Volume& v, double noise_threshold, unsigned brick_size) {
+  StatsAccumulator acc(v.dims, v.storage, noise_threshold, brick_size);
+  acc.add(whole_volume(v));
+  return acc.finish();
 }
 
 double histogram_quantile(const VolumeStats& s, double q) {
@@ -80,24 +115,32 @@ double histogram_quantile(const VolumeStats& s, double q) {
 }
 
 BrickGrid brick_maxima(const Volume& v, unsigned brick_size) {
-  BrickGrid grid = empty_grid(v, brick_size);
-  VolumeStats scratch;
-  scratch.histogram.assign(histogram_bins, 0);
-  if (v.storage == ValueType::UInt16) scan(v, v.data16, 8, 65535, scratch, grid);
-  else scan(v, v.data8, 0, 255, scratch, grid);
-  return grid;
+  StatsAccumulator acc(v.dims, v.storage, 0.0, brick_size);
+  acc.add(whole_volume(v));
+  const VolumeStats s = acc.finish();
+  return {s.bricks, brick_size, acc.brick_max()};
 }
 
-std::string content_hash(const Volume& v) {
+ContentHasher::ContentHasher(const std::array<std::uint32_t, 3>& dims, ValueType source_type, ValueType storage) {
+  const std::string head = "volperf-volume\n" + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" +
+                           std::to_string(dims[2]) + "\n" + to_string(source_type) + "\n" + to_string(storage) + "\n";
+  h_ = util::fnv1a64(head);
+}
+
+void ContentHasher::add(const Slab& slab) {
   static_assert(std::endian::native == std::endian::little, "content_hash hashes the in-memory little-endian words");
-  std::string head = "volperf-volume\n" + std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
-                     std::to_string(v.dims[2]) + "\n" + to_string(v.source_type) + "\n" + to_string(v.storage) + "\n";
-  std::uint64_t h = util::fnv1a64(head);
-  if (v.storage == ValueType::UInt8)
-    h = util::fnv1a64({reinterpret_cast<const char*>(v.data8.data()), v.data8.size()}, h);
+  if (slab.storage == ValueType::UInt8)
+    h_ = util::fnv1a64({reinterpret_cast<const char*>(slab.data8), slab.values()}, h_);
   else
-    h = util::fnv1a64({reinterpret_cast<const char*>(v.data16.data()), v.data16.size() * 2}, h);
-  return util::hex64(h);
+    h_ = util::fnv1a64({reinterpret_cast<const char*>(slab.data16), slab.values() * 2}, h_);
+}
+
+std::string ContentHasher::finish() const { return util::hex64(h_); }
+
+std::string content_hash(const Volume& v) {
+  ContentHasher hasher(v.dims, v.source_type, v.storage);
+  hasher.add(whole_volume(v));
+  return hasher.finish();
 }
 
 }  // namespace volperf::volume

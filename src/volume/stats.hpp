@@ -33,6 +33,28 @@ struct VolumeStats {
 VolumeStats compute_stats(const Volume& volume, double noise_threshold = default_noise_threshold,
                           unsigned brick_size = default_brick_size);
 
+struct Slab;
+
+// The same statistics from a volume's slabs, in order (volume/slabs.hpp), in memory of the brick grid only:
+// compute_stats is this over the whole volume as one slab. Throws as compute_stats.
+class StatsAccumulator {
+ public:
+  StatsAccumulator(const std::array<std::uint32_t, 3>& dims, ValueType storage,
+                   double noise_threshold = default_noise_threshold, unsigned brick_size = default_brick_size);
+  void add(const Slab& slab);
+  VolumeStats finish() const;
+  const std::vector<std::uint16_t>& brick_max() const { return brick_max_; }  // per brick, storage units
+
+ private:
+  std::array<std::uint32_t, 3> dims_;
+  ValueType storage_;
+  VolumeStats s_;
+  std::uint64_t cut_ = 0;
+  std::array<std::uint32_t, 3> grid_{0, 0, 0};
+  std::vector<std::uint16_t> brick_max_;
+  std::uint64_t sum_ = 0;
+};
+
 // Normalised value below which a fraction q of the voxels lie (histogram resolution: 1/256).
 double histogram_quantile(const VolumeStats& stats, double q);
 
@@ -47,5 +69,16 @@ BrickGrid brick_maxima(const Volume& volume, unsigned brick_size = default_brick
 // FNV-1a 64 over dims, source type, storage type and the compact voxels (little-endian): the identity of a
 // volume's data whatever file or header it came from. 16 hex digits.
 std::string content_hash(const Volume& volume);
+
+// The same hash from a volume's slabs, in order.
+class ContentHasher {
+ public:
+  ContentHasher(const std::array<std::uint32_t, 3>& dims, ValueType source_type, ValueType storage);
+  void add(const Slab& slab);
+  std::string finish() const;
+
+ private:
+  std::uint64_t h_;
+};
 
 }  // namespace volperf::volume

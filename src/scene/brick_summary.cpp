@@ -1,0 +1,115 @@
+#include "scene/brick_summary.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace volperf::scene {
+
+int summary_brick_size(const std::array<std::uint32_t, 3>& dims, int brick_size) {
+  int b = std::max(1, brick_size);
+  for (;;) {
+    std::uint64_t bricks = 1;
+    for (std::uint32_t n : dims) bricks *= (std::max<std::uint32_t>(n, 1) - 1) / std::uint32_t(b) + 1;
+    if (bricks <= max_summary_bricks || b >= 1024) return b;
+    b *= 2;
+  }
+}
+
+BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dims, const std::array<double, 3>& spacing,
+                                         volume::ValueType storage, int brick_size, bool histograms) {
+  s_.dims = dims;
+  s_.spacing = spacing;
+  s_.storage = storage;
+  BrickGrid& g = s_.grid;
+  g.brick_size = brick_size;
+  g.volume_dims = dims;
+  for (int a = 0; a < 3; ++a) g.dims[a] = (dims[a] - 1) / std::uint32_t(brick_size) + 1;
+  lo_.assign(g.count(), std::numeric_limits<std::uint16_t>::max());
+  hi_.assign(g.count(), 0);
+  row_lo_.resize(g.dims[0]);
+  row_hi_.resize(g.dims[0]);
+  if (!histograms) return;
+  s_.histograms.assign(g.count() * brick_histogram_bins, 0);
+  s_.voxels.assign(g.count(), 0);
+  stride_ = std::uint64_t(dims[0]) * dims[1] * dims[2] > (std::uint64_t(1) << 22) ? 2 : 1;
+  // Histogram bin of every stored value, as int(normalised value x bins): a table lookup per voxel instead of
+  // a float multiply.
+  const double max_value = storage == volume::ValueType::UInt8 ? 255.0 : 65535.0;
+  bins_.resize(std::size_t(max_value) + 1);
+  const float scale = float(1.0 / max_value);
+  const double bins_per_unit = brick_histogram_bins * (1.0 - 1e-9);
+  for (std::size_t v = 0; v < bins_.size(); ++v) bins_[v] = std::uint8_t(int(float(v) * scale * bins_per_unit));
+}
+
+template <class T>
+void BrickSummaryBuilder::add_rows(const volume::Slab& slab, const T* data) {
+  const BrickGrid& g = s_.grid;
+  const std::uint32_t B = std::uint32_t(g.brick_size), nx = s_.dims[0];
+  // Brick b along an axis reads voxels B*b .. min(B*(b + 1), n - 1): its own and one voxel of apron on the
+  // high side (the next brick's first). Rows are reduced per brick span first (contiguous, so the compiler
+  // vectorises it), then merged into the one or two bricks each row belongs to per axis.
+  const auto range = [B](std::uint32_t i, std::uint32_t bricks, std::uint32_t& b0, std::uint32_t& b1) {
+    b1 = std::min(i / B, bricks - 1);
+    b0 = (i % B == 0 && i > 0) ? i / B - 1 : b1;
+  };
+  for (std::uint64_t r = 0; r < slab.rows; ++r) {
+    const std::uint64_t row_index = slab.first_row + r;
+    const std::uint32_t y = slab.y_of(row_index), z = slab.z_of(row_index);
+    const T* row = data + r * slab.row_length;
+    std::uint32_t bz0, bz1, by0, by1;
+    range(z, g.dims[2], bz0, bz1);
+    range(y, g.dims[1], by0, by1);
+    for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+      const std::uint32_t x0 = bx * B, x1 = std::min((bx + 1) * B, nx - 1);
+      T mn = row[x0], mx = row[x0];
+      for (std::uint32_t x = x0 + 1; x <= x1; ++x) {
+        mn = std::min(mn, row[x]);
+        mx = std::max(mx, row[x]);
+      }
+      row_lo_[bx] = mn, row_hi_[bx] = mx;
+    }
+    for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
+      for (std::uint32_t by = by0; by <= by1; ++by) {
+        const std::size_t base = g.index(0, by, bz);
+        for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+          lo_[base + bx] = std::min(lo_[base + bx], row_lo_[bx]);
+          hi_[base + bx] = std::max(hi_[base + bx], row_hi_[bx]);
+        }
+      }
+    if (bins_.empty() || z % stride_ != 0 || y % stride_ != 0) continue;
+    const std::size_t row_brick = g.index(0, std::min(y / B, g.dims[1] - 1), std::min(z / B, g.dims[2] - 1));
+    for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+      std::uint16_t* h = &s_.histograms[(row_brick + bx) * brick_histogram_bins];
+      const std::uint32_t x1 = bx + 1 == g.dims[0] ? nx : (bx + 1) * B;
+      for (std::uint32_t x = bx * B; x < x1; ++x) ++h[bins_[row[x]]];
+      s_.voxels[row_brick + bx] += x1 - bx * B;
+    }
+  }
+}
+
+void BrickSummaryBuilder::add(const volume::Slab& slab) {
+  if (slab.storage == volume::ValueType::UInt8) add_rows(slab, slab.data8);
+  else add_rows(slab, slab.data16);
+}
+
+BrickSummary BrickSummaryBuilder::finish() {
+  BrickGrid& g = s_.grid;
+  const double scale = s_.storage == volume::ValueType::UInt8 ? 1.0 / 255.0 : 1.0 / 65535.0;
+  g.min.resize(g.count());
+  g.max.resize(g.count());
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    g.min[i] = float(lo_[i] * scale);
+    g.max[i] = float(hi_[i] * scale);
+  }
+  std::vector<std::uint16_t>().swap(lo_);
+  std::vector<std::uint16_t>().swap(hi_);
+  return std::move(s_);
+}
+
+BrickSummary summarize_bricks(const volume::Volume& v, int brick_size, bool histograms) {
+  BrickSummaryBuilder b(v.dims, v.spacing, v.storage, brick_size, histograms);
+  b.add(volume::whole_volume(v));
+  return b.finish();
+}
+
+}  // namespace volperf::scene
