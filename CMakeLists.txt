@@ -73,7 +73,13 @@ target_compile_definitions(volperf_device PUBLIC
   CL_TARGET_OPENCL_VERSION=300)
 volperf_module(volume MODULES core PRIVATE_LIBS ZLIB::ZLIB)
 volperf_module(store MODULES core PRIVATE_MODULES resources LIBS SQLite::SQLite3)
-volperf_module(scene MODULES core volume)
+volperf_module(scene MODULES core volume PRIVATE_LIBS ZLIB::ZLIB)
+# The passes over every voxel of a file (reading, statistics, brick summary, generators) at -O3: GCC 12's -O2
+# vectorises only loops whose trip count it knows (the "very cheap" cost model), and these loops run over
+# rows of any length; at -O2 a pass over a 1 GiB volume took twice as long. A source with its own options is
+# compiled outside the unity batches.
+set_source_files_properties(src/volume/slabs.cpp src/volume/stats.cpp src/scene/brick_summary.cpp
+  PROPERTIES COMPILE_OPTIONS "-O3")
 volperf_module(bench MODULES core device store)
 volperf_module(render MODULES core device volume scene PRIVATE_LIBS PNG::PNG)
 volperf_module(model MODULES core store LIBS Eigen3::Eigen)

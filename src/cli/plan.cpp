@@ -16,6 +16,7 @@
 #include "model/model.hpp"
 #include "plan/planner.hpp"
 #include "plan/split_plan.hpp"
+#include "plan/volume_file.hpp"
 #include "scene/work_split.hpp"
 #include "store/database.hpp"
 #include "scene/sequence.hpp"
@@ -56,7 +57,7 @@ std::optional<int> parse_gpus(const std::string& text) {
   return n;
 }
 
-plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Volume>& volume) {
+plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Header>& header) {
   plan::PlanRequest r;
   if (o.volume.empty() == !o.file_size) fail_usage(o.volume.empty() ? "give --volume FILE or --file-size BYTES"
                                                                     : "--volume and --file-size exclude each other");
@@ -94,12 +95,13 @@ plan::PlanRequest request_from(const PlanOptions& o, std::optional<volume::Volum
 
   if (!o.volume.empty()) {
     if (!o.dims.empty() || o.bits) fail_usage("--dims and --bits describe --file-size; a --volume file has its own");
-    const volume::Volume& v = volume.emplace(volume::load(o.volume));
+    // The header now (a bad one is bad input before the database is opened); the voxels, or the pass cache,
+    // once the database says at which image the work is estimated (work_image).
+    const volume::Header& h = header.emplace(volume::read_header(o.volume));
+    const volume::Volume v = volume::descriptor(h);
     r.label = v.name;
     r.shape = {double(v.file_bytes), v.dims, volume::bits_of(v.source_type)};
-    r.content_hash = volume::content_hash(v);
-    r.fill = volume::compute_stats(v).fill_fraction;
-    return r;  // its work is estimated once the database says at which image (work_image)
+    return r;
   }
   if (!(*o.file_size >= 1 && *o.file_size <= max_file_size) || *o.file_size != std::floor(*o.file_size))
     fail_usage("--file-size must be a whole number of bytes from 1 to 1e18 (1 EB), not " +
@@ -136,6 +138,20 @@ std::pair<int, int> work_image(double collected_pixels, int width, int height) {
   return {w, std::max(1, int(std::lround(collected_pixels / w)))};
 }
 
+// How the file's statistics and work were found: the pass cache or a pass over the voxels, and its cost.
+nlohmann::json volume_file_json(const plan::VolumeFile& f) {
+  nlohmann::json j = {{"content_hash", f.content_hash},
+                      {"pass_cached", f.pass_cached},
+                      {"summary_cached", f.summary_cached},
+                      {"work_cached", f.work_cached},
+                      {"pass_seconds", f.pass_seconds},
+                      {"lookup_ms", f.lookup_ms},
+                      {"voxel_bytes", f.volume.file_bytes},
+                      {"note", f.note}};
+  if (f.work.summary_brick_size) j["summary_brick_size"] = f.work.summary_brick_size;
+  return j;
+}
+
 store::Database open_database(const std::string& path, bool& writable) {
   const std::filesystem::path file(path);
   const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
@@ -149,8 +165,8 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
   std::optional<int> gpus;
   if (gpus_given) gpus = parse_gpus(o.gpus);
   if (o.not_resident && !gpus_given) fail_usage("--not-resident goes with --gpus");
-  std::optional<volume::Volume> volume;
-  plan::PlanRequest request = request_from(o, volume);  // usage errors before any file is touched
+  std::optional<volume::Header> header;
+  plan::PlanRequest request = request_from(o, header);  // usage errors before any file is touched
   const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
   bool writable = false;
   auto db = open_database(g.db_path, writable);
@@ -158,20 +174,29 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
     const double pixels = model::common_collect_pixels(db), side = std::round(std::sqrt(pixels));
     if (side * side == pixels) request.width = request.height = int(side);
   }
-  if (volume) {
+  std::optional<plan::VolumeFile> file;
+  if (header) {
     // The work of the collector's default sequence (what the collected times average over): the work model's
     // input for a volume that was never collected. It is estimated at the collected image, where the model's
     // rates were fitted: fitted at 512x512 and asked at 256x256 on this machine's PoCL they missed by a median
     // 79 %, the pixel rule from 512x512 by 16 % (notes, issue 13), so another image goes by the pixel rule.
+    // One pass over the file in bounded memory, or none when the pass cache knows it (plan/volume_file.hpp).
     const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
-    request.work = scene::estimate_work(*volume, scene::configuration_sequence({.width = w, .height = h}));
+    file = plan::read_volume_file(db, writable, o.volume, scene::configuration_sequence({.width = w, .height = h}));
+    request.content_hash = file->content_hash;
+    request.fill = file->stats.fill_fraction;
+    request.work = file->work;
+    if (!file->note.empty()) log::info(file->note);
   }
   if (gpus_given) {
     plan::SplitRequest split{gpus, !o.not_resident, {}};
-    if (volume) {
-      // Each part's work over the same frames as the whole volume's.
+    std::optional<volume::Volume> volume;
+    if (header) {
+      // Each part's work over the same frames as the whole volume's, from the voxels (loaded once, on the first
+      // split asked for: each part is cut out and summarised on its own bricks).
       const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
-      split.part_work = [&volume, w = w, h = h](const scene::Split& s) {
+      split.part_work = [&volume, &o, w = w, h = h](const scene::Split& s) {
+        if (!volume) volume.emplace(volume::load(o.volume));
         return scene::estimate_split_work(*volume, s, scene::configuration_sequence({.width = w, .height = h}));
       };
     }
@@ -183,7 +208,9 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
   }
   const plan::PlanResult result = plan::plan(db, writable, catalog, request);
   if (g.json) {
-    print_json(plan_json(result));
+    nlohmann::json j = plan_json(result);
+    if (file) j["volume_file"] = volume_file_json(*file);
+    print_json(j);
   } else {
     print_plan(result);
   }

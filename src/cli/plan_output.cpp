@@ -115,6 +115,7 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
           {"filtered_out", r.filtered_out},
           {"meets_any", q.budget_ms ? nlohmann::json(r.meets_any) : nlohmann::json(nullptr)},
           {"ranking_only", r.ranking_only},
+          {"memory_only", r.memory_only},
           {"widest_interval_ratio", json_number(r.widest_span)},
           {"ranked", r.ranked},
           {"cheapest_meeting", r.cheapest_meeting ? nlohmann::json(r.cheapest_meeting->name) : nlohmann::json(nullptr)},
@@ -122,7 +123,34 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
           {"warnings", r.warnings}};
 }
 
+namespace {
+
+// No time model reaches the request: which devices hold the volume, and why there is no time.
+void print_memory_plan(const plan::PlanResult& r) {
+  const auto& q = r.request;
+  const std::string size = plan::format_size(q.shape.file_bytes);
+  std::printf("plan: %s%s at %dx%d\n", q.label.c_str(),
+              q.label.find(size) == std::string::npos ? (" (" + size + ")").c_str() : "", q.width, q.height);
+  std::printf("basis: memory only, no time model reaches this volume (below)\n");
+  std::printf("memory: %s needed (volume %s, image %s, bricks and transfer function %s) within 90 %% of VRAM\n\n",
+              plan::format_size(r.need.total()).c_str(), plan::format_size(r.need.volume).c_str(),
+              plan::format_size(r.need.image).c_str(), plan::format_size(r.need.bricks + r.need.transfer_function).c_str());
+  Table t({"#", "device", "source", "VRAM GB", "fits", "USD", "notes"});
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const auto& row = r.rows[i];
+    const std::string source = row.source == "measured" ? "measured " + row.device_type : "catalog";
+    t.add({std::to_string(i + 1), row.name, source, std::isfinite(row.vram_gb) ? format_fixed(row.vram_gb, 0) : "-",
+           row.memory.fits ? "yes" : "NO", row.price_usd ? format_fixed(*row.price_usd, 0) : "-",
+           row.memory.single_alloc ? "" : "volume > 1 allocation"});
+  }
+  if (!t.empty()) t.print();
+  std::printf("\n%s\n", r.message.c_str());
+}
+
+}  // namespace
+
 void print_plan(const plan::PlanResult& r) {
+  if (r.memory_only) return print_memory_plan(r);
   const auto& q = r.request;
   const std::string size = plan::format_size(q.shape.file_bytes);
   std::printf("plan: %s%s at %dx%d", q.label.c_str(),

@@ -11,6 +11,8 @@
 #include "core/log.hpp"
 #include "device/discovery.hpp"
 #include "render/device_fit.hpp"
+#include "scene/file_pass.hpp"
+#include "scene/work.hpp"
 #include "store/volumes.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
@@ -120,10 +122,19 @@ struct InspectOptions {
 };
 
 void run_inspect(const Globals& g, const InspectOptions& o) {
-  const volume::Volume v = volume::load(o.file, raw_spec(o.read.raw));
-  const auto stats = volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size);
-  json j = describe(v, stats, volume::content_hash(v), o.counts);
-  if (o.work.enabled) j["work"] = work_json(scene::estimate_work(v, work_frames(o.work)), o.work.collect_sequence);
+  const volume::Header header = volume::read_header(o.file, raw_spec(o.read.raw));
+  const std::vector<scene::RenderConfig> frames = o.work.enabled ? work_frames(o.work) : std::vector<scene::RenderConfig>{};
+  // One pass over the file in bounded memory: statistics, hash and (for --work) the brick summary.
+  scene::FilePassOptions pass_options;
+  pass_options.noise_threshold = o.read.noise_threshold;
+  pass_options.stats_brick_size = o.read.brick_size;
+  pass_options.bricks = o.work.enabled;
+  if (!frames.empty()) pass_options.work_brick_size = frames.front().brick_size;
+  const scene::FilePass pass = scene::pass_file(header, pass_options);
+  const volume::Volume& v = pass.volume;
+  json j = describe(v, pass.stats, pass.content_hash, o.counts);
+  j["pass_seconds"] = pass.seconds;
+  if (o.work.enabled) j["work"] = work_json(scene::estimate_work(pass.bricks, frames), o.work.collect_sequence);
   if (!o.device.empty()) {
     const auto chosen = device::select(device::discover(), o.device).front();
     render::check_fits_device(v, chosen);

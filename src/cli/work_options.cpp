@@ -58,7 +58,7 @@ std::vector<scene::RenderConfig> work_frames(const WorkOptions& o) {
 }
 
 json work_json(const scene::WorkEstimate& e, bool sequence) {
-  return {{"rays", e.work.rays},
+  json j = {{"rays", e.work.rays},
           {"samples", e.work.samples},
           {"bricks_visited", e.work.bricks_visited},
           {"bricks_skipped", e.work.bricks_skipped},
@@ -68,6 +68,9 @@ json work_json(const scene::WorkEstimate& e, bool sequence) {
           {"over", sequence ? "collection sequence (mean per frame)" : "one frame"},
           {"estimate_ms", e.estimate_ms},
           {"estimate_cpu_ms", e.estimate_cpu_ms}};
+  // A volume of more than scene::max_summary_bricks bricks is walked on coarser ones (scene/brick_summary.hpp).
+  if (e.summary_brick_size) j["summary_brick_size"] = e.summary_brick_size;
+  return j;
 }
 
 }  // namespace volperf::cli

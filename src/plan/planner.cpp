@@ -33,15 +33,17 @@ int find_collected(const store::Database& db, const model::Dataset& data, const 
   return -1;
 }
 
-// A size no collected trend reaches is refused before any model is fitted (or cached): the accepted range
-// is the collected sizes widened by max_size_extrapolation either way.
-void refuse_far_size(double bytes, double lo, double hi) {
-  if (size_extrapolation(bytes, lo, hi) <= max_size_extrapolation) return;
-  fail_usage("volume size " + format_size(bytes) + " is x" + format_factor(size_extrapolation(bytes, lo, hi)) +
-             " outside the collected " + format_size(lo) + " to " + format_size(hi) + "; plan extrapolates at most x" +
-             format_factor(max_size_extrapolation) + ", so this database answers " +
-             format_size(lo / max_size_extrapolation) + " to " + format_size(hi * max_size_extrapolation) +
-             " (collect a volume nearer this size)");
+// Why no time is predicted for a size no collected trend reaches, and what to collect: the accepted range is
+// the collected sizes widened by max_size_extrapolation either way. Empty when the size is within it.
+std::string far_size_reason(double bytes, double lo, double hi) {
+  if (size_extrapolation(bytes, lo, hi) <= max_size_extrapolation) return "";
+  const double nearest = bytes > hi ? bytes / max_size_extrapolation : bytes * max_size_extrapolation;
+  return "its size " + format_size(bytes) + " is x" + format_factor(size_extrapolation(bytes, lo, hi)) +
+         " outside the collected " + format_size(lo) + " to " + format_size(hi) + ", and plan extrapolates at most x" +
+         format_factor(max_size_extrapolation) + " (this database answers " + format_size(lo / max_size_extrapolation) +
+         " to " + format_size(hi * max_size_extrapolation) + "); to predict times, collect a volume " +
+         (bytes > hi ? "of at least " : "of at most ") + format_size(nearest) +
+         " (`volperf volumes generate`, then `volperf collect --volumes DIR`)";
 }
 
 model::Workload requested_workload(const PlanRequest& req, const model::Dataset& data, int known) {
@@ -86,7 +88,22 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   double min_bytes = INFINITY, max_bytes = 0;
   for (const auto& w : collected.workloads)
     if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
-  if (known < 0) refuse_far_size(req.shape.file_bytes, min_bytes, max_bytes);
+  // A size no collected trend reaches gets the memory answer, which needs no time model, and what to collect;
+  // no model is fitted (or cached) for it.
+  if (const std::string why = known < 0 ? far_size_reason(req.shape.file_bytes, min_bytes, max_bytes) : ""; !why.empty()) {
+    r.basis.method = "memory-only";
+    r.basis.note = "no time: " + why;
+    r.basis.volume_basis = "none";
+    r.basis.volume_basis_note = why;
+    r.basis.measured_devices = collected.devices.size();
+    for (const auto& dev : collected.devices) {
+      r.basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
+      r.basis.measured_gpus += dev.device_type == "gpu";
+    }
+    r.basis.collected_pixels = model::common_collect_pixels(db);
+    finish_memory_only(r, memory_rows(r.need, catalog, collected, device_limits(db)), why);
+    return r;
+  }
   model::Workload request = requested_workload(req, collected, known);
   r.basis.workload_measured = known >= 0;
   const double pixels = double(req.width) * req.height;

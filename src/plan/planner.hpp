@@ -138,6 +138,7 @@ struct PlanResult {
   std::size_t filtered_out = 0, without_price = 0, without_prediction = 0;
   bool meets_any = false;
   bool ranking_only = false;        // some interval spans more than wide_interval_ratio
+  bool memory_only = false;         // no time model reaches the request: rows say only whether it fits
   double widest_span = model::missing;  // the largest high / low among the rows
   std::optional<PlanRow> cheapest_meeting;  // among all ranked rows, also when --top leaves it out
   std::string message;              // the one-line answer

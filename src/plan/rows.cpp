@@ -127,7 +127,11 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
   return rows;
 }
 
-void finish(PlanResult& r, std::vector<PlanRow> rows) {
+namespace {
+
+// --vendor and --max-price, counted in the result; rows without a prediction are dropped (and counted) unless
+// `keep_unpredicted`.
+std::vector<PlanRow> filter_rows(PlanResult& r, std::vector<PlanRow> rows, bool keep_unpredicted) {
   const PlanRequest& q = r.request;
   r.considered = rows.size();
   std::vector<PlanRow> kept;
@@ -141,12 +145,88 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
       r.without_price += !row.price_usd;
       continue;
     }
-    if (!(row.predicted_ms > 0)) {
+    if (!keep_unpredicted && !(row.predicted_ms > 0)) {
       ++r.without_prediction;
       continue;
     }
     kept.push_back(std::move(row));
   }
+  return kept;
+}
+
+std::string no_match_message(const PlanResult& r) {
+  return "No catalog GPU or measured device matches the filters (" + std::to_string(r.filtered_out) + " of " +
+         std::to_string(r.considered) + " filtered out" +
+         (r.without_price ? ", " + std::to_string(r.without_price) + " of them without a launch price" : "") + ")";
+}
+
+}  // namespace
+
+std::vector<PlanRow> memory_rows(const MemoryNeed& need, const std::vector<CatalogGpu>& catalog,
+                                 const model::Dataset& collected, const std::map<std::string, DeviceLimits>& limits) {
+  std::vector<PlanRow> rows;
+  const auto memory_only = [](PlanRow& row) {
+    row.model = "none";
+    row.interval_basis = "none";
+    row.detail = "memory only: no time model reaches this volume";
+  };
+  for (const auto& gpu : catalog) {
+    PlanRow row;
+    row.name = gpu.name, row.vendor = gpu.vendor, row.architecture = gpu.architecture, row.source = "catalog";
+    row.vram_gb = gpu.vram_gb;
+    row.price_usd = gpu.price_usd;
+    row.memory = check_memory(need, gpu.vram_gb * 1e9, std::nullopt);
+    memory_only(row);
+    rows.push_back(std::move(row));
+  }
+  for (const auto& dev : collected.devices) {
+    const auto l = limits.find(dev.key);
+    if (l == limits.end()) continue;
+    PlanRow row;
+    row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
+    row.device_type = dev.device_type, row.source = "measured";
+    row.vram_gb = l->second.global_mem_bytes / 1e9;
+    row.price_usd = l->second.price_usd;
+    row.memory = check_memory(need, l->second.global_mem_bytes, l->second.max_alloc_bytes);
+    memory_only(row);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+void finish_memory_only(PlanResult& r, std::vector<PlanRow> rows, const std::string& why) {
+  const PlanRequest& q = r.request;
+  std::vector<PlanRow> kept = filter_rows(r, std::move(rows), true);
+  r.memory_only = true;
+  // Those that hold the volume first, the smallest of them first (what a buyer would take), then the rest
+  // from the largest down (the nearest to holding it).
+  std::stable_sort(kept.begin(), kept.end(), [](const PlanRow& a, const PlanRow& b) {
+    if (a.memory.fits != b.memory.fits) return a.memory.fits;
+    return a.memory.fits ? a.vram_gb < b.vram_gb : a.vram_gb > b.vram_gb;
+  });
+  std::size_t fitting = 0;
+  for (const auto& row : kept) fitting += row.memory.fits;
+  r.ranked = kept.size();
+  const std::optional<PlanRow> smallest = fitting ? std::optional<PlanRow>(kept.front()) : std::nullopt;
+  if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
+  r.rows = std::move(kept);
+  if (r.rows.empty()) {
+    r.message = no_match_message(r);
+    return;
+  }
+  r.message = "No time for " + q.label + ": " + why + ". Memory: " + std::to_string(fitting) + " of " +
+              std::to_string(r.ranked) + " hold it on one device (" + format_size(r.need.total()) + " needed)";
+  if (smallest) {
+    char vram[32];
+    std::snprintf(vram, sizeof vram, "%.0f GB", smallest->vram_gb);
+    r.message += ", the smallest " + smallest->name + " (" + vram + ")";
+  }
+  r.message += "; `--gpus auto` says how many of each hold it as parts";
+}
+
+void finish(PlanResult& r, std::vector<PlanRow> rows) {
+  const PlanRequest& q = r.request;
+  std::vector<PlanRow> kept = filter_rows(r, std::move(rows), false);
   std::stable_sort(kept.begin(), kept.end(), [](const PlanRow& a, const PlanRow& b) {
     return a.predicted_ms < b.predicted_ms;
   });
@@ -181,9 +261,7 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
   else if (q.budget_ms) std::snprintf(target, sizeof target, "%g ms per frame", *q.budget_ms);
   const std::string image = std::to_string(q.width) + "x" + std::to_string(q.height);
   if (r.rows.empty()) {
-    r.message = "No catalog GPU or measured device matches the filters (" + std::to_string(r.filtered_out) + " of " +
-                std::to_string(r.considered) + " filtered out" +
-                (r.without_price ? ", " + std::to_string(r.without_price) + " of them without a launch price" : "") + ")";
+    r.message = no_match_message(r);
     return;
   }
   const PlanRow& fastest = r.rows.front();

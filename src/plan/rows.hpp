@@ -33,4 +33,12 @@ std::vector<PlanRow> measured_rows(const RowContext& context);
 // Filters (--vendor, --max-price), ranks by predicted time, applies --top, and writes the answer.
 void finish(PlanResult& result, std::vector<PlanRow> rows);
 
+// Where no time model reaches the request: one row per catalog GPU and measured device saying only whether
+// the volume fits, without a time.
+std::vector<PlanRow> memory_rows(const MemoryNeed& need, const std::vector<CatalogGpu>& catalog,
+                                 const model::Dataset& collected, const std::map<std::string, DeviceLimits>& limits);
+// Filters, ranks those rows (the devices that hold the volume first, the smallest of them first), applies
+// --top and writes the answer, which says why there is no time (`why`) and what holds the volume.
+void finish_memory_only(PlanResult& result, std::vector<PlanRow> rows, const std::string& why);
+
 }  // namespace volperf::plan

@@ -26,8 +26,7 @@ BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dim
   for (int a = 0; a < 3; ++a) g.dims[a] = (dims[a] - 1) / std::uint32_t(brick_size) + 1;
   lo_.assign(g.count(), std::numeric_limits<std::uint16_t>::max());
   hi_.assign(g.count(), 0);
-  row_lo_.resize(g.dims[0]);
-  row_hi_.resize(g.dims[0]);
+  for (int k = 0; k < 2; ++k) col_lo_[k].resize(dims[0]), col_hi_[k].resize(dims[0]);
   if (!histograms) return;
   s_.histograms.assign(g.count() * brick_histogram_bins, 0);
   s_.voxels.assign(g.count(), 0);
@@ -41,41 +40,63 @@ BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dim
   for (std::size_t v = 0; v < bins_.size(); ++v) bins_[v] = std::uint8_t(int(float(v) * scale * bins_per_unit));
 }
 
+namespace {
+
+// lo/hi = the elementwise min/max of themselves and a row (loops the compiler vectorises at -O3).
+template <class T>
+void widen_columns(const T* row, std::uint32_t nx, std::uint16_t* lo, std::uint16_t* hi) {
+  for (std::uint32_t x = 0; x < nx; ++x) {
+    lo[x] = std::min<std::uint16_t>(lo[x], row[x]);
+    hi[x] = std::max<std::uint16_t>(hi[x], row[x]);
+  }
+}
+
+}  // namespace
+
+// Brick row `by` of slice z is complete in its column slot: each brick's span of columns (its own B and the
+// apron column, the next brick's first) reduced once, and merged into the bricks slice z belongs to.
+void BrickSummaryBuilder::flush_brick_row(std::uint32_t by, std::uint32_t z) {
+  const BrickGrid& g = s_.grid;
+  const std::uint32_t B = std::uint32_t(g.brick_size), nx = s_.dims[0];
+  const std::uint16_t* lo = col_lo_[by & 1].data();
+  const std::uint16_t* hi = col_hi_[by & 1].data();
+  const std::uint32_t bz1 = std::min(z / B, g.dims[2] - 1), bz0 = (z % B == 0 && z > 0) ? z / B - 1 : bz1;
+  for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
+    const std::uint32_t x0 = bx * B, x1 = std::min(x0 + B, nx - 1);
+    std::uint16_t mn = lo[x0], mx = hi[x0];
+    for (std::uint32_t x = x0 + 1; x <= x1; ++x) mn = std::min(mn, lo[x]), mx = std::max(mx, hi[x]);
+    for (std::uint32_t bz = bz0; bz <= bz1; ++bz) {
+      const std::size_t i = g.index(bx, by, bz);
+      lo_[i] = std::min(lo_[i], mn);
+      hi_[i] = std::max(hi_[i], mx);
+    }
+  }
+}
+
 template <class T>
 void BrickSummaryBuilder::add_rows(const volume::Slab& slab, const T* data) {
   const BrickGrid& g = s_.grid;
   const std::uint32_t B = std::uint32_t(g.brick_size), nx = s_.dims[0];
   // Brick b along an axis reads voxels B*b .. min(B*(b + 1), n - 1): its own and one voxel of apron on the
-  // high side (the next brick's first). Rows are reduced per brick span first (contiguous, so the compiler
-  // vectorises it), then merged into the one or two bricks each row belongs to per axis.
-  const auto range = [B](std::uint32_t i, std::uint32_t bricks, std::uint32_t& b0, std::uint32_t& b1) {
-    b1 = std::min(i / B, bricks - 1);
-    b0 = (i % B == 0 && i > 0) ? i / B - 1 : b1;
-  };
+  // high side (the next brick's first). Within a slice, the rows of a brick row (and its apron row, the
+  // next brick row's first) are reduced column by column in a slot, and the slot is reduced across each
+  // brick's columns once, when the brick row is complete (flush_brick_row): per row that is a vectorised
+  // min and max, not a reduction per brick.
   for (std::uint64_t r = 0; r < slab.rows; ++r) {
     const std::uint64_t row_index = slab.first_row + r;
     const std::uint32_t y = slab.y_of(row_index), z = slab.z_of(row_index);
     const T* row = data + r * slab.row_length;
-    std::uint32_t bz0, bz1, by0, by1;
-    range(z, g.dims[2], bz0, bz1);
-    range(y, g.dims[1], by0, by1);
-    for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
-      const std::uint32_t x0 = bx * B, x1 = std::min((bx + 1) * B, nx - 1);
-      T mn = row[x0], mx = row[x0];
-      for (std::uint32_t x = x0 + 1; x <= x1; ++x) {
-        mn = std::min(mn, row[x]);
-        mx = std::max(mx, row[x]);
-      }
-      row_lo_[bx] = mn, row_hi_[bx] = mx;
+    const std::uint32_t by = std::min(y / B, g.dims[1] - 1);
+    if (y % B == 0 && y / B <= g.dims[1] - 1) {  // the first row of brick row `by`
+      std::fill(col_lo_[by & 1].begin(), col_lo_[by & 1].end(), std::numeric_limits<std::uint16_t>::max());
+      std::fill(col_hi_[by & 1].begin(), col_hi_[by & 1].end(), 0);
     }
-    for (std::uint32_t bz = bz0; bz <= bz1; ++bz)
-      for (std::uint32_t by = by0; by <= by1; ++by) {
-        const std::size_t base = g.index(0, by, bz);
-        for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
-          lo_[base + bx] = std::min(lo_[base + bx], row_lo_[bx]);
-          hi_[base + bx] = std::max(hi_[base + bx], row_hi_[bx]);
-        }
-      }
+    widen_columns(row, nx, col_lo_[by & 1].data(), col_hi_[by & 1].data());
+    if (y % B == 0 && y > 0) {  // the apron row of the brick row before, which is complete with it
+      widen_columns(row, nx, col_lo_[(by - 1) & 1].data(), col_hi_[(by - 1) & 1].data());
+      flush_brick_row(by - 1, z);
+    }
+    if (y + 1 == s_.dims[1]) flush_brick_row(by, z);
     if (bins_.empty() || z % stride_ != 0 || y % stride_ != 0) continue;
     const std::size_t row_brick = g.index(0, std::min(y / B, g.dims[1] - 1), std::min(z / B, g.dims[2] - 1));
     for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {

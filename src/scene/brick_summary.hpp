@@ -52,11 +52,12 @@ class BrickSummaryBuilder {
  private:
   template <class T>
   void add_rows(const volume::Slab& slab, const T* data);
+  void flush_brick_row(std::uint32_t by, std::uint32_t z);
 
   BrickSummary s_;
   std::uint32_t stride_ = 1;
   std::vector<std::uint16_t> lo_, hi_;  // storage units
-  std::vector<std::uint16_t> row_lo_, row_hi_;
+  std::array<std::vector<std::uint16_t>, 2> col_lo_, col_hi_;  // per column, brick rows by alternating
   std::vector<std::uint8_t> bins_;  // histogram bin per stored value
 };
 

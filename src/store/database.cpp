@@ -97,6 +97,11 @@ Statement& Statement::bind(int i, std::string_view v) {
   check_bind(db_, sqlite3_bind_text(stmt_, i, v.data(), int(v.size()), SQLITE_TRANSIENT));
   return *this;
 }
+Statement& Statement::bind(int i, Blob v) {
+  // sqlite3_bind_blob64: a summary of a large volume may exceed what an int counts.
+  check_bind(db_, sqlite3_bind_blob64(stmt_, i, v.bytes.data(), sqlite3_uint64(v.bytes.size()), SQLITE_TRANSIENT));
+  return *this;
+}
 Statement& Statement::bind(int i, std::nullopt_t) {
   check_bind(db_, sqlite3_bind_null(stmt_, i));
   return *this;
@@ -123,6 +128,10 @@ double Statement::real(int c) const { return sqlite3_column_double(stmt_, c); }
 std::string Statement::text(int c) const {
   const unsigned char* t = sqlite3_column_text(stmt_, c);
   return t ? std::string(reinterpret_cast<const char*>(t), sqlite3_column_bytes(stmt_, c)) : std::string();
+}
+std::string Statement::blob(int c) const {
+  const void* b = sqlite3_column_blob(stmt_, c);
+  return b ? std::string(static_cast<const char*>(b), std::size_t(sqlite3_column_bytes(stmt_, c))) : std::string();
 }
 std::optional<double> Statement::real_or_null(int c) const {
   return is_null(c) ? std::nullopt : std::optional<double>(real(c));

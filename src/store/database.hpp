@@ -17,6 +17,11 @@ inline constexpr std::int32_t application_id = 0x566f6c50;  // "VolP"
 // The schema version this build writes: the highest migration number embedded in it.
 int latest_schema_version();
 
+// Bytes bound as a BLOB (a std::string_view binds as TEXT).
+struct Blob {
+  std::string_view bytes;
+};
+
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view sql);
@@ -31,6 +36,7 @@ class Statement {
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
   Statement& bind(int index, std::nullopt_t);
+  Statement& bind(int index, Blob value);
   template <class T>
   Statement& bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bind(index, std::nullopt);
@@ -51,6 +57,7 @@ class Statement {
   std::int64_t int64(int column) const;
   double real(int column) const;
   std::string text(int column) const;
+  std::string blob(int column) const;  // a BLOB's bytes (also a TEXT's)
   std::optional<double> real_or_null(int column) const;
   std::optional<std::int64_t> int64_or_null(int column) const;
   std::optional<std::string> text_or_null(int column) const;

@@ -97,6 +97,11 @@ const std::map<std::string, std::string>& tables_not_merged() {
   static const std::map<std::string, std::string> tables = {
       {"plan_cache", "derived data: keyed by a fingerprint of this build and every training row, so the merged "
                      "database misses and recomputes; rows may be deleted at any time (schema 6)"},
+      {"file_pass", "derived data: a volume file's identity on this machine and what a pass over it found; "
+                    "rows may be deleted at any time (schema 15)"},
+      {"brick_summary", "derived data: a volume's brick summary for the work estimate, recomputed from the file "
+                        "when missing (schema 15)"},
+      {"work_estimate", "derived data: keyed by the frames and this build, recomputed when missing (schema 15)"},
   };
   return tables;
 }

@@ -74,12 +74,27 @@ Header read_header(const std::string& path, const std::optional<RawSpec>& raw) {
   return h;
 }
 
+Volume descriptor(const Header& h) {
+  Volume v;
+  v.name = stem_of(h.header_path);
+  v.source_path = h.header_path;
+  v.format = h.format;
+  v.dims = h.dims;
+  v.spacing = h.spacing;
+  v.source_type = h.type;
+  v.storage = h.type == ValueType::UInt8 ? ValueType::UInt8 : ValueType::UInt16;
+  v.file_bytes = h.voxel_bytes();
+  v.data_path = h.data_path;
+  v.encoding = h.encoding;
+  v.generator_kind = h.generator_kind;
+  v.generator_seed = h.generator_seed;
+  return v;
+}
+
 Volume load(const std::string& path, const std::optional<RawSpec>& raw) {
   const Header h = read_header(path, raw);
   SlabReader reader(h);
-  Volume v;
-  v.source_type = h.type;
-  v.storage = reader.storage();
+  Volume v = descriptor(h);
   Slab slab;
   if (h.encoding == "raw") {
     // The file's size matches the header (the reader checked): the voxels go straight into the volume.
@@ -106,17 +121,7 @@ Volume load(const std::string& path, const std::optional<RawSpec>& raw) {
   reader.next(slab);  // past the last row: false, and nothing read
   v.value_min = reader.value_min();
   v.value_max = reader.value_max();
-  v.name = stem_of(path);
-  v.source_path = path;
-  v.format = h.format;
-  v.dims = h.dims;
-  v.spacing = h.spacing;
-  v.file_bytes = h.voxel_bytes();
-  v.data_path = h.data_path;
-  v.encoding = h.encoding;
   v.disk_bytes = reader.disk_bytes();
-  v.generator_kind = h.generator_kind;
-  v.generator_seed = h.generator_seed;
   return v;
 }
 

@@ -47,6 +47,10 @@ inline constexpr std::uint64_t max_voxels = std::uint64_t(1) << 36;
 // dimensions and that the data file exists. Does not read voxels.
 Header read_header(const std::string& path, const std::optional<RawSpec>& raw = std::nullopt);
 
+// The volume a header describes, without voxels: name, paths, format, dims, spacing, types, file bytes and the
+// generator (value range and disk bytes are known once the voxels were read: SlabReader).
+Volume descriptor(const Header& header);
+
 // read_header, then reads, checks and normalises every voxel (uint8/uint16 kept, float mapped to uint16
 // over its [min, max], which are recorded in value_min/value_max).
 Volume load(const std::string& path, const std::optional<RawSpec>& raw = std::nullopt);

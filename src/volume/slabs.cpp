@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "core/error.hpp"
 #include "volume/header_parsing.hpp"
@@ -31,9 +32,12 @@ bool attached(const Header& h) { return h.data_path == h.header_path && h.format
 // The header the user named, with the data file when that is another file.
 std::string data_clause(const Header& h) { return h.data_path == h.header_path ? "" : " in " + h.data_path; }
 
+// Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "(" + std::to_string(x) here.
 std::string voxel_position(const Header& h, std::uint64_t i) {
   const std::uint64_t x = i % h.dims[0], y = (i / h.dims[0]) % h.dims[1], z = i / (std::uint64_t(h.dims[0]) * h.dims[1]);
-  return "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
+  std::string out = "(";
+  out.append(std::to_string(x)).append(", ").append(std::to_string(y)).append(", ").append(std::to_string(z));
+  return out.append(")");
 }
 
 struct File {
@@ -184,6 +188,18 @@ std::unique_ptr<SlabReader::Source> open_source(const Header& h, std::uint64_t& 
   return std::make_unique<RawSource>(h, size, disk_bytes);
 }
 
+// The range of n values into lo/hi (min/max loops the compiler vectorises; std::minmax_element does not).
+template <class T>
+void widen_range(const T* values, std::uint64_t n, std::uint64_t& lo, std::uint64_t& hi) {
+  T a = std::numeric_limits<T>::max(), b = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    a = std::min(a, values[i]);
+    b = std::max(b, values[i]);
+  }
+  lo = std::min<std::uint64_t>(lo, a);
+  hi = std::max<std::uint64_t>(hi, b);
+}
+
 float float_at(const std::uint8_t* bytes, std::uint64_t i, bool swap) {
   std::uint32_t w;
   std::memcpy(&w, bytes + 4 * i, 4);
@@ -267,9 +283,7 @@ bool SlabReader::next(Slab& s, void* into) {
       out = values8_.data();
     }
     read_source(out, n);
-    const auto [lo, hi] = std::minmax_element(out, out + n);
-    seen_min_ = std::min<std::uint64_t>(seen_min_, *lo);
-    seen_max_ = std::max<std::uint64_t>(seen_max_, *hi);
+    widen_range(out, n, seen_min_, seen_max_);
     s.data8 = out;
   } else {
     std::uint16_t* out = static_cast<std::uint16_t*>(into);
@@ -281,9 +295,7 @@ bool SlabReader::next(Slab& s, void* into) {
       read_source(reinterpret_cast<std::uint8_t*>(out), n * 2);
       if (header_.big_endian != host_big_endian)
         for (std::uint64_t i = 0; i < n; ++i) out[i] = std::uint16_t((out[i] >> 8) | (out[i] << 8));
-      const auto [lo, hi] = std::minmax_element(out, out + n);
-      seen_min_ = std::min<std::uint64_t>(seen_min_, *lo);
-      seen_max_ = std::max<std::uint64_t>(seen_max_, *hi);
+      widen_range(out, n, seen_min_, seen_max_);
     } else {
       bytes_.resize(std::uint64_t(rows_per_slab_) * header_.dims[0] * 4);
       read_source(bytes_.data(), n * 4);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/util.hpp"
@@ -18,26 +19,24 @@ void check_options(double noise_threshold, unsigned brick_size) {
   if (brick_size < 1 || brick_size > 1024) fail_usage("brick size must be 1..1024, not " + std::to_string(brick_size));
 }
 
-// One row: histogram, count above the cut, sum and the per-brick maxima of its bricks. Four interleaved
+// One row: histogram, count above the cut, sum, and the column maxima of its brick row. Four interleaved
 // sub-histograms, so a run of equal values (the empty space of most volumes) does not wait on one counter.
 template <class T>
-void scan_row(const T* row, std::uint32_t nx, unsigned shift, std::uint64_t cut, unsigned bs, std::uint16_t* brick_max,
+void scan_row(const T* row, std::uint32_t nx, unsigned shift, std::uint64_t cut, std::uint16_t* column_max,
               std::array<std::array<std::uint32_t, histogram_bins>, 4>& h, std::uint64_t& above, std::uint64_t& sum) {
-  std::uint64_t n_above = 0, row_sum = 0;
   std::uint32_t x = 0;
   for (; x + 4 <= nx; x += 4) {
     ++h[0][row[x] >> shift], ++h[1][row[x + 1] >> shift], ++h[2][row[x + 2] >> shift], ++h[3][row[x + 3] >> shift];
   }
   for (; x < nx; ++x) ++h[0][row[x] >> shift];
+  // Vectorised at -O3: the counts in 32 bits per row (a row has at most 65536 values).
+  std::uint32_t n_above = 0;
+  std::uint64_t row_sum = 0;
+  const T cut_value = T(std::min<std::uint64_t>(cut, std::numeric_limits<T>::max()));
   for (x = 0; x < nx; ++x) {
-    n_above += row[x] > cut;
+    n_above += row[x] > cut_value;
     row_sum += row[x];
-  }
-  for (std::uint32_t b = 0, x0 = 0; x0 < nx; ++b, x0 += bs) {
-    const std::uint32_t x1 = std::min(nx, x0 + bs);
-    T m = 0;
-    for (std::uint32_t i = x0; i < x1; ++i) m = std::max(m, row[i]);
-    if (m > brick_max[b]) brick_max[b] = m;
+    column_max[x] = std::max<std::uint16_t>(column_max[x], row[x]);
   }
   above += n_above;
   sum += row_sum;
@@ -56,6 +55,7 @@ StatsAccumulator::StatsAccumulator(const std::array<std::uint32_t, 3>& dims, Val
   cut_ = std::uint64_t(std::floor(noise_threshold * (storage == ValueType::UInt16 ? 65535.0 : 255.0)));
   for (int a = 0; a < 3; ++a) grid_[a] = (dims[a] + brick_size - 1) / brick_size;
   brick_max_.assign(std::uint64_t(grid_[0]) * grid_[1] * grid_[2], 0);
+  column_max_.assign(dims[0], 0);
 }
 
 void StatsAccumulator::add(const Slab& slab) {
@@ -67,15 +67,25 @@ void StatsAccumulator::add(const Slab& slab) {
       for (unsigned b = 0; b < histogram_bins; ++b) s_.histogram[b] += part[b], part[b] = 0;
     since_flush = 0;
   };
+  const std::uint32_t nx = dims_[0];
   for (std::uint64_t r = 0; r < slab.rows; ++r) {
     const std::uint64_t row = slab.first_row + r;
     const std::uint32_t y = slab.y_of(row), z = slab.z_of(row);
-    std::uint16_t* bricks = brick_max_.data() + (std::uint64_t(z / bs) * grid_[1] + y / bs) * grid_[0];
+    if (y % bs == 0) std::fill(column_max_.begin(), column_max_.end(), 0);
     const std::uint64_t at = r * slab.row_length;
     if (storage_ == ValueType::UInt16)
-      scan_row(slab.data16 + at, slab.row_length, 8, cut_, bs, bricks, h, s_.voxels_above, sum_);
+      scan_row(slab.data16 + at, nx, 8, cut_, column_max_.data(), h, s_.voxels_above, sum_);
     else
-      scan_row(slab.data8 + at, slab.row_length, 0, cut_, bs, bricks, h, s_.voxels_above, sum_);
+      scan_row(slab.data8 + at, nx, 0, cut_, column_max_.data(), h, s_.voxels_above, sum_);
+    // The brick row is complete: its bricks' maxima from the column maxima, once per brick row.
+    if (y % bs == bs - 1 || y + 1 == dims_[1]) {
+      std::uint16_t* bricks = brick_max_.data() + (std::uint64_t(z / bs) * grid_[1] + y / bs) * grid_[0];
+      for (std::uint32_t b = 0, x0 = 0; x0 < nx; ++b, x0 += bs) {
+        std::uint16_t m = 0;
+        for (std::uint32_t x = x0; x < std::min(nx, x0 + bs); ++x) m = std::max(m, column_max_[x]);
+        bricks[b] = std::max(bricks[b], m);
+      }
+    }
     // Sub-histogram counters are 32-bit: flushed long before 2^32 values.
     if ((since_flush += slab.row_length) > (1u << 30)) flush();
   }

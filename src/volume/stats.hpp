@@ -52,6 +52,7 @@ class StatsAccumulator {
   std::uint64_t cut_ = 0;
   std::array<std::uint32_t, 3> grid_{0, 0, 0};
   std::vector<std::uint16_t> brick_max_;
+  std::vector<std::uint16_t> column_max_;  // per column, over the rows of the current brick row
   std::uint64_t sum_ = 0;
 };
 

@@ -70,7 +70,7 @@ TEST_CASE("the volume step's size fit never predicts a larger volume faster, fro
     CHECK(mid.times[d].ms >= 4 * (data.devices[d].name == "gpu-a" ? 3.0 : 30.0) * (1 - 1e-9));  // x4: the 512x512 reference
 }
 
-TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a widened interval, refused far out", "[plan]") {
+TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a widened interval, memory only far out", "[plan]") {
   FallingTimes f;
   std::map<std::string, double> last;
   double in_range_width = 0;
@@ -101,13 +101,32 @@ TEST_CASE("plan --file-size: non-decreasing rows, the extrapolation factor, a wi
     }
   }
   CHECK(widened_checked == 2);  // both measured devices had a size-fit interval to compare
-  // Past x1000 of the collected sizes: refused with the range this database answers, and nothing cached.
+  // Past x1000 of the collected sizes no time model reaches: every device's memory answer, no time, the range this
+  // database answers and what to collect, exit 0, and nothing fitted or cached.
   auto cached = [&] { return store::Database::open(f.db, {.create = false, .read_only = true}).scalar_int("SELECT count(*) FROM plan_cache"); };
   const auto before = cached();
-  for (const char* size : {"1000000000000000", "10"}) {
-    const auto r = run_volperf("--db " + f.db + " plan --file-size " + size + " --fps 30 --catalog " + f.catalog);
-    CHECK(r.exit_code == 2);
-    CHECK_THAT(r.err, Catch::Contains("plan extrapolates at most x1000, so this database answers 33 B to 262.1 MB"));
+  const std::size_t catalog_gpus = 2;  // FallingTimes' catalog
+  for (const auto& [size, collect] : std::vector<std::pair<std::string, std::string>>{
+           {"1000000000000000", "collect a volume of at least 1.0 TB"}, {"10", "collect a volume of at most 10.0 kB"}}) {
+    const auto r = run_volperf("--db " + f.db + " --json plan --file-size " + size + " --fps 30 --catalog " + f.catalog);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const Json j = Json::parse(r.out);
+    CHECK(j["memory_only"] == true);
+    CHECK(j["basis"]["method"] == "memory-only");
+    CHECK(j["rows"].size() >= catalog_gpus);
+    for (const auto& row : j["rows"]) {
+      CHECK(row["predicted_ms"].is_null());
+      CHECK(row["meets_target"] == false);
+      CHECK(row["vram_ok"].is_boolean());
+    }
+    const std::string message = j["message"];
+    CHECK_THAT(message, Catch::Contains("plan extrapolates at most x1000 (this database answers 33 B to 262.1 MB)") &&
+                            Catch::Contains(collect) && Catch::Contains("hold it on one device"));
+    // The table says the same to people.
+    const auto text = run_volperf("--db " + f.db + " plan --file-size " + size + " --fps 30 --catalog " + f.catalog);
+    CHECK(text.exit_code == 0);
+    CHECK_THAT(text.out, Catch::Contains("basis: memory only") && Catch::Contains(collect));
   }
   CHECK(cached() == before);
 }

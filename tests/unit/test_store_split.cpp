@@ -132,7 +132,9 @@ TEST_CASE("split rows: an old database migrates to schema 13 keeping its rows", 
   {
     auto db = store::Database::open(path);
     test::insert_collection(db, {{"gpu-a"}, {"gpu-b"}}, {{"a"}}, [](std::size_t d, std::size_t) { return 10.0 + d; });
-    // What a database written before schema 13 looks like: no split tables (nor schema 14's column), version 12.
+    // What a database written before schema 13 looks like: no split tables (nor schema 14's column, nor schema
+    // 15's pass cache), version 12.
+    for (const char* table : {"file_pass", "brick_summary", "work_estimate"}) db.exec(std::string("DROP TABLE ") + table);
     db.exec("DROP TABLE split_part");
     db.exec("DROP TABLE split_result");
     db.exec("ALTER TABLE config_result DROP COLUMN tf_path");

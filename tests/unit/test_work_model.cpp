@@ -104,7 +104,8 @@ TEST_CASE("work: counted work is stored per configuration and read per volume, a
     test::insert_collection(db, {{"pocl-cpu", "AuthenticAMD", "cpu"}}, {{"a"}, {"b", "", 128, 128, 128}},
                             [](std::size_t, std::size_t v) { return v == 0 ? 10.0 : 30.0; });
     // What a database written before schema 9 looks like: no work (or later, schema 12's and 14's path) columns, no
-    // view, no split tables (schema 13), version 8.
+    // view, no split tables (schema 13), no pass cache (schema 15), version 8.
+    for (const char* table : {"file_pass", "brick_summary", "work_estimate"}) db.exec(std::string("DROP TABLE ") + table);
     db.exec("DROP TABLE split_part");
     db.exec("DROP TABLE split_result");
     db.exec("DROP VIEW volume_work");
