@@ -14,6 +14,9 @@
 #include "plan_support.hpp"
 #include "store/database.hpp"
 #include "support.hpp"
+#include "volume/generate.hpp"
+#include "volume/io.hpp"
+#include "volume/stats.hpp"
 
 using namespace volperf;
 namespace fs = std::filesystem;
@@ -106,6 +109,34 @@ TEST_CASE("read-only commands work on a database in a read-only folder and leave
   const auto init = run_volperf_shell("--db " + db + " db init", "", prefix);
   CHECK(init.exit_code == 5);
   CHECK_THAT(init.err, Catch::Contains(db));
+  CHECK(test::read_file(db) == bytes);
+}
+
+TEST_CASE("plan --volume on a database it may not write reads the file each time and stores nothing", "[.][readonly]") {
+  test::TempDir dir, out;
+  const std::string folder = dir.file("ro"), db = folder + "/v.sqlite";
+  fs::create_directories(folder);
+  populate(db);
+  const std::string catalog = out.file("catalog.csv");
+  test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
+  const auto set = volume::write_volume_set(volume::generate("phantom", {40, 40, 40}, 2), out.path().string(), "p");
+  for (const auto& f : {catalog, set.nhdr, set.raw, set.dat}) fs::permissions(f, fs::perms::owner_all | fs::perms::others_read);
+  fs::permissions(out.path(), fs::perms::all);
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+  const std::string prefix = unprivileged_prefix(folder);
+  const std::string bytes = test::read_file(db);
+  const auto files = listing(folder);
+  for (int call = 0; call < 2; ++call) {
+    const auto r = run_volperf_shell("--db " + db + " --json plan --volume " + set.nhdr + " --fps 30 --catalog " + catalog, "", prefix);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.err, Catch::Contains("the database is not writable here") && Catch::Contains("was not stored"));
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["volume_file"]["pass_cached"] == false);  // nothing was stored, so the second call reads it again
+    CHECK(j["volume_file"]["content_hash"] == volume::content_hash(volume::load(set.nhdr)));
+  }
+  CHECK(listing(folder) == files);
   CHECK(test::read_file(db) == bytes);
 }
 
