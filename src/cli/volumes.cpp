@@ -164,17 +164,24 @@ void run_generate(const Globals& g, const GenerateOptions& o) {
   const std::array<std::uint32_t, 3> dims{o.dims[0], o.dims[1], o.dims[2]};
   if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == "..")
     fail_usage("--name '" + o.name + "' must be a file stem without a path: the files go into --out");
-  // The voxels, plus the copy written out: refused before allocating rather than a bare bad_alloc.
-  const double needed = 2.0 * dims[0] * dims[1] * dims[2] * volume::bytes_of(type), available = host::available_memory_bytes();
-  if (available > 0 && needed > available)
-    fail_usage("volumes generate --dims " + dims_text(dims) + " " + o.type + " needs about " + format_bytes(needed) +
-               " of memory (the voxels and the copy written), more than the " + format_bytes(available) + " available");
-  const volume::Volume v = volume::generate(o.kind, dims, o.seed, type);
+  // Written slab by slab on every core, so any size that fits the disk can be made; one that does not is
+  // refused before a byte is written.
+  const double bytes = double(dims[0]) * dims[1] * dims[2] * volume::bytes_of(type);
+  std::filesystem::path existing = std::filesystem::absolute(o.out);
+  while (!existing.empty() && !std::filesystem::exists(existing) && existing != existing.parent_path())
+    existing = existing.parent_path();
+  std::error_code ec;
+  const auto space = std::filesystem::space(existing, ec);
+  if (!ec && bytes > double(space.available))
+    fail_usage("volumes generate --dims " + dims_text(dims) + " " + o.type + " needs " + format_bytes(bytes) +
+               " of disk for its .raw file, more than the " + format_bytes(double(space.available)) + " free in " +
+               existing.string());
   const std::string stem = o.name.empty() ? o.kind + "_" + dims_text(dims) + "_" + o.type : o.name;
-  const auto files = volume::write_volume_set(v, o.out, stem);
+  const auto made = volume::write_generated(o.kind, dims, o.seed, type, o.out, stem);
+  const auto& files = made.files;
   if (g.json)
     return print_json({{"kind", o.kind}, {"seed", o.seed}, {"dims", dims}, {"value_type", o.type},
-                       {"content_hash", volume::content_hash(v)},
+                       {"content_hash", made.content_hash}, {"seconds", made.seconds},
                        {"files", {{"raw", files.raw}, {"dat", files.dat}, {"nhdr", files.nhdr}}}});
   std::printf("%s\n%s\n%s\n", files.raw.c_str(), files.dat.c_str(), files.nhdr.c_str());
 }

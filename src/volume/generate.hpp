@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "volume/io.hpp"
 #include "volume/volume.hpp"
 
 namespace volperf::volume {
@@ -23,6 +24,17 @@ const std::vector<std::string>& generator_kinds();
 // type: UInt8 (default) or UInt16. Throws Error(Usage) for an unknown kind, float or bad dims.
 Volume generate(const std::string& kind, std::array<std::uint32_t, 3> dims, std::uint64_t seed,
                 ValueType type = ValueType::UInt8);
+
+// The same voxels written straight to DIR/STEM.raw with STEM.dat and STEM.nhdr describing it, slab by slab on
+// every core, in memory of one slab (16 MiB): for volumes larger than memory. The raw file is removed again
+// when writing fails. Throws Error(Usage) as generate, Error(Runtime) naming a file that cannot be written.
+struct GeneratedFiles {
+  WrittenSet files;
+  std::string content_hash;
+  double seconds = 0;  // wall time
+};
+GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t, 3> dims, std::uint64_t seed,
+                               ValueType type, const std::string& dir, const std::string& stem);
 
 // The sphere kind: voxel (i, j, k) has value 1 exactly when its centre (i + 0.5, j + 0.5, k + 0.5) lies
 // within this radius of (nx / 2, ny / 2, nz / 2).

@@ -6,18 +6,33 @@
 
 namespace volperf::volume::noise {
 
+// std::llround for |v| < 2^52, inline: the same result (half away from zero) without the libm call, which
+// took a seventh of a generator's time. v - trunc(v) is exact in that range.
+inline std::int64_t round_half_away(double v) {
+  const std::int64_t i = std::int64_t(v);
+  const double frac = v - double(i);
+  return i + std::int64_t(frac >= 0.5) - std::int64_t(frac <= -0.5);  // no branch: the fractions are random
+}
+
 inline std::uint64_t mix(std::uint64_t z) {  // splitmix64 finaliser
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
 
+// The lattice hash in two steps, for callers that walk a row of fixed (y, z): lattice_yz once per row, then
+// lattice_x per point. lattice(x, y, z, seed) == lattice_x(x, lattice_yz(y, z), seed).
+inline std::uint64_t lattice_yz(std::int64_t y, std::int64_t z) {
+  return mix(std::uint64_t(y) * 0xc2b2ae3d27d4eb4fULL ^ std::uint64_t(z) * 0x165667b19e3779f9ULL);
+}
+inline double lattice_x(std::int64_t x, std::uint64_t yz, std::uint64_t seed) {
+  const std::uint64_t h = mix(seed ^ mix(std::uint64_t(x) * 0x9e3779b97f4a7c15ULL ^ yz));
+  return double(h >> 11) * 0x1.0p-53;
+}
+
 // Uniform in [0, 1) from a lattice point and a seed.
 inline double lattice(std::int64_t x, std::int64_t y, std::int64_t z, std::uint64_t seed) {
-  const std::uint64_t h = mix(seed ^ mix(std::uint64_t(x) * 0x9e3779b97f4a7c15ULL ^
-                                         mix(std::uint64_t(y) * 0xc2b2ae3d27d4eb4fULL ^
-                                             std::uint64_t(z) * 0x165667b19e3779f9ULL)));
-  return double(h >> 11) * 0x1.0p-53;
+  return lattice_x(x, lattice_yz(y, z), seed);
 }
 
 // Smoothly interpolated lattice values, in [0, 1].

@@ -31,22 +31,45 @@ Phantom::Phantom(std::uint64_t seed) : seed_(seed) {
                       r.uniform(0.92, 1.0)});
 }
 
-double Phantom::operator()(double x, double y, double z) const {
-  auto air = [&] { return air_noise * noise::lattice(std::llround(x * 4096), std::llround(y * 4096),
-                                                     std::llround(z * 4096), seed_); };
-  const double qb = body_.q(x, y, z);
-  if (qb >= 1) return air();
-  if (qb >= 0.9) return skin;  // the outer ~5 % of the radius
+double Phantom::air(double x, const Row& row) const {
+  return air_noise * noise::lattice_x(noise::round_half_away(x * 4096), row.air_yz, seed_);
+}
+
+Phantom::Row Phantom::row(double y, double z) const {
+  Row r;
+  r.y = y, r.z = z;
+  r.air_yz = noise::lattice_yz(noise::round_half_away(y * 4096), noise::round_half_away(z * 4096));
+  // q(x, y, z) >= q(centre x, y, z): the x term is >= 0, and rounding is monotonic.
+  auto may_hold = [&](const Ellipsoid& e) { return e.q(e.centre[0], y, z) < 1; };
+  r.body = may_hold(body_);
+  if (!r.body) return r;
   for (const auto& l : lungs_)
-    if (l.q(x, y, z) < 1) return air();
+    if (may_hold(l)) r.lungs.push_back(&l);
   for (const auto& b : bones_)
-    if (b.q(x, y, z) < 1) return b.value;
-  const double sx = x, sy = y + 0.42;
-  if (sx * sx + sy * sy < 0.09 * 0.09)  // spine along z: vertebrae with discs between
-    return std::fmod(z * 8 + 16, 1.0) < 0.8 ? spine_bone : disc;
-  const double texture = noise::fractal(x * 6 + 11, y * 6 + 17, z * 6 + 23, seed_, 3) - 0.5;
+    if (may_hold(b)) r.bones.push_back(&b);
   for (const auto& o : organs_)
-    if (o.q(x, y, z) < 1) return o.value + 0.05 * texture;
+    if (may_hold(o)) r.organs.push_back(&o);
+  const double sy = y + 0.42;
+  r.spine = sy * sy < 0.09 * 0.09;
+  return r;
+}
+
+double Phantom::value(double x, const Row& row, double fractal) const {
+  const double y = row.y, z = row.z;
+  if (!row.body) return air(x, row);
+  const double qb = body_.q(x, y, z);
+  if (qb >= 1) return air(x, row);
+  if (qb >= 0.9) return skin;  // the outer ~5 % of the radius
+  for (const Ellipsoid* l : row.lungs)
+    if (l->q(x, y, z) < 1) return air(x, row);
+  for (const Ellipsoid* b : row.bones)
+    if (b->q(x, y, z) < 1) return b->value;
+  const double sx = x, sy = y + 0.42;
+  if (row.spine && sx * sx + sy * sy < 0.09 * 0.09)  // spine along z: vertebrae with discs between
+    return std::fmod(z * 8 + 16, 1.0) < 0.8 ? spine_bone : disc;
+  const double texture = fractal - 0.5;
+  for (const Ellipsoid* o : row.organs)
+    if (o->q(x, y, z) < 1) return o->value + 0.05 * texture;
   return tissue + 0.1 * texture;
 }
 

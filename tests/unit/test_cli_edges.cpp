@@ -90,12 +90,14 @@ TEST_CASE("fit solves a 1e200 column after scaling and drops a constant column, 
   CHECK_THAT(run_volperf("fit --help").out, Catch::Contains("R^2 is then taken about zero"));
 }
 
-TEST_CASE("volumes generate: memory needed before allocating, no path in --name", "[cli][volume]") {
+TEST_CASE("volumes generate: disk space needed before writing, no path in --name", "[cli][volume]") {
   test::TempDir dir;
-  const auto huge = run_volperf("volumes generate --kind sphere --dims 4096 4096 4096 --type uint16 --out " + dir.file("v"));
+  // 2^36 uint16 voxels, 128 GiB: more than any test machine's free disk (the generator holds one slab in memory).
+  const auto huge = run_volperf("volumes generate --kind sphere --dims 4096 4096 4096 --type uint16 --out " + dir.file("v/w"));
   CHECK(huge.exit_code == 2);
-  CHECK_THAT(huge.err, Catch::Contains("volumes generate --dims 4096x4096x4096 uint16 needs about 256.00 GiB of memory"));
-  CHECK_THAT(huge.err, !Catch::Contains("bad_alloc"));
+  CHECK_THAT(huge.err, Catch::Contains("volumes generate --dims 4096x4096x4096 uint16 needs 128.00 GiB of disk for its .raw "
+                                       "file, more than the ") && Catch::Contains(" free in " + dir.path().string()));
+  CHECK_FALSE(std::filesystem::exists(dir.file("v")));
   for (const char* name : {"../escape", "a/b", "..", "x\\\\y"}) {
     const auto r = run_volperf(std::string("volumes generate --kind sphere --dims 4 4 4 --out ") + dir.file("v") + " --name '" + name + "'");
     INFO(name);
