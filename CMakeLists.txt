@@ -78,7 +78,7 @@ volperf_module(scene MODULES core volume PRIVATE_LIBS ZLIB::ZLIB)
 # vectorises only loops whose trip count it knows (the "very cheap" cost model), and these loops run over
 # rows of any length; at -O2 a pass over a 1 GiB volume took twice as long. A source with its own options is
 # compiled outside the unity batches.
-set_source_files_properties(src/volume/slabs.cpp src/volume/stats.cpp src/volume/generate.cpp src/volume/phantom.cpp src/scene/brick_summary.cpp
+set_source_files_properties(src/volume/slabs.cpp src/volume/stats.cpp src/volume/generate.cpp src/volume/phantom.cpp src/volume/resample.cpp src/scene/brick_summary.cpp
   PROPERTIES COMPILE_OPTIONS "-O3")
 volperf_module(bench MODULES core device store)
 volperf_module(render MODULES core device volume scene PRIVATE_LIBS PNG::PNG)

@@ -16,6 +16,7 @@
 #include "store/volumes.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
+#include "volume/resample.hpp"
 #include "volume/stats.hpp"
 
 namespace volperf::cli {
@@ -186,6 +187,25 @@ void run_generate(const Globals& g, const GenerateOptions& o) {
   std::printf("%s\n%s\n%s\n", files.raw.c_str(), files.dat.c_str(), files.nhdr.c_str());
 }
 
+struct ResampleOptions {
+  std::string file, out, name;
+  std::vector<std::uint32_t> dims;
+};
+
+void run_resample(const Globals& g, const ResampleOptions& o) {
+  const std::array<std::uint32_t, 3> dims{o.dims[0], o.dims[1], o.dims[2]};
+  if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == "..")
+    fail_usage("--name '" + o.name + "' must be a file stem without a path: the files go into --out");
+  const volume::Header header = volume::read_header(o.file);
+  const std::string stem = o.name.empty() ? volume::descriptor(header).name + "_resampled_" + dims_text(dims) : o.name;
+  const auto made = volume::resample(header, dims, o.out, stem);
+  const auto& files = made.files;
+  if (g.json)
+    return print_json({{"source", o.file}, {"dims", dims}, {"content_hash", made.content_hash}, {"seconds", made.seconds},
+                       {"files", {{"raw", files.raw}, {"dat", files.dat}, {"nhdr", files.nhdr}}}});
+  std::printf("%s\n%s\n%s\n", files.raw.c_str(), files.dat.c_str(), files.nhdr.c_str());
+}
+
 struct AddOptions {
   std::vector<std::string> paths;
   ReadOptions read;
@@ -292,6 +312,15 @@ void setup_volumes(CLI::App& parent, Globals& g) {
   ge->add_option("--type", gen->type, "uint8 or uint16")->check(CLI::IsMember({"uint8", "uint16"}))->capture_default_str();
   ge->add_option("--name", gen->name, "file stem (default KIND_XxYxZ_TYPE)");
   ge->callback([&g, gen] { run_generate(g, *gen); });
+
+  auto rs = std::make_shared<ResampleOptions>();
+  CLI::App* r = cmd->add_subcommand("resample", "Resample a volume file to other dimensions (trilinear, streamed) as .raw "
+                                                "with .dat and .nhdr headers");
+  r->add_option("FILE", rs->file, ".dat, .nhdr or .nrrd")->required();
+  r->add_option("--dims", rs->dims, "size X Y Z of the result")->expected(3)->required();
+  r->add_option("--out-dir,--out", rs->out, "output directory, created with any missing parents")->required();
+  r->add_option("--name", rs->name, "file stem (default NAME_resampled_XxYxZ)");
+  r->callback([&g, rs] { run_resample(g, *rs); });
 
   auto add = std::make_shared<AddOptions>();
   CLI::App* a = cmd->add_subcommand("add", "Store volumes and their statistics in the database (keyed by content)");

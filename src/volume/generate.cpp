@@ -17,6 +17,7 @@
 #include "volume/io.hpp"
 #include "volume/noise.hpp"
 #include "volume/phantom.hpp"
+#include "volume/raw_writer.hpp"
 #include "volume/slabs.hpp"
 #include "volume/stats.hpp"
 
@@ -345,39 +346,6 @@ void widen(const std::vector<T>& values, std::uint64_t& lo, std::uint64_t& hi) {
 
 unsigned cores() { return std::max(1u, std::thread::hardware_concurrency()); }
 
-// The raw file written slab by slab; removed again when anything fails before close(), so a full disk leaves
-// no half-written volume behind.
-class RawWriter {
- public:
-  explicit RawWriter(std::string path) : path_(std::move(path)), file_(output::open_file(path_)) {}
-  ~RawWriter() {
-    if (!file_) return;
-    std::fclose(file_);
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  void write(const void* data, std::size_t bytes) {
-    errno = 0;
-    if (std::fwrite(data, 1, bytes, file_) != bytes)
-      throw Error(ErrorKind::Runtime, path_ + ": cannot write: " + (errno ? std::strerror(errno) : "write error"));
-  }
-  void close() {
-    std::FILE* f = file_;
-    file_ = nullptr;
-    try {
-      output::close_file(f, path_);
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove(path_, ec);
-      throw;
-    }
-  }
-
- private:
-  std::string path_;
-  std::FILE* file_;
-};
-
 }  // namespace
 
 const std::vector<std::string>& generator_kinds() {
@@ -425,7 +393,7 @@ GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t
   if (ec) throw Error(ErrorKind::Runtime, at(dir, "cannot create directory: " + ec.message()));
   GeneratedFiles out;
   out.files.raw = (std::filesystem::path(dir) / (stem + ".raw")).string();
-  RawWriter writer(out.files.raw);
+  detail::RawWriter writer(out.files.raw);
   ContentHasher hasher(d, type, type);
   const std::uint64_t rows = std::uint64_t(d[1]) * d[2], row_bytes = std::uint64_t(d[0]) * bytes_of(type);
   const std::uint64_t rows_per_slab = std::clamp<std::uint64_t>(default_slab_bytes / row_bytes, 1, rows);
@@ -472,11 +440,7 @@ GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t
   }
   writer.close();
   v.value_min = double(lo), v.value_max = double(hi);
-  const std::string raw_name = stem + ".raw";
-  out.files.dat = (std::filesystem::path(dir) / (stem + ".dat")).string();
-  out.files.nhdr = (std::filesystem::path(dir) / (stem + ".nhdr")).string();
-  write_qvis_header(v, out.files.dat, raw_name);
-  write_nrrd_header(v, out.files.nhdr, raw_name);
+  detail::write_headers(v, dir, stem, out.files);
   out.content_hash = hasher.finish();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -13,6 +13,7 @@
 #include "support.hpp"
 #include "volume/generate.hpp"
 #include "volume/io.hpp"
+#include "volume/stats.hpp"
 
 using namespace volperf;
 using nlohmann::json;
@@ -20,6 +21,8 @@ using test::read_file;
 using test::run_volperf;
 using test::TempDir;
 using test::write_file;
+using volume::ValueType;
+using volume::Volume;
 
 namespace {
 
@@ -196,6 +199,61 @@ TEST_CASE("volumes generate writes .raw, .dat and .nhdr that inspect reads back"
   CHECK(std::filesystem::file_size(out + "/shell_8x8x8_uint16.raw") == 1024);
   CHECK(run_volperf("volumes generate --kind nothing --dims 8 8 8 --out " + out).exit_code == 2);
   CHECK(run_volperf("volumes generate --kind sphere --dims 0 8 8 --out " + out).exit_code == 2);
+}
+
+TEST_CASE("a streamed generation equals the in-memory one, and every core computes the same bits", "[volume][cli]") {
+  TempDir dir;
+  for (const char* kind : {"phantom", "cloud", "shell", "marschner-lobb", "sphere"})
+    for (auto type : {volume::ValueType::UInt8, volume::ValueType::UInt16}) {
+      INFO(kind << " " << volume::to_string(type));
+      // Odd extents, and more rows than one slab holds at uint16 (16 MiB: 257 x 1025 rows of 33 x 2 bytes).
+      const std::array<std::uint32_t, 3> dims{33, 257, type == volume::ValueType::UInt8 ? 9u : 1025u};
+      const auto made = volume::write_generated(kind, dims, 7, type, dir.file(kind), "v");
+      const volume::Volume memory = volume::generate(kind, dims, 7, type);
+      CHECK(made.content_hash == volume::content_hash(memory));
+      CHECK(volume::content_hash(volume::load(made.files.nhdr)) == made.content_hash);
+      const volume::Volume back = volume::load(made.files.nhdr);
+      CHECK(back.value_min == memory.value_min);
+      CHECK(back.value_max == memory.value_max);
+    }
+}
+
+TEST_CASE("volumes resample: trilinear, streamed, exact where the grids coincide", "[volume][cli]") {
+  TempDir dir;
+  // A linear ramp along x and y resamples to the same ramp: every result voxel is its exact trilinear value.
+  Volume ramp;
+  ramp.dims = {5, 3, 2};
+  ramp.storage = ramp.source_type = ValueType::UInt16;
+  for (std::uint32_t z = 0; z < 2; ++z)
+    for (std::uint32_t y = 0; y < 3; ++y)
+      for (std::uint32_t x = 0; x < 5; ++x) ramp.data16.push_back(std::uint16_t(1000 * x + 100 * y + 7 * z));
+  const auto src = volume::write_volume_set(ramp, dir.path().string(), "ramp");
+  const auto r = run_volperf("--json volumes resample " + src.nhdr + " --dims 9 5 3 --out " + dir.file("out"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = json::parse(r.out);
+  const Volume up = volume::load(j["files"]["nhdr"].get<std::string>());
+  CHECK(up.dims == std::array<std::uint32_t, 3>{9, 5, 3});
+  CHECK(j["content_hash"] == volume::content_hash(up));
+  for (std::uint32_t z = 0; z < 3; ++z)
+    for (std::uint32_t y = 0; y < 5; ++y)
+      for (std::uint32_t x = 0; x < 9; ++x) {
+        const double expected = 1000 * (x * 4.0 / 8) + 100 * (y * 2.0 / 4) + 7 * (z * 1.0 / 2);
+        CHECK(up.data16[up.index(x, y, z)] == std::lround(expected));
+      }
+  CHECK(up.spacing[0] == Approx(0.5));  // the extent stays: 4 source steps = 8 result steps
+  // To its own dimensions: the same voxels, the same content hash.
+  const auto shipped = std::string(VOLPERF_SOURCE_DIR) + "/db/volumes/neghip_64x64x64_uint8.nhdr";
+  const auto same = run_volperf("--json volumes resample " + shipped + " --dims 64 64 64 --out " + dir.file("same"));
+  REQUIRE(same.exit_code == 0);
+  CHECK(json::parse(same.out)["content_hash"] == volume::content_hash(volume::load(shipped)));
+  // Bad requests: usage for the dims, bad input for the file, nothing written.
+  CHECK(run_volperf("volumes resample " + shipped + " --dims 0 4 4 --out " + dir.file("bad")).exit_code == 2);
+  write_file(dir.file("short.raw"), std::string(10, '\0'));
+  write_file(dir.file("short.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: short.raw\n");
+  const auto bad = run_volperf("volumes resample " + dir.file("short.nhdr") + " --dims 8 8 8 --out " + dir.file("bad"));
+  CHECK(bad.exit_code == 3);
+  CHECK_FALSE(std::filesystem::exists(dir.file("bad/short_resampled_8x8x8.raw")));
 }
 
 TEST_CASE("volumes add stores each volume once and a bad file adds nothing", "[volume][cli][store]") {
