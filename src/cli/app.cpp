@@ -6,6 +6,7 @@
 #include "build_info.hpp"
 #include "cli/command.hpp"
 #include "core/error.hpp"
+#include "core/host_memory.hpp"
 #include "core/log.hpp"
 #include "core/output.hpp"
 #include "device/opencl.hpp"
@@ -157,6 +158,8 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
     // Here, not after run() returns: stdout's last buffer is written now, and a failure must change the exit code.
     output::finish_stdout();
+    if (const double peak = host::peak_resident_bytes(); peak > 0)
+      log::verbose("peak resident memory " + format_bytes(peak) + " (" + std::to_string(std::int64_t(peak)) + " bytes)");
   } catch (const CLI::CallForHelp& e) {
     return finish_help(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -236,10 +236,14 @@ void run_add(const Globals& g, const AddOptions& o) {
   std::vector<Prepared> ready;
   for (const auto& file : expand(o.paths)) {
     log::progress("reading " + file);
-    volume::Volume v = volume::load(file, raw_spec(o.read.raw));
-    Prepared p{{}, volume::compute_stats(v, o.read.noise_threshold, o.read.brick_size), volume::content_hash(v)};
-    std::vector<std::uint8_t>().swap(v.data8);
-    std::vector<std::uint16_t>().swap(v.data16);
+    // One streamed pass for the statistics and hash: any size, in bounded memory.
+    scene::FilePassOptions pass_options;
+    pass_options.noise_threshold = o.read.noise_threshold;
+    pass_options.stats_brick_size = o.read.brick_size;
+    pass_options.bricks = false;
+    scene::FilePass pass = scene::pass_file(volume::read_header(file, raw_spec(o.read.raw)), pass_options);
+    Prepared p{{}, pass.stats, pass.content_hash};
+    volume::Volume v = std::move(pass.volume);
     v.source_path = std::filesystem::absolute(file).lexically_normal().string();  // usable from any directory
     p.meta = std::move(v);
     ready.push_back(std::move(p));

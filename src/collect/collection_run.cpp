@@ -10,6 +10,7 @@
 #include "device/session.hpp"
 #include "render/device_fit.hpp"
 #include "render/renderer.hpp"
+#include "scene/file_pass.hpp"
 #include "store/records.hpp"
 #include "store/runs.hpp"
 #include "store/volumes.hpp"
@@ -76,19 +77,19 @@ std::vector<CollectionRun> new_runs(const store::Database& db, const CollectOpti
   check_options(o);
   const auto selected = device::select(devices, o.device_selector);
   struct Checked {
-    volume::Volume volume;  // voxels released after hashing
+    volume::Volume volume;  // the descriptor: the voxels are read when the volume's turn comes
     volume::VolumeStats stats;
     std::string hash;
   };
   std::vector<Checked> checked;
   for (const auto& path : expand_volume_paths(o.volume_paths)) {
-    volume::Volume v = volume::load(path);
-    for (const auto& d : selected) render::check_fits_device(v, d, false);
-    Checked c{{}, volume::compute_stats(v, o.noise_threshold), volume::content_hash(v)};
-    v.data8 = {};
-    v.data16 = {};
-    c.volume = std::move(v);
-    checked.push_back(std::move(c));
+    // One streamed pass for its statistics and hash (bounded memory, scene/file_pass.hpp).
+    scene::FilePassOptions pass_options;
+    pass_options.noise_threshold = o.noise_threshold;
+    pass_options.bricks = false;
+    scene::FilePass pass = scene::pass_file(volume::read_header(path), pass_options);
+    for (const auto& d : selected) render::check_fits_device(pass.volume, d, false);
+    checked.push_back({std::move(pass.volume), pass.stats, pass.content_hash});
   }
   std::vector<CollectionVolume> planned;
   {

@@ -1,6 +1,11 @@
 #include "core/host_memory.hpp"
 
+#include <sys/mman.h>
 #include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <new>
 
 #include <fstream>
 #include <sstream>
@@ -20,5 +25,33 @@ double available_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
 }
+
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    std::istringstream fields(line);
+    std::string key;
+    double kib = 0;
+    if (fields >> key >> kib && key == "VmHWM:") return kib * 1024;
+  }
+  return 0;
+}
+
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice: failure is harmless
+}
+
+void* allocate_huge(std::size_t bytes) {
+  void* p = nullptr;
+  if (posix_memalign(&p, std::size_t(2) << 20, bytes ? bytes : 1) != 0) throw std::bad_alloc();
+  advise_huge_pages(p, bytes);
+  return p;
+}
+
+void free_huge(void* data) { std::free(data); }
 
 }  // namespace volperf::host

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/host_memory.hpp"
 
 namespace volperf::render {
 
@@ -27,6 +29,41 @@ void check_alloc(device::Session& s, const volume::Volume& v, std::uint64_t byte
 [[noreturn]] void upload_failed(const volume::Volume& v, std::uint64_t bytes, const cl::Error& e) {
   throw Error(ErrorKind::Runtime, "cannot upload volume '" + v.name + "' (" + std::to_string(bytes) +
                                       " bytes) to the device: " + device::cl_error_name(e.err()));
+}
+
+void CL_CALLBACK free_host_block(cl_mem, void* block) { host::free_huge(block); }
+
+// On a CPU device the device's memory is the host's: the layout is built once, in memory this process
+// allocates in huge pages (core/host_memory.hpp), and the buffer uses it in place (CL_MEM_USE_HOST_PTR), so
+// neither a staging copy nor the runtime's own allocation (first touched at 4 KiB pages) is paid. The
+// memory is freed when the runtime destroys the buffer.
+template <class Fill>
+cl::Buffer host_layout(device::Session& s, std::uint64_t bytes, Fill&& fill) {
+  void* block = host::allocate_huge(bytes);
+  try {
+    fill(static_cast<std::uint8_t*>(block));
+    cl::Buffer b(s.context(), CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, bytes, block);
+    b.setDestructorCallback(free_host_block, block);
+    return b;
+  } catch (...) {
+    host::free_huge(block);
+    throw;
+  }
+}
+
+bool on_cpu(device::Session& s) { return s.info().type == device::DeviceType::Cpu; }
+
+// Rows [first, first + n) of the uint8 y-pairs layout into `out`.
+void pair_rows(const volume::Volume& v, std::uint64_t first, std::uint64_t n, std::uint16_t* out) {
+  const std::uint32_t nx = v.dims[0], ny = v.dims[1];
+  const auto& d = v.data8;
+  for (std::uint64_t r = 0; r < n; ++r) {
+    const std::uint64_t row_index = first + r;
+    const std::uint32_t y = std::uint32_t(row_index % ny);
+    const std::uint64_t row = row_index * nx, next = y + 1 < ny ? row + nx : row;
+    std::uint16_t* o = out + r * nx;
+    for (std::uint32_t x = 0; x < nx; ++x) o[x] = std::uint16_t(d[row + x] | d[next + x] << 8);
+  }
 }
 
 const void* raw_data(const volume::Volume& v) {
@@ -61,6 +98,11 @@ cl::Buffer upload_plain(device::Session& s, const volume::Volume& v, std::uint64
   bytes = data + kPadding;
   check_alloc(s, v, bytes, "plain");
   try {
+    if (on_cpu(s))
+      return host_layout(s, bytes, [&](std::uint8_t* out) {
+        std::memcpy(out, raw_data(v), data);
+        std::memset(out + data, 0, kPadding);
+      });
     cl::Buffer b(s.context(), CL_MEM_READ_ONLY, bytes);
     const std::uint8_t zeros[kPadding] = {};
     s.queue().enqueueWriteBuffer(b, CL_TRUE, 0, data, raw_data(v));
@@ -73,18 +115,30 @@ cl::Buffer upload_plain(device::Session& s, const volume::Volume& v, std::uint64
 
 cl::Buffer upload_pairs(device::Session& s, const volume::Volume& v, std::uint64_t& bytes) {
   if (v.storage != volume::ValueType::UInt8) fail_input(name_of(v), "the pairs layout is for uint8 volumes");
-  std::vector<std::uint16_t> words(v.voxel_count() + kPadding / 2, 0);
-  const std::uint32_t nx = v.dims[0], ny = v.dims[1];
-  const auto& d = v.data8;
-  for (std::uint32_t z = 0; z < v.dims[2]; ++z)
-    for (std::uint32_t y = 0; y < ny; ++y) {
-      const std::uint64_t row = v.index(0, y, z), next = v.index(0, y + 1 < ny ? y + 1 : y, z);
-      for (std::uint32_t x = 0; x < nx; ++x) words[row + x] = std::uint16_t(d[row + x] | d[next + x] << 8);
-    }
-  bytes = words.size() * sizeof(std::uint16_t);
+  bytes = (v.voxel_count() + kPadding / 2) * sizeof(std::uint16_t);
   check_alloc(s, v, bytes, "pairs");
+  const std::uint32_t nx = v.dims[0];
+  const std::uint64_t rows = std::uint64_t(v.dims[1]) * v.dims[2];
   try {
-    return cl::Buffer(s.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, words.data());
+    if (on_cpu(s))
+      return host_layout(s, bytes, [&](std::uint8_t* out) {
+        auto* words = reinterpret_cast<std::uint16_t*>(out);
+        pair_rows(v, 0, rows, words);
+        std::fill(words + rows * nx, words + rows * nx + kPadding / 2, std::uint16_t(0));
+      });
+    // Elsewhere built and written a few MiB of rows at a time: the host holds the volume and this staging
+    // block, never a second copy of the layout (a 1 GiB volume's pairs are 2 GiB).
+    const std::uint64_t rows_per_block = std::max<std::uint64_t>(1, (std::uint64_t(8) << 20) / nx);
+    std::vector<std::uint16_t> block(std::min(rows, rows_per_block) * nx);
+    cl::Buffer b(s.context(), CL_MEM_READ_ONLY, bytes);
+    for (std::uint64_t first = 0; first < rows; first += rows_per_block) {
+      const std::uint64_t n = std::min(rows_per_block, rows - first);
+      pair_rows(v, first, n, block.data());
+      s.queue().enqueueWriteBuffer(b, CL_TRUE, first * nx * sizeof(std::uint16_t), n * nx * sizeof(std::uint16_t), block.data());
+    }
+    const std::uint16_t zeros[kPadding / 2] = {};
+    s.queue().enqueueWriteBuffer(b, CL_TRUE, rows * nx * sizeof(std::uint16_t), kPadding, zeros);
+    return b;
   } catch (const cl::Error& e) {
     upload_failed(v, bytes, e);
   }

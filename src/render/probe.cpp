@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "scene/work_split.hpp"
 
 namespace volperf::render {
 
@@ -16,7 +17,9 @@ nlohmann::json PathChoice::to_json() const {
     else j["error"] = c.error;
     list.push_back(j);
   }
-  return {{"variant", packet ? "packet" : "scalar"}, {"volume_path", render::to_string(path)}, {"how", how}, {"probe", list}};
+  nlohmann::json j = {{"variant", packet ? "packet" : "scalar"}, {"volume_path", render::to_string(path)}, {"how", how}, {"probe", list}};
+  if (!probe_volume.empty()) j["probe_volume"] = probe_volume;
+  return j;
 }
 
 std::vector<PathCandidate> path_candidates(const device::DeviceInfo& info, volume::ValueType storage) {
@@ -31,6 +34,32 @@ std::vector<PathCandidate> path_candidates(const device::DeviceInfo& info, volum
 }
 
 PathChoice probe_paths(Renderer& r, const RenderConfig& config, int probe_size, int rounds) {
+  const volume::Volume& rendered = r.rendered_volume(config.downsample);
+  if (rendered.storage_bytes() > probe_volume_bytes) {
+    // Every candidate's layout of a large volume at once (a 1 GiB uint8 volume: 2 GiB of pairs, 1 GiB plain,
+    // 1 GiB as an image) would cost more memory and set-up than the frames: the probe renders a central crop
+    // of at most probe_crop_edge voxels per axis instead, and its choice is the volume's.
+    scene::SplitPart crop;
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t n = rendered.dims[a], edge = std::min(n, probe_crop_edge);
+      crop.lo[a] = (n - edge) / 2;
+      crop.hi[a] = crop.lo[a] + edge - 1;
+    }
+    const volume::Volume part = scene::extract_part(rendered, crop);
+    Renderer cropped(r.session(), part);
+    cropped.packet = r.packet;
+    cropped.path = r.path;
+    RenderConfig c = config;
+    c.downsample = 1;  // the crop is of the rendered level already
+    PathChoice choice = probe_paths(cropped, c, probe_size, rounds);
+    const auto d = part.dims;
+    choice.probe_volume = "central " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) +
+                          " crop (the volume exceeds " + std::to_string(probe_volume_bytes >> 20) + " MiB)";
+    r.packet = choice.packet;
+    r.path = choice.path;
+    r.release_other_paths(choice.path);
+    return choice;
+  }
   const int frames = rounds;
   RenderConfig c = config;
   c.width = std::min(c.width, probe_size);

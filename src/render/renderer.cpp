@@ -62,7 +62,8 @@ cl::Buffer upload(cl::Context& ctx, const void* data, std::size_t bytes, const s
 
 Renderer::Renderer(device::Session& session, const volume::Volume& volume) : session_(session), source_(volume) {
   check_renderable(volume);
-  set_volume_arg(nullptr, 0, level(1), volume_path(RenderConfig{}));
+  // The layout is uploaded on the first frame, once packet and path are known: uploading the default here
+  // cost a 1 GiB volume 2 GiB of device memory (the pairs) even when another path was asked for.
 }
 
 Renderer::~Renderer() = default;

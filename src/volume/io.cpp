@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/host_memory.hpp"
 #include "core/util.hpp"
 #include "volume/header_parsing.hpp"
 #include "volume/slabs.hpp"
@@ -99,8 +100,16 @@ Volume load(const std::string& path, const std::optional<RawSpec>& raw) {
   if (h.encoding == "raw") {
     // The file's size matches the header (the reader checked): the voxels go straight into the volume.
     const std::uint64_t slab_values = std::uint64_t(reader.rows_per_slab()) * h.dims[0];
-    if (v.storage == ValueType::UInt8) v.data8.resize(h.voxel_count());
-    else v.data16.resize(h.voxel_count());
+    // Reserved and advised before the first touch (core/host_memory.hpp: huge pages halve its cost).
+    if (v.storage == ValueType::UInt8) {
+      v.data8.reserve(h.voxel_count());
+      host::advise_huge_pages(v.data8.data(), h.voxel_count());
+      v.data8.resize(h.voxel_count());
+    } else {
+      v.data16.reserve(h.voxel_count());
+      host::advise_huge_pages(v.data16.data(), h.voxel_count() * 2);
+      v.data16.resize(h.voxel_count());
+    }
     for (std::uint64_t at = 0; at < h.voxel_count(); at += slab_values) {
       void* into = v.storage == ValueType::UInt8 ? static_cast<void*>(v.data8.data() + at) : v.data16.data() + at;
       reader.next(slab, into);

@@ -149,3 +149,20 @@ TEST_CASE("volperf render --tf-path chooses how the packet kernel reads the tran
   REQUIRE(r.exit_code == 0);
   CHECK(nlohmann::json::parse(r.out)["kernel"]["tf_path"] == "table");
 }
+
+TEST_CASE("a volume beyond 256 MiB is probed on a central crop and rendered from the layout the crop chose", "[render][cli]") {
+  TempDir dir;
+  // 660^3 uint8 = 287 MB, above render::probe_volume_bytes.
+  const auto made = volperf::volume::write_generated("sphere", {660, 660, 660}, 1, volperf::volume::ValueType::UInt8, dir.path().string(), "s");
+  const auto r = run_volperf("--json -v render " + made.files.nhdr + " --image 64x64 --frames 2");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& choice = j["kernel"]["path_choice"];
+  CHECK(choice["how"] == "probe");
+  CHECK(choice["probe_volume"] == "central 256x256x256 crop (the volume exceeds 256 MiB)");
+  CHECK(choice["volume_path"] == j["kernel"]["volume_path"]);
+  CHECK(j["valid"] == true);
+  CHECK(j["samples_per_frame"].get<double>() > 0);
+  CHECK_THAT(r.err, Catch::Contains("peak resident memory"));
+}
