@@ -1,11 +1,14 @@
 // volperf collect: the nightly job. Micro-benchmarks, then the configuration sequence on every volume.
+#include <algorithm>
 #include <cstdio>
 
 #include "cli/command.hpp"
 #include "collect/collector.hpp"
+#include "collect/ladder.hpp"
 #include "collect/interrupt.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "volume/generate.hpp"
 #include "store/database.hpp"
 
 namespace volperf::cli {
@@ -15,7 +18,34 @@ struct CollectCli {
   collect::CollectOptions options;
   std::string image = "512x512";
   bool quick = false, no_bench = false;
+  bool ladder = false;
+  collect::LadderOptions ladder_options;
+  std::vector<std::string> ladder_kinds;
 };
+
+// --ladder: the rungs made (or found) first, then collected like any volume set.
+void add_ladder(CollectCli& c) {
+  auto& l = c.ladder_options;
+  if (!c.ladder_kinds.empty()) {
+    l.kinds.clear();
+    const auto& known = volume::generator_kinds();
+    for (const auto& k : c.ladder_kinds) {
+      if (k != "none" && std::find(known.begin(), known.end(), k) == known.end())
+        fail_usage("--ladder-kinds: '" + k + "' is not a generator kind (phantom, cloud, shell, marschner-lobb, sphere) or none");
+      if (k != "none") l.kinds.push_back(k);
+    }
+  }
+  const auto rungs = collect::build_ladder(l);
+  std::size_t made = 0;
+  double seconds = 0;
+  for (const auto& r : rungs) {
+    c.options.volume_paths.push_back(r.path);
+    made += r.made;
+    seconds += r.seconds;
+  }
+  log::info("ladder: " + std::to_string(rungs.size()) + " rungs in " + l.dir + " (" + std::to_string(made) +
+            " written now in " + format_fixed(seconds, 1) + " s)");
+}
 
 void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   collect::CollectOptions& o = c.options;
@@ -32,6 +62,13 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
   o.width = image.width;
   o.height = image.height;
   o.bench = !c.no_bench;
+  if (c.ladder) {
+    if (o.resume) fail_usage("--ladder and --resume exclude each other: a resumed run keeps its volumes");
+    add_ladder(c);
+  } else if (cmd->count("--ladder-dir") || cmd->count("--ladder-edges") || cmd->count("--ladder-kinds") ||
+             cmd->count("--ladder-sources")) {
+    fail_usage("--ladder-dir, --ladder-edges, --ladder-kinds and --ladder-sources go with --ladder");
+  }
   if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
   if (o.resume)
     for (const char* name : {"--volumes", "--configs", "--seed", "--image", "--budget-ms", "--min-reps", "--max-reps",
@@ -101,6 +138,19 @@ void setup_collect(CLI::App& parent, Globals& g) {
                   "also render each configuration kd-split into N parts (a power of two) and store the per-part "
                   "times and work beside the whole frame's");
   cmd->add_option("--resume", o.resume, "continue an unfinished run: its UUID, or 'latest' on this host");
+  cmd->add_flag("--ladder", c->ladder,
+                "also collect the size ladder: generated and resampled real volumes at every --ladder-edges, made "
+                "once into --ladder-dir (collect/ladder.hpp)");
+  cmd->add_option("--ladder-dir", c->ladder_options.dir, "--ladder: where the rungs are written and found again")
+      ->capture_default_str();
+  cmd->add_option("--ladder-edges", c->ladder_options.edges, "--ladder: voxels along the largest axis, comma-separated "
+                                                             "(default 64,128,256,512,1024; 2 to 1290)")
+      ->delimiter(',');
+  cmd->add_option("--ladder-kinds", c->ladder_kinds, "--ladder: generated kinds, comma-separated (default "
+                                                     "cloud,phantom; none for only real rungs)")
+      ->delimiter(',');
+  cmd->add_option("--ladder-sources", c->ladder_options.sources,
+                  "--ladder: real volumes (files or folders) resampled to every edge (default: none)");
   cmd->callback([&g, c, cmd] { run_collect(g, *c, cmd); });
 }
 

@@ -320,3 +320,34 @@ TEST_CASE("scripts/nightly collects non-interactively, logs, and never overlaps"
   CHECK(WEXITSTATUS(status) == 75);
   CHECK(count(dir.file("n.sqlite"), "SELECT count(*) FROM run") == 1);
 }
+
+TEST_CASE("collect --ladder makes every rung once, collects them all, and refuses rungs the kernels cannot address", "[collect][cli]") {
+  test::TempDir dir;
+  const std::string db = dir.file("l.sqlite"), rungs = dir.file("ladder");
+  const std::string source = std::string(VOLPERF_SOURCE_DIR) + "/db/volumes/neghip_64x64x64_uint8.nhdr";
+  const std::string args = "--db " + db + " collect --quick --no-bench --configs 2 --budget-ms 5 --ladder --ladder-dir " +
+                           rungs + " --ladder-edges 20,28 --ladder-kinds cloud --ladder-sources " + source;
+  const auto first = run_volperf(args);
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  CHECK_THAT(first.err, Catch::Contains("ladder: 4 rungs in " + rungs + " (4 written now"));
+  for (const char* stem : {"cloud_20x20x20_uint8", "cloud_28x28x28_uint8", "neghip_64x64x64_uint8_to_20x20x20",
+                           "neghip_64x64x64_uint8_to_28x28x28"})
+    CHECK(std::filesystem::exists(rungs + "/" + stem + ".nhdr"));
+  {
+    auto d = store::Database::open(db, {.create = false, .read_only = true});
+    // The ladder's four volumes beside the default set (db/volumes is not collected with --ladder alone).
+    CHECK(d.scalar_int("SELECT count(DISTINCT volume_id) FROM config_result") == 4);
+    CHECK(d.scalar_int("SELECT count(*) FROM volume WHERE name = 'neghip_64x64x64_uint8_to_28x28x28' AND dim_x = 28") == 1);
+  }
+  // Again: found, not made.
+  const auto second = run_volperf(args);
+  CHECK(second.exit_code == 0);
+  CHECK_THAT(second.err, Catch::Contains("(0 written now"));
+  // Beyond what the kernels address, or ladder options without --ladder: usage errors, nothing collected.
+  const auto big = run_volperf("--db " + db + " collect --quick --ladder --ladder-dir " + rungs + " --ladder-edges 2048");
+  CHECK(big.exit_code == 2);
+  CHECK_THAT(big.err, Catch::Contains("each edge must be 2..1290 voxels"));
+  CHECK(run_volperf("--db " + db + " collect --quick --ladder-edges 64").exit_code == 2);
+  CHECK(run_volperf("--db " + db + " collect --quick --ladder --ladder-kinds blob").exit_code == 2);
+}
