@@ -35,3 +35,23 @@ CREATE TABLE work_estimate (
   created_at   TEXT NOT NULL,
   PRIMARY KEY (content_hash, key)
 ) STRICT;
+
+-- plan_cache also keeps the volume step's extrapolation validation (scheme 'extrapolation',
+-- model/extrapolation.hpp): each held-out error with the size ratio it was made at (`ratios`, aligned with
+-- `log_errors`). A cache: recreated empty, every entry is recomputed on first use.
+DROP TABLE IF EXISTS plan_cache;
+CREATE TABLE plan_cache (
+  fingerprint      TEXT PRIMARY KEY,              -- FNV-1a 64 (hex) of everything the result depends on
+  model            TEXT NOT NULL,
+  scheme           TEXT NOT NULL CHECK (scheme IN ('logo', 'lovo', 'transfer', 'extrapolation')),
+  data_kind        TEXT NOT NULL,                 -- which training data (one row kept per model, scheme, kind)
+  rows             INTEGER NOT NULL CHECK (rows >= 0),
+  predicted        INTEGER NOT NULL CHECK (predicted >= 0 AND predicted <= rows),
+  median_rel_error REAL,
+  mean_rel_error   REAL,
+  coverage_80      REAL,                          -- share of held-out rows inside their inner-fold interval
+  log_errors       TEXT NOT NULL CHECK (json_valid(log_errors)),  -- held-out log(measured / predicted)
+  ratios           TEXT CHECK (ratios IS NULL OR json_valid(ratios)),  -- 'extrapolation': size ratio per error
+  cv_ms            REAL NOT NULL CHECK (cv_ms >= 0),              -- wall time of the cross-validation
+  created_at       TEXT NOT NULL
+) STRICT;

@@ -91,6 +91,7 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
                           {"size_fit", r.basis.volume_step},  // the old name of volume_step, kept for scripts
                           {"volume_basis", r.basis.volume_basis},
                           {"volume_basis_note", r.basis.volume_basis_note},
+                          {"extrapolation_note", r.basis.extrapolation_note},
                           {"work_estimate_ms", json_number(r.basis.work_estimate_ms)},
                           {"work_model_ms", json_number(r.basis.work_model_ms)},
                           {"errors", errors},

@@ -7,6 +7,7 @@
 #include "core/log.hpp"
 #include "core/output.hpp"
 #include "model/model.hpp"
+#include "report/extrapolation.hpp"
 #include "report/report.hpp"
 #include "report/summary.hpp"
 #include "store/database.hpp"
@@ -146,6 +147,56 @@ void add_summary(CLI::App* parent, Globals& g) {
   cmd->callback([&g, o] { run_summary(g, *o); });
 }
 
+struct ExtrapolationOptions {
+  std::string model = "work-rates", format = "md", out = "reports";
+  double train_max_bytes = 256.0 * 256 * 256;
+};
+
+void run_extrapolation(const Globals& g, const ExtrapolationOptions& o) {
+  try {
+    model::make_model(o.model);
+  } catch (const std::invalid_argument& e) {
+    fail_usage(std::string("--model: ") + e.what());
+  }
+  if (!(o.train_max_bytes > 0)) fail_usage("--train-max-bytes must be a positive number of bytes");
+  auto db = store::Database::open(g.db_path, {.create = false, .read_only = true});
+  const auto data = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt,
+                                             .image_pixels = model::common_collect_pixels(db)});
+  if (data.rows.empty()) throw Error(ErrorKind::Input, g.db_path + ": no ray-caster timings to report on (collect some)");
+  auto r = report::build_extrapolation(data, o.model, o.train_max_bytes);
+  r.database = g.db_path;
+  const std::string path = write_report(o.out, "extrapolation", o.format,
+                                        o.format == "json" ? report::to_json(r).dump(2) + "\n" : report::to_markdown(r));
+  if (g.json) {
+    print_json({{"path", path}, {"report", report::to_json(r)}});
+    return;
+  }
+  Table t({"size ratio", "errors", "median rel. err", "bias", "coverage 80"});
+  for (const auto& b : r.bins)
+    t.add({"x" + report::fixed(b.low, 0) + " to " + (std::isfinite(b.high) ? "x" + report::fixed(b.high, 0) : "-"),
+           std::to_string(b.errors), report::percent(b.median_rel_error), report::fixed(b.median_log_error, 3),
+           report::fixed(b.coverage_80, 2)});
+  t.print();
+  std::printf("leave the largest out (fitted up to %s bytes): %zu timings, median %s, coverage %s\nwrote %s\n",
+              report::fixed(o.train_max_bytes, 0).c_str(), r.largest_summary.errors,
+              report::percent(r.largest_summary.median_rel_error).c_str(), report::fixed(r.largest_summary.coverage_80, 2).c_str(),
+              path.c_str());
+}
+
+void add_extrapolation(CLI::App* parent, Globals& g) {
+  auto o = std::make_shared<ExtrapolationOptions>();
+  CLI::App* cmd = parent->add_subcommand(
+      "extrapolation", "Larger volumes from smaller ones: every collected volume predicted by the volume step's model "
+                       "fitted on smaller ones only, by size ratio, and the leave-the-largest-out split");
+  cmd->add_option("--model", o->model, "an unseen-volume model (work-rates needs counted work)")->capture_default_str();
+  cmd->add_option("--train-max-bytes", o->train_max_bytes,
+                  "leave the largest out: fit on the volumes of at most this many bytes (default 256^3)")
+      ->capture_default_str();
+  cmd->add_option("--format", o->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
+  cmd->add_option("--out-dir,--out", o->out, "directory the report is written to")->capture_default_str();
+  cmd->callback([&g, o] { run_extrapolation(g, *o); });
+}
+
 void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help, model::Scheme scheme) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = parent->add_subcommand(name, help);
@@ -173,6 +224,7 @@ void setup_report(CLI::App& parent, Globals& g) {
              "timings on the target type, as a workload measured on the source type only",
              model::Scheme::Transfer);
   add_summary(report, g);
+  add_extrapolation(report, g);
 }
 
 VOLPERF_COMMAND("report", setup_report);

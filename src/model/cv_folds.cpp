@@ -52,9 +52,9 @@ std::vector<Fold> make_folds(const Dataset& data, const std::vector<std::size_t>
   return folds;
 }
 
-// The plain inner cross-validation a model without its own inner errors gets: the same folds on the
-// training rows, the model refitted for each (its own selection included).
 double median_of_finite(std::vector<double> v);
+
+}  // namespace
 
 std::vector<double> plain_inner_errors(const ModelFactory& make, const Dataset& data,
                                        const std::vector<std::size_t>& train, const FitContext& c) {
@@ -70,6 +70,8 @@ std::vector<double> plain_inner_errors(const ModelFactory& make, const Dataset& 
   }
   return log_errors(predicted, measured);
 }
+
+namespace {
 
 struct FoldResult {
   FoldInfo info;

@@ -65,6 +65,12 @@ Validation cross_validate(const ModelFactory& make, const Dataset& data, Scheme 
 Validation cross_validate(const std::string& model, const Dataset& data, Scheme scheme);
 Validation cross_validate(const std::string& model, const Dataset& data, const FitContext& context);
 
+// The plain inner cross-validation a model without its own inner errors gets: the scheme's folds on the
+// training rows `train`, the model refitted for each (its own selection included); log(measured /
+// predicted) of every inner held-out row.
+std::vector<double> plain_inner_errors(const ModelFactory& make, const Dataset& data, const std::vector<std::size_t>& train,
+                                       const FitContext& context);
+
 // R^2 of predictions against measurements (rows with a finite prediction), in ms or in log ms.
 double held_out_r2(const std::vector<double>& predicted, const std::vector<double>& measured, bool logs);
 

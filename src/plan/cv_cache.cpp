@@ -2,13 +2,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "build_info.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/stats.hpp"
 #include "core/util.hpp"
+#include "model/extrapolation.hpp"
 #include "model/linear_model.hpp"
 #include "model/validate.hpp"
 #include "store/plan_cache.hpp"
@@ -105,10 +108,66 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
   if (writable_ && has_table_) {
     try {
       auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
-      store::replace_plan_cache(db_, key, model_name, model::to_string(scheme), data_kind,
-                                {std::int64_t(out.rows), std::int64_t(out.predicted), optional(out.median_rel_error),
-                                 optional(out.mean_rel_error), optional(out.coverage_80), out.log_errors, out.cv_ms});
+      store::PlanCacheEntry entry;
+      entry.rows = std::int64_t(out.rows), entry.predicted = std::int64_t(out.predicted);
+      entry.median_rel_error = optional(out.median_rel_error), entry.mean_rel_error = optional(out.mean_rel_error);
+      entry.coverage_80 = optional(out.coverage_80), entry.log_errors = out.log_errors, entry.cv_ms = out.cv_ms;
+      store::replace_plan_cache(db_, key, model_name, model::to_string(scheme), data_kind, entry);
     } catch (const Error& e) {  // busy or read-only: the answer stands, it is just not kept
+      log::verbose(std::string("plan cache not written: ") + e.what());
+    }
+  }
+  return out;
+}
+
+Extrapolated CvCache::extrapolation(const std::string& model_name, const model::Dataset& data,
+                                   const std::string& data_kind) {
+  std::string caps;
+  for (double c : model::default_extrapolation_caps()) put(caps, c);
+  const std::string key =
+      util::hex64(util::fnv1a64("extrapolation|" + caps + "|" + fingerprint(data, model_name, {model::Scheme::UnseenVolume})));
+  Extrapolated out;
+  out.model = model_name;
+  if (has_table_) {
+    try {
+      if (const auto cached = store::find_plan_cache(db_, key); cached && cached->ratios.size() == cached->log_errors.size()) {
+        out.ratios = cached->ratios;
+        out.log_errors = cached->log_errors;
+        out.median_rel_error = cached->median_rel_error.value_or(model::missing);
+        out.coverage_80 = cached->coverage_80.value_or(model::missing);
+        out.cv_ms = cached->cv_ms;
+        out.from_cache = true;
+        return out;
+      }
+    } catch (const Error& e) {
+      has_table_ = false;
+      log::verbose(std::string("plan cache unavailable: ") + e.what());
+    }
+  }
+  const model::ExtrapolationValidation v = model::leave_larger_out(model_name, data);
+  out.cv_ms = v.fit_ms;
+  out.fits = v.fits;
+  std::vector<const model::ExtrapolationError*> sorted;
+  for (const auto& e : v.errors) sorted.push_back(&e);
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->ratio < b->ratio; });
+  std::vector<double> rel;
+  std::size_t with_interval = 0, inside = 0;
+  for (const auto* e : sorted) {
+    out.ratios.push_back(e->ratio);
+    out.log_errors.push_back(std::log(e->measured_ms / e->predicted_ms));
+    rel.push_back(e->rel_error);
+    if (std::isfinite(e->low_ms)) ++with_interval, inside += e->measured_ms >= e->low_ms && e->measured_ms <= e->high_ms;
+  }
+  if (!rel.empty()) out.median_rel_error = stats::median(rel);
+  if (with_interval) out.coverage_80 = double(inside) / double(with_interval);
+  if (writable_ && has_table_) {
+    try {
+      auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+      store::PlanCacheEntry entry{std::int64_t(out.log_errors.size()), std::int64_t(out.log_errors.size()),
+                                  optional(out.median_rel_error), std::nullopt, optional(out.coverage_80),
+                                  out.log_errors, out.ratios, out.cv_ms};
+      store::replace_plan_cache(db_, key, model_name, "extrapolation", data_kind, entry);
+    } catch (const Error& e) {
       log::verbose(std::string("plan cache not written: ") + e.what());
     }
   }

@@ -26,6 +26,18 @@ struct CrossValidated {
 // FNV-1a 64 of the cache format, this build, the model, the scheme and the data (hex).
 std::string fingerprint(const model::Dataset& data, const std::string& model, const model::FitContext& context);
 
+// The volume step's extrapolation validation (model/extrapolation.hpp): each held-out log error with the
+// size ratio it was made at, sorted by ratio.
+struct Extrapolated {
+  std::string model;
+  std::vector<double> ratios, log_errors;
+  std::size_t fits = 0;  // when computed now (0 from the cache)
+  double median_rel_error = model::missing;
+  double coverage_80 = model::missing;  // held-out rows inside their fit's inner 80 % interval
+  double cv_ms = 0;
+  bool from_cache = false;
+};
+
 class CvCache {
  public:
   // `writable`: store new results (otherwise only read what is there).
@@ -37,6 +49,8 @@ class CvCache {
                      const std::string& data_kind);
   CrossValidated get(const std::string& model, const model::Dataset& data, const model::FitContext& context,
                      const std::string& data_kind);
+  // model::leave_larger_out of `model` on `data` with the default caps, from the cache or computed.
+  Extrapolated extrapolation(const std::string& model, const model::Dataset& data, const std::string& data_kind);
 
  private:
   const store::Database& db_;

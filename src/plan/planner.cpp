@@ -14,6 +14,7 @@
 #include "plan/split_step.hpp"
 #include "plan/subset.hpp"
 #include "plan/work_stage.hpp"
+#include "model/validate.hpp"
 #include "store/volumes.hpp"
 #include "store/work.hpp"
 
@@ -57,6 +58,56 @@ model::Workload requested_workload(const PlanRequest& req, const model::Dataset&
   w.fill = req.fill;
   if (req.work) set_estimated_work(w, *req.work);
   return w;
+}
+
+// Beyond the collected sizes: the volume step's error there, measured by predicting the collected volumes
+// from smaller ones only (model/extrapolation.hpp; a size ladder has them at every ratio). Where at least
+// min_interval_errors of those errors lie within a factor sqrt(8) of `factor` (one ladder step), they are the
+// volume step's band and its error source; otherwise the caller widens by the rule, and the note says how far
+// the validation reaches.
+bool measured_extrapolation(CvCache& cache, const model::Dataset& data, VolumeStep& volume, double factor,
+                            PlanResult& r) {
+  const Extrapolated ex = cache.extrapolation(volume.model, data, volume.from_work ? "raycast-work" : "raycast-size");
+  const double width = std::sqrt(8.0);
+  std::vector<double> near;
+  double lo = INFINITY, hi = 0, reach = 0;
+  for (std::size_t i = 0; i < ex.ratios.size(); ++i) {
+    reach = std::max(reach, ex.ratios[i]);
+    if (std::abs(std::log(ex.ratios[i] / factor)) > std::log(width)) continue;
+    near.push_back(ex.log_errors[i]);
+    lo = std::min(lo, ex.ratios[i]), hi = std::max(hi, ex.ratios[i]);
+  }
+  if (near.size() < model::min_interval_errors) {
+    r.basis.extrapolation_note = ex.ratios.empty()
+        ? "no collected volume could be predicted from smaller ones, so the error of extrapolating is not measured"
+        : "predicting collected volumes from smaller ones reaches x" + format_factor(reach) + " (" +
+              std::to_string(ex.ratios.size()) + " errors), not x" + format_factor(factor);
+    return false;
+  }
+  const ErrorBand band(near);
+  ErrorSource source = volume.source;
+  source.kind = "extrapolation-cv";
+  source.errors = near.size();
+  source.median_rel_error = band.median_relative_error();
+  source.coverage_80 = ex.coverage_80;
+  source.from_cache = ex.from_cache;
+  source.cv_ms = ex.cv_ms;
+  const std::string ratios = format_factor(lo) == format_factor(hi) ? "x" + format_factor(lo)
+                                                                       : "x" + format_factor(lo) + " to x" + format_factor(hi);
+  source.description = volume.model + " fitted on collected volumes only, predicting larger collected ones " + ratios +
+                       " their size (the request: x" + format_factor(factor) + "): " + std::to_string(near.size()) +
+                       " held-out errors";
+  volume.band = band;
+  volume.source = source;
+  volume.interval_kind = "extrapolation-cv";
+  for (auto& e : r.basis.errors)
+    if (e.transfer == "volume-to-volume") e = source;
+  r.basis.extrapolation_note = "measured: " + source.description;
+  r.warnings.push_back("the volume step extrapolates by x" + format_factor(factor) + " beyond the collected sizes; its "
+                       "interval is the measured error of extrapolating that far (" + std::to_string(near.size()) +
+                       " errors at " + ratios + ", median " +
+                       std::to_string(int(std::round(100 * source.median_rel_error))) + " %), not a rule");
+  return true;
 }
 
 }  // namespace
@@ -204,14 +255,17 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
                          "), a rule, not validated");
 
   const double factor = known < 0 ? size_extrapolation(request.bytes, min_bytes, max_bytes) : 1;
-  if (factor > 1)
+  const bool extrapolation_measured =
+      factor > 1 && volume.used_fit && measured_extrapolation(cache, collected, volume, factor, r);
+  if (factor > 1 && !extrapolation_measured)
     r.warnings.push_back("volume size " + format_size(request.bytes) + " lies outside the collected " +
                          format_size(min_bytes) + " to " + format_size(max_bytes) + ": the volume step extrapolates by x" +
                          format_factor(factor) + " and the intervals are widened by x" + format_factor(std::cbrt(factor)) +
-                         " each side (collect a volume of about this size)");
+                         " each side, a rule: " + r.basis.extrapolation_note + " (collect a volume of about this size, "
+                         "or a size ladder: collect --ladder)");
 
   RowContext context{req, r.need, pixels / reference_pixels, collected, volume, stage, device_limits(db),
-                     r.basis.collected_pixels};
+                     r.basis.collected_pixels, extrapolation_measured};
   std::vector<PlanRow> rows = catalog_rows(context, catalog);
   const auto measured = measured_rows(context);
   rows.insert(rows.end(), measured.begin(), measured.end());

@@ -116,6 +116,8 @@ struct PlanBasis {
   std::vector<ErrorSource> errors;    // what the intervals are built from
   std::vector<ModelScore> candidates;
   double collected_pixels = model::missing;  // image size of the collected runs (most common)
+  // Beyond the collected sizes: how the volume step's interval was made there (measured, or why not).
+  std::string extrapolation_note;
 };
 
 // Step 1 of a split plan (PlanRequest::part_work): each part's time on each measured device.

@@ -20,6 +20,9 @@ std::vector<std::string> workload_extrapolation(const RowContext& c, double min_
   const double b = c.request.shape.file_bytes;
   const double factor = size_extrapolation(b, min_bytes, max_bytes);
   if (!(factor > 1)) return {};
+  if (c.extrapolation_measured)
+    return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
+            format_size(max_bytes) + " (x" + format_factor(factor) + "; interval: the measured error of extrapolating that far)"};
   return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
           format_size(max_bytes) + " (x" + format_factor(factor) + "; interval widened x" + format_factor(std::cbrt(factor)) +
           " each side)"};
@@ -84,8 +87,8 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
     // Beyond the collected sizes the interval is widened on the work step too: its error was measured on
     // volumes of the collected sizes only.
     for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
-    set_time(row, c, p.ms, band, basis,
-             size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes) * std::max(1.0, p.extrapolation_factor));
+    const double size_factor = c.extrapolation_measured ? 1 : size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes);
+    set_time(row, c, p.ms, band, basis, size_factor * std::max(1.0, p.extrapolation_factor));
     rows.push_back(std::move(row));
   }
   return rows;
@@ -110,7 +113,7 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
     row.detail = t.how;
     if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
     set_time(row, c, t.ms, t.fitted ? c.volume.band : ErrorBand(), t.fitted ? c.volume.interval_kind : "measured",
-             t.fitted ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
+             t.fitted && !c.extrapolation_measured ? size_extrapolation(c.request.shape.file_bytes, t.min_bytes, t.max_bytes) : 1);
     const double pixels = double(c.request.width) * c.request.height;
     if (t.measured && pixels == c.collected_pixels) row.interval_basis = "measured";
     if (t.measured && pixels != c.collected_pixels) {

@@ -20,6 +20,9 @@ struct RowContext {
   const GpuStage& stage;
   std::map<std::string, DeviceLimits> limits;
   double collected_pixels;  // image size of the collected runs: a measured row is "measured" only there
+  // The volume step's band is the measured error of predicting larger volumes from smaller ones at this
+  // size ratio (plan/planner.cpp): no rule widens the intervals for the size then.
+  bool extrapolation_measured = false;
 };
 
 // "256x256" for a square image's pixel count, else "N pixels".

@@ -100,7 +100,8 @@ VolumeFile read_volume_file(const store::Database& db, bool writable, const std:
       out.pass_seconds = row->pass_seconds;
       out.pass_cached = true;
     } catch (const std::exception&) {
-      out = VolumeFile{volume::descriptor(header)};  // a damaged row: read the file
+      out = VolumeFile();  // a damaged row: read the file
+      out.volume = volume::descriptor(header);
     }
   }
   if (out.pass_cached && !frames.empty()) {

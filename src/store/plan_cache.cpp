@@ -8,7 +8,7 @@ namespace volperf::store {
 
 std::optional<PlanCacheEntry> find_plan_cache(const Database& db, const std::string& fingerprint) {
   Statement s = db.prepare(
-      "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms, coverage_80 FROM plan_cache "
+      "SELECT rows, predicted, median_rel_error, mean_rel_error, log_errors, cv_ms, coverage_80, ratios FROM plan_cache "
       "WHERE fingerprint = ?");
   s.bind_all(fingerprint);
   if (!s.step()) return std::nullopt;
@@ -20,6 +20,7 @@ std::optional<PlanCacheEntry> find_plan_cache(const Database& db, const std::str
   e.log_errors = nlohmann::json::parse(s.text(4)).get<std::vector<double>>();
   e.cv_ms = s.real(5);
   e.coverage_80 = s.real_or_null(6);
+  if (const auto ratios = s.text_or_null(7)) e.ratios = nlohmann::json::parse(*ratios).get<std::vector<double>>();
   return e;
 }
 
@@ -31,10 +32,12 @@ void replace_plan_cache(const Database& db, const std::string& fingerprint, cons
       .run();
   db.prepare(
          "INSERT OR REPLACE INTO plan_cache (fingerprint, model, scheme, data_kind, rows, predicted, "
-         "median_rel_error, mean_rel_error, coverage_80, log_errors, cv_ms, created_at) "
-         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         "median_rel_error, mean_rel_error, coverage_80, log_errors, ratios, cv_ms, created_at) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
       .bind_all(fingerprint, model, scheme, data_kind, e.rows, e.predicted, e.median_rel_error, e.mean_rel_error,
-                e.coverage_80, nlohmann::json(e.log_errors).dump(), e.cv_ms, util::utc_now_iso8601())
+                e.coverage_80, nlohmann::json(e.log_errors).dump(),
+                e.ratios.empty() ? std::nullopt : std::optional<std::string>(nlohmann::json(e.ratios).dump()), e.cv_ms,
+                util::utc_now_iso8601())
       .run();
   tx.commit();
 }

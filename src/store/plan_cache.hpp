@@ -14,6 +14,7 @@ struct PlanCacheEntry {
   std::int64_t rows = 0, predicted = 0;
   std::optional<double> median_rel_error, mean_rel_error, coverage_80;  // none where not finite
   std::vector<double> log_errors;
+  std::vector<double> ratios;  // scheme 'extrapolation': the size ratio of each error (else empty)
   double cv_ms = 0;
 };
 

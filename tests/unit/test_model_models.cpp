@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numeric>
+#include <set>
 
+#include "model/extrapolation.hpp"
 #include "model/linear_model.hpp"
 #include "model/predictor.hpp"
 #include "model/validate.hpp"
@@ -166,4 +168,31 @@ TEST_CASE("an unseen vendor level falls back to the baseline level, documented b
   Device no_bandwidth = gpu("n", "AMD", 100, 1, 1);
   no_bandwidth.vendor_bandwidth_gbs = missing;
   CHECK_FALSE(design.row(no_bandwidth, d.workloads[0], x));
+}
+
+TEST_CASE("leave larger out: each volume predicted only from smaller ones, the error a function of the ratio", "[model]") {
+  const Dataset d = memory_bound_volumes();  // v18 .. v28: 2^18 to 2^28 bytes
+  const auto v = volperf::model::leave_larger_out("latency-throughput", d);
+  REQUIRE(!v.errors.empty());
+  CHECK(v.model == "latency-throughput");
+  std::set<double> ratios;
+  for (const auto& e : v.errors) {
+    const auto& held = d.workloads[std::size_t(d.rows[e.row].workload)];
+    INFO(held.name << " at ratio " << e.ratio << " cap " << e.cap);
+    CHECK(e.ratio > 1);
+    CHECK(e.ratio >= e.cap * (1 - 1e-12));  // trained on nothing larger than bytes / cap
+    CHECK(e.measured_ms == d.rows[e.row].time_ms);
+    CHECK(std::isfinite(e.rel_error));
+    // Time is linear in size plus a constant here: the latency-throughput form extrapolates it within the 3 %
+    // ripple the times carry, however far.
+    CHECK(e.rel_error < 0.15);
+    ratios.insert(std::round(std::log2(e.ratio)));
+  }
+  // v28 from v27 and below (x2) and, cap 8, from v25 and below (x8); cap 64 leaves v18 alone, one workload:
+  // no fit. v25 from v24 and v18 (x2), v26 at cap 8 from v18 alone: no fit.
+  CHECK(ratios == std::set<double>{1, 3});
+  // The errors near a ratio, nearest first; none where the validation does not reach.
+  const auto near = volperf::model::log_errors_near(v, 2.0, std::sqrt(8.0));
+  CHECK(near.size() >= 6);
+  CHECK(volperf::model::log_errors_near(v, 1e9, 2).empty());
 }

@@ -187,3 +187,40 @@ TEST_CASE("a measured row is 'measured' only at the collected image size, and sc
   CHECK_THAT(scaled["detail"].get<std::string>(), Catch::StartsWith("measured at 256x256") && Catch::EndsWith("scaled by pixels x31.64"));
   CHECK(scaled["predicted_ms"].get<double>() == Approx(40.0 * 1920 * 1080 / (256 * 256)));
 }
+
+TEST_CASE("beyond the collected sizes the interval is the measured error of extrapolating that far, where it was measured", "[plan]") {
+  // A size ladder: five sizes 8x apart in bytes, times growing as a + b x bytes with a ripple.
+  test::TempDir dir;
+  const std::string db = dir.file("ladder.sqlite"), catalog = dir.file("catalog.csv");
+  {
+    auto d = store::Database::open(db);
+    std::vector<test::FakeVolume> rungs;
+    for (int e : {16, 32, 64, 128, 256}) rungs.push_back({"rung" + std::to_string(e), "", e, e, e});
+    test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
+                            rungs, [&](std::size_t dev, std::size_t v) {
+                              const double bytes = rungs[v].file_bytes();
+                              return (0.5 + bytes / 2e6) * (dev == 0 ? 10 : 1) * (1 + 0.04 * std::sin(3.0 * v + dev));
+                            }, 256, 256);
+    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
+  }
+  auto plan = [&](double bytes) {
+    const auto r = run_volperf("--db " + db + " --json plan --file-size " + std::to_string(std::int64_t(bytes)) +
+                               " --image 256x256 --fps 30 --catalog " + catalog);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return std::make_pair(Json::parse(r.out), r.err);
+  };
+  // x8 beyond the largest rung (16.8 MB): the ladder measured predictions x8 larger from smaller ones.
+  const auto [near, near_err] = plan(8 * 16777216.0);
+  bool measured = false;
+  for (const auto& e : near["basis"]["errors"]) measured = measured || e["kind"] == "extrapolation-cv";
+  CHECK(measured);
+  CHECK_THAT(near["basis"]["extrapolation_note"].get<std::string>(), Catch::StartsWith("measured: "));
+  CHECK_THAT(near_err, Catch::Contains("its interval is the measured error of extrapolating that far") &&
+                           !Catch::Contains("widened by"));
+  // x500 beyond: the validation does not reach that far, so the rule widens the interval and says so.
+  const auto [far, far_err] = plan(500 * 16777216.0);
+  for (const auto& e : far["basis"]["errors"]) CHECK(e["kind"] != "extrapolation-cv");
+  CHECK_THAT(far_err, Catch::Contains("widened by") && Catch::Contains("a rule: predicting collected volumes from smaller "
+                                                                       "ones reaches x"));
+}
