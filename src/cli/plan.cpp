@@ -175,7 +175,10 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
     if (side * side == pixels) request.width = request.height = int(side);
   }
   std::optional<plan::VolumeFile> file;
-  if (header) {
+  if (header && !plan::time_reaches(db, request.shape.file_bytes)) {
+    // Memory rows only (plan::plan says why): no collected volume has this size, so the file is not read.
+    log::verbose(o.volume + ": its size is beyond what this database's time models reach; the file is not read");
+  } else if (header) {
     // The work of the collector's default sequence (what the collected times average over): the work model's
     // input for a volume that was never collected. It is estimated at the collected image, where the model's
     // rates were fitted: fitted at 512x512 and asked at 256x256 on this machine's PoCL they missed by a median

@@ -112,6 +112,14 @@ bool measured_extrapolation(CvCache& cache, const model::Dataset& data, VolumeSt
 
 }  // namespace
 
+bool time_reaches(const store::Database& db, double file_bytes) {
+  const auto collected = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt, .image_pixels = reference_pixels});
+  double min_bytes = INFINITY, max_bytes = 0;
+  for (const auto& w : collected.workloads)
+    if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  return max_bytes > 0 && far_size_reason(file_bytes, min_bytes, max_bytes).empty();
+}
+
 PlanResult plan(const store::Database& db, bool cache_writable, const std::vector<CatalogGpu>& catalog,
                 const PlanRequest& req) {
   PlanResult r;

@@ -147,6 +147,11 @@ struct PlanResult {
   std::vector<std::string> warnings;
 };
 
+// Whether a time model of this database reaches a volume of `file_bytes` (within max_size_extrapolation of the
+// collected sizes either way): where it does not, plan answers with memory rows only, and plan --volume need
+// not read the file (a volume of that size cannot be one of the collected ones).
+bool time_reaches(const store::Database& db, double file_bytes);
+
 // `cache_writable`: cross-validations computed now may be stored in plan_cache. Throws Error(Input)
 // when the database has no ray-caster timings to plan from.
 PlanResult plan(const store::Database& db, bool cache_writable, const std::vector<CatalogGpu>& catalog,

@@ -121,12 +121,13 @@ TEST_CASE("plan never exits 2 for a valid size: a time where a model reaches, el
 }
 
 TEST_CASE("a volume larger than the address-space limit is inspected and planned in bounded memory", "[plan][cli]") {
-  // 700 x 700 x 640 uint8 = 313.6 MB, read under a limit of 200 MiB of address space (prlimit, util-linux):
-  // a reader that held the volume could not even allocate it.
+  // 600 x 600 x 640 uint8 = 230.4 MB, read under a limit of 200 MiB (209.7 MB) of address space (prlimit,
+  // util-linux): a reader that held the volume could not even allocate it. (Within x1000 of the fixture's
+  // largest collected volume, 262 kB, so plan's time models reach it and plan reads the file.)
   Collected c;
-  const std::uint32_t nx = 700, ny = 700, nz = 640;
+  const std::uint32_t nx = 600, ny = 600, nz = 640;
   const std::string raw = c.dir.file("big.raw"), nhdr = c.dir.file("big.nhdr");
-  std::string head = "volperf-volume\n700x700x640\nuint8\nuint8\n";
+  std::string head = "volperf-volume\n600x600x640\nuint8\nuint8\n";
   std::uint64_t expected = util::fnv1a64(head);
   {
     std::ofstream out(raw, std::ios::binary);
@@ -135,14 +136,14 @@ TEST_CASE("a volume larger than the address-space limit is inspected and planned
       for (std::uint32_t y = 0; y < ny; ++y) {
         // A ball of structure in empty space, so bricks differ.
         for (std::uint32_t x = 0; x < nx; ++x) {
-          const int dx = int(x) - 350, dy = int(y) - 350, dz = int(z) - 320;
+          const int dx = int(x) - 300, dy = int(y) - 300, dz = int(z) - 320;
           row[x] = dx * dx + dy * dy + dz * dz < 250 * 250 ? char((x * 7 + y * 13 + z * 29) & 0xff) : '\0';
         }
         out.write(row.data(), std::streamsize(row.size()));
         expected = util::fnv1a64(row, expected);
       }
   }
-  test::write_file(nhdr, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 700 700 640\nencoding: raw\ndata file: big.raw\n");
+  test::write_file(nhdr, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 600 600 640\nencoding: raw\ndata file: big.raw\n");
   const std::string limit = "prlimit --as=" + std::to_string(200u << 20) + " ";
   const auto inspected = test::run_volperf_shell("--json volumes inspect " + nhdr + " --work --collect-sequence", "", limit);
   INFO(inspected.err);
@@ -156,5 +157,21 @@ TEST_CASE("a volume larger than the address-space limit is inspected and planned
   REQUIRE(planned.exit_code == 0);
   const Json p = Json::parse(planned.out);
   CHECK(p["volume_file"]["content_hash"] == util::hex64(expected));
-  CHECK(p["volume_file"]["voxel_bytes"] == 313600000);
+  CHECK(p["volume_file"]["voxel_bytes"] == 230400000);
+}
+
+TEST_CASE("plan --volume far beyond the collected sizes answers with memory rows without reading the file", "[plan][cli]") {
+  Collected c;
+  // A header for 4000^3 voxels (64 GB) over a raw file of 1 kB: reading it would fail, but a size no time
+  // model reaches needs only the header's size.
+  test::write_file(c.dir.file("huge.raw"), std::string(1000, '\x01'));
+  test::write_file(c.dir.file("huge.nhdr"), "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4000 4000 4000\nencoding: raw\ndata file: huge.raw\n");
+  const auto r = test::run_volperf("--db " + c.db + " --json -v plan --volume " + c.dir.file("huge.nhdr") + " --fps 10 --catalog " + c.catalog);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Json j = Json::parse(r.out);
+  CHECK(j["memory_only"] == true);
+  CHECK_FALSE(j.contains("volume_file"));
+  CHECK_THAT(r.err, Catch::Contains("the file is not read"));
+  CHECK(c.count("file_pass") == 0);
 }

@@ -2,6 +2,7 @@
 // refused, and a measured row that was scaled by pixels says so.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "model/dataset.hpp"
@@ -188,11 +189,13 @@ TEST_CASE("a measured row is 'measured' only at the collected image size, and sc
   CHECK(scaled["predicted_ms"].get<double>() == Approx(40.0 * 1920 * 1080 / (256 * 256)));
 }
 
-TEST_CASE("beyond the collected sizes the interval is the measured error of extrapolating that far, where it was measured", "[plan]") {
-  // A size ladder: five sizes 8x apart in bytes, times growing as a + b x bytes with a ripple.
+namespace {
+
+// A size ladder: five sizes 8x apart in bytes (16^3 to 256^3), times growing as a + b x bytes with a ripple.
+struct Ladder {
   test::TempDir dir;
-  const std::string db = dir.file("ladder.sqlite"), catalog = dir.file("catalog.csv");
-  {
+  std::string db = dir.file("ladder.sqlite"), catalog = dir.file("catalog.csv");
+  Ladder() {
     auto d = store::Database::open(db);
     std::vector<test::FakeVolume> rungs;
     for (int e : {16, 32, 64, 128, 256}) rungs.push_back({"rung" + std::to_string(e), "", e, e, e});
@@ -203,6 +206,46 @@ TEST_CASE("beyond the collected sizes the interval is the measured error of extr
                             }, 256, 256);
     test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
   }
+};
+
+}  // namespace
+
+TEST_CASE("report extrapolation: each volume from smaller ones by size ratio, and the largest left out", "[plan][cli]") {
+  Ladder l;
+  const auto r = run_volperf("--db " + l.db + " --json report extrapolation --model latency-throughput --train-max-bytes 262144 "
+                             "--format json --out-dir " + l.dir.file("out"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Json j = Json::parse(r.out)["report"];
+  CHECK(j["model"] == "latency-throughput");
+  std::size_t errors = 0;
+  for (const auto& b : j["by_ratio"]) errors += b["errors"].get<std::size_t>();
+  CHECK(errors > 10);
+  // Rungs x8 apart: no error below x8 (bin (1, 2]), those at x8 in (2, 8]; from rungs whose times are nearly
+  // flat (latency) the fit cannot see the linear growth of the larger ones, so the error grows with the ratio.
+  const auto& bins = j["by_ratio"];
+  CHECK(bins[0]["errors"] == 0);
+  CHECK(bins[1]["errors"].get<int>() > 0);
+  CHECK(bins[2]["errors"].get<int>() > 0);
+  CHECK(bins[1]["median_rel_error"].get<double>() < bins[2]["median_rel_error"].get<double>());
+  CHECK(bins[2]["median_log_error"].get<double>() > 0);  // predicted too fast, as extrapolating a latency floor does
+  // Leave the largest out: fitted on 16^3..64^3, the 128^3 and 256^3 rungs on both devices predicted.
+  const auto& largest = j["leave_largest_out"];
+  CHECK(largest["summary"]["errors"] == 4);
+  for (const auto& p : largest["predictions"]) CHECK(p["bytes"].get<double>() > 262144);
+  CHECK(std::filesystem::exists(l.dir.file("out/extrapolation.json")));
+  // The table for people, and bad options.
+  const auto md = run_volperf("--db " + l.db + " report extrapolation --model latency-throughput --out-dir " + l.dir.file("out"));
+  CHECK(md.exit_code == 0);
+  CHECK_THAT(test::read_file(l.dir.file("out/extrapolation.md")), Catch::Contains("## Leave the largest out"));
+  CHECK(run_volperf("--db " + l.db + " report extrapolation --model nope").exit_code == 2);
+  CHECK(run_volperf("--db " + l.db + " report extrapolation --train-max-bytes -1").exit_code == 2);
+}
+
+TEST_CASE("beyond the collected sizes the interval is the measured error of extrapolating that far, where it was measured", "[plan]") {
+  Ladder l;
+  const std::string& db = l.db;
+  const std::string& catalog = l.catalog;
   auto plan = [&](double bytes) {
     const auto r = run_volperf("--db " + db + " --json plan --file-size " + std::to_string(std::int64_t(bytes)) +
                                " --image 256x256 --fps 30 --catalog " + catalog);
