@@ -13,30 +13,30 @@
 
 namespace volperf::host {
 
-double available_memory_bytes() {
-  std::ifstream meminfo("/proc/meminfo");
+namespace {
+
+// The bytes of a "Key:  N kB" line of a /proc file, or 0.
+double kib_field(const char* path, const std::string& key) {
+  std::ifstream file(path);
   std::string line;
-  while (std::getline(meminfo, line)) {
+  while (std::getline(file, line)) {
     std::istringstream fields(line);
-    std::string key;
+    std::string name;
     double kib = 0;
-    if (fields >> key >> kib && key == "MemAvailable:") return kib * 1024;
+    if (fields >> name >> kib && name == key) return kib * 1024;
   }
+  return 0;
+}
+
+}  // namespace
+
+double available_memory_bytes() {
+  if (const double available = kib_field("/proc/meminfo", "MemAvailable:"); available > 0) return available;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
 }
 
-double peak_resident_bytes() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    std::istringstream fields(line);
-    std::string key;
-    double kib = 0;
-    if (fields >> key >> kib && key == "VmHWM:") return kib * 1024;
-  }
-  return 0;
-}
+double peak_resident_bytes() { return kib_field("/proc/self/status", "VmHWM:"); }
 
 void advise_huge_pages(void* data, std::size_t bytes) {
   constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;

@@ -335,15 +335,6 @@ void fill_rows(const Field& field, std::array<std::uint32_t, 3> d, std::uint64_t
   for (auto& th : pool) th.join();
 }
 
-// lo/hi widened to the values' range (min/max in T: a loop the compiler vectorises).
-template <class T>
-void widen(const std::vector<T>& values, std::uint64_t& lo, std::uint64_t& hi) {
-  T a = std::numeric_limits<T>::max(), b = 0;
-  for (T v : values) a = std::min(a, v), b = std::max(b, v);
-  lo = std::min<std::uint64_t>(lo, a);
-  hi = std::max<std::uint64_t>(hi, b);
-}
-
 unsigned cores() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 }  // namespace
@@ -385,16 +376,8 @@ Volume generate(const std::string& kind, std::array<std::uint32_t, 3> d, std::ui
 GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t, 3> d, std::uint64_t seed, ValueType type,
                                const std::string& dir, const std::string& stem) {
   check_request(kind, d, type);
-  const auto start = std::chrono::steady_clock::now();
-  Volume v = descriptor_of(kind, d, seed, type);
   const auto field = make_field(kind, d, seed);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw Error(ErrorKind::Runtime, at(dir, "cannot create directory: " + ec.message()));
-  GeneratedFiles out;
-  out.files.raw = (std::filesystem::path(dir) / (stem + ".raw")).string();
-  detail::RawWriter writer(out.files.raw);
-  ContentHasher hasher(d, type, type);
+  detail::VolumeSetWriter writer(descriptor_of(kind, d, seed, type), dir, stem);
   const std::uint64_t rows = std::uint64_t(d[1]) * d[2], row_bytes = std::uint64_t(d[0]) * bytes_of(type);
   const std::uint64_t rows_per_slab = std::clamp<std::uint64_t>(default_slab_bytes / row_bytes, 1, rows);
   // Two slabs: while the cores compute the next, this thread hashes and writes the last.
@@ -410,20 +393,12 @@ GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t
       fill_rows(*field, d, first, n, slab16[b].data(), cores());
     }
   };
-  std::uint64_t lo = ~std::uint64_t(0), hi = 0;
   auto emit = [&](std::uint64_t first, int b) {
     Slab s;
     s.first_row = first, s.rows = std::min(rows_per_slab, rows - first), s.row_length = d[0], s.ny = d[1], s.storage = type;
-    if (type == ValueType::UInt8) {
-      s.data8 = slab8[b].data();
-      widen(slab8[b], lo, hi);
-      writer.write(slab8[b].data(), slab8[b].size());
-    } else {
-      s.data16 = slab16[b].data();
-      widen(slab16[b], lo, hi);
-      writer.write(slab16[b].data(), slab16[b].size() * 2);  // little-endian on the hosts volperf builds for
-    }
-    hasher.add(s);
+    if (type == ValueType::UInt8) s.data8 = slab8[b].data();
+    else s.data16 = slab16[b].data();
+    writer.add(s);
   };
   compute(0, 0);
   for (std::uint64_t first = 0, b = 0; first < rows; first += rows_per_slab, b ^= 1) {
@@ -438,12 +413,7 @@ GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t
     }
     if (ahead.joinable()) ahead.join();
   }
-  writer.close();
-  v.value_min = double(lo), v.value_max = double(hi);
-  detail::write_headers(v, dir, stem, out.files);
-  out.content_hash = hasher.finish();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  return writer.finish();
 }
 
 }  // namespace volperf::volume

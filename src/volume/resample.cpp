@@ -58,7 +58,6 @@ void resample_slice(const T* s0, const T* s1, double fz, std::array<std::uint32_
 template <class T>
 GeneratedFiles run(const Header& h, std::array<std::uint32_t, 3> d, const std::string& dir, const std::string& stem,
                    ValueType storage) {
-  const auto start = std::chrono::steady_clock::now();
   const std::array<std::uint32_t, 3> src = h.dims;
   const std::uint64_t slice = std::uint64_t(src[0]) * src[1];
   // One source slice per slab.
@@ -88,15 +87,8 @@ GeneratedFiles run(const Header& h, std::array<std::uint32_t, 3> d, const std::s
   for (int a = 0; a < 3; ++a)
     v.spacing[a] = h.spacing[a] * (d[a] > 1 ? double(src[a] - 1) / (d[a] - 1) : double(src[a]));
   v.file_bytes = v.voxel_count() * bytes_of(storage);
-  GeneratedFiles out;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw Error(ErrorKind::Runtime, at(dir, "cannot create directory: " + ec.message()));
-  out.files.raw = (std::filesystem::path(dir) / (stem + ".raw")).string();
-  detail::RawWriter writer(out.files.raw);
-  ContentHasher hasher(d, storage, storage);
+  detail::VolumeSetWriter writer(v, dir, stem);
   std::vector<T> result(std::uint64_t(d[0]) * d[1]);
-  std::uint64_t lo = ~std::uint64_t(0), hi = 0;
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   for (std::uint32_t k = 0; k < d[2]; ++k) {
     const Tap z = tz[k];
@@ -110,23 +102,16 @@ GeneratedFiles run(const Header& h, std::array<std::uint32_t, 3> d, const std::s
       });
     resample_slice(s0, s1, z.f, src, tx, ty, result.data(), 0, d[1] / threads);
     for (auto& p : pool) p.join();
-    for (T x : result) lo = std::min<std::uint64_t>(lo, x), hi = std::max<std::uint64_t>(hi, x);
-    writer.write(result.data(), result.size() * sizeof(T));
     Slab s;
     s.first_row = std::uint64_t(k) * d[1], s.rows = d[1], s.row_length = d[0], s.ny = d[1], s.storage = storage;
     if constexpr (sizeof(T) == 1) s.data8 = result.data();
     else s.data16 = result.data();
-    hasher.add(s);
+    writer.add(s);
   }
   // The source must be read to its end: a file that holds more or less than its header says is bad input.
   while (reader.next(slab, held[0].data())) {
   }
-  writer.close();
-  v.value_min = double(lo), v.value_max = double(hi);
-  detail::write_headers(v, dir, stem, out.files);
-  out.content_hash = hasher.finish();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  return writer.finish();
 }
 
 }  // namespace

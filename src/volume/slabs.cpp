@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "volume/header_parsing.hpp"
+#include "volume/raw_writer.hpp"
 
 namespace volperf::volume {
 
@@ -188,18 +189,6 @@ std::unique_ptr<SlabReader::Source> open_source(const Header& h, std::uint64_t& 
   return std::make_unique<RawSource>(h, size, disk_bytes);
 }
 
-// The range of n values into lo/hi (min/max loops the compiler vectorises; std::minmax_element does not).
-template <class T>
-void widen_range(const T* values, std::uint64_t n, std::uint64_t& lo, std::uint64_t& hi) {
-  T a = std::numeric_limits<T>::max(), b = 0;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    a = std::min(a, values[i]);
-    b = std::max(b, values[i]);
-  }
-  lo = std::min<std::uint64_t>(lo, a);
-  hi = std::max<std::uint64_t>(hi, b);
-}
-
 float float_at(const std::uint8_t* bytes, std::uint64_t i, bool swap) {
   std::uint32_t w;
   std::memcpy(&w, bytes + 4 * i, 4);
@@ -283,7 +272,7 @@ bool SlabReader::next(Slab& s, void* into) {
       out = values8_.data();
     }
     read_source(out, n);
-    widen_range(out, n, seen_min_, seen_max_);
+    detail::widen_range(out, n, seen_min_, seen_max_);
     s.data8 = out;
   } else {
     std::uint16_t* out = static_cast<std::uint16_t*>(into);
@@ -295,7 +284,7 @@ bool SlabReader::next(Slab& s, void* into) {
       read_source(reinterpret_cast<std::uint8_t*>(out), n * 2);
       if (header_.big_endian != host_big_endian)
         for (std::uint64_t i = 0; i < n; ++i) out[i] = std::uint16_t((out[i] >> 8) | (out[i] << 8));
-      widen_range(out, n, seen_min_, seen_max_);
+      detail::widen_range(out, n, seen_min_, seen_max_);
     } else {
       bytes_.resize(std::uint64_t(rows_per_slab_) * header_.dims[0] * 4);
       read_source(bytes_.data(), n * 4);
