@@ -9,6 +9,7 @@
 #include "core/host_memory.hpp"
 #include "core/log.hpp"
 #include "core/output.hpp"
+#include "core/paths.hpp"
 #include "device/opencl.hpp"
 
 namespace volperf::cli {
@@ -124,15 +125,16 @@ int run(int argc, char** argv) {
   app.fallthrough();
 
   Globals g;
-  app.add_option("--db", g.db_path, "performance database (default db/volperf.sqlite, relative to the working directory)")
-      ->envname("VOLPERF_DB")
-      ->capture_default_str();
+  app.add_option("--db", g.db_path, "performance database (default db/volperf.sqlite where the working directory has a db/ "
+                                    "folder, else ~/.local/share/volperf/volperf.sqlite)")
+      ->envname("VOLPERF_DB");
   app.add_flag("--json", g.json, "machine-readable output on stdout (has a schema_version field)");
   auto* quiet = app.add_flag("-q,--quiet", g.quiet, "no progress or informational messages on stderr (warnings and "
                                                     "errors still appear: they qualify the result)");
   app.add_flag("-v,--verbose", g.verbose, "more detail on stderr")->excludes(quiet);
   app.parse_complete_callback([&g] {
     log::set_level(g.quiet ? log::Level::Quiet : g.verbose ? log::Level::Verbose : log::Level::Normal);
+    if (g.db_path.empty()) g.db_path = paths::default_database();
   });
 
   try {  // a registration mistake leaves no command line to parse

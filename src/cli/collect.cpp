@@ -8,6 +8,7 @@
 #include "collect/interrupt.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/paths.hpp"
 #include "volume/generate.hpp"
 #include "store/database.hpp"
 
@@ -69,7 +70,8 @@ void run_collect(Globals& g, CollectCli& c, CLI::App* cmd) {
              cmd->count("--ladder-sources")) {
     fail_usage("--ladder-dir, --ladder-edges, --ladder-kinds and --ladder-sources go with --ladder");
   }
-  if (o.volume_paths.empty() && !o.resume) o.volume_paths = {"db/volumes"};
+  // The shipped volumes: db/volumes here, else the installed kit's (share/volperf/db/volumes).
+  if (o.volume_paths.empty() && !o.resume) o.volume_paths = {paths::shipped("db/volumes")};
   if (o.resume)
     for (const char* name : {"--volumes", "--configs", "--seed", "--image", "--budget-ms", "--min-reps", "--max-reps",
                              "--warmup", "--rounds", "--noise-threshold", "--quick", "--no-bench", "--split"})

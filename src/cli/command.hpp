@@ -16,7 +16,7 @@ namespace volperf::cli {
 inline constexpr int json_schema_version = 1;
 
 struct Globals {
-  std::string db_path = "db/volperf.sqlite";  // --db, or VOLPERF_DB
+  std::string db_path;  // --db, or VOLPERF_DB, else paths::default_database() (set once the line is parsed)
   bool json = false;
   bool quiet = false;
   bool verbose = false;

@@ -15,6 +15,31 @@ fail() { echo "FAILED: $*"; exit 1; }
 clean_env=(env -i PATH=/usr/bin:/bin)
 kit() { ls -d "$work"/unpacked/volperf-*-Linux-* 2>/dev/null | head -n 1; }
 
+# from_empty_folder BIN SCRATCH: an installed volperf used as a new user would, from an empty folder in a clean
+# environment with neither --db nor --volumes: the shipped volumes come from the install's share/volperf, the
+# database is ~/.local/share/volperf/volperf.sqlite, and collect, plan and report summary work.
+from_empty_folder() {
+  local bin=$1 scratch=$2
+  mkdir -p "$scratch/empty" "$scratch/home"
+  local run=("${clean_env[@]}" HOME="$scratch/home" VOLPERF_LOCK_DIR="$scratch")
+  (cd "$scratch/empty" && "${run[@]}" "$bin" -q collect --quick --configs 1 >/dev/null) ||
+    fail "collect --quick from an empty folder ($bin)"
+  local db="$scratch/home/.local/share/volperf/volperf.sqlite"
+  [ -f "$db" ] || fail "collect from an empty folder did not use the default database $db"
+  local runs
+  runs=$(sqlite3 "$db" "SELECT count(*) FROM run WHERE kind = 'collect' AND status = 'complete'")
+  [ "$runs" = 1 ] || fail "the default database holds $runs complete collect runs, expected 1"
+  local volumes
+  volumes=$(sqlite3 "$db" "SELECT count(*) FROM volume")
+  [ "$volumes" = 3 ] || fail "the shipped volumes were not all collected ($volumes of 3)"
+  (cd "$scratch/empty" && "${run[@]}" "$bin" plan --file-size 2000000 --fps 25 --top 3 >"$scratch/plan.txt") ||
+    fail "plan from an empty folder"
+  grep -q "meet\|No " "$scratch/plan.txt" || fail "plan printed no answer: $(cat "$scratch/plan.txt")"
+  (cd "$scratch/empty" && "${run[@]}" "$bin" -q report summary --format md >/dev/null) || fail "report summary from an empty folder"
+  [ -s "$scratch/empty/reports/summary.md" ] || fail "report summary wrote no reports/summary.md in the working folder"
+  [ "$(ls -A "$scratch/empty")" = reports ] || fail "the empty folder got more than reports/: $(ls -A "$scratch/empty")"
+}
+
 case "$mode" in
 package)
   rm -rf "$work" && mkdir -p "$work/unpacked"
@@ -53,6 +78,7 @@ tarball)
   "${clean_env[@]}" VOLPERF_LOCK_DIR="$here" VOLPERF_DB="$here/nightly.sqlite" VOLPERF_LOG_DIR="$here/logs" \
     VOLPERF_COLLECT_ARGS="--quick --no-bench --configs 1" "$k/share/volperf/scripts/nightly" || fail "the kit's nightly"
   grep -q "^# binary: $k/bin/volperf " "$here"/logs/nightly-*.log || fail "nightly did not use the kit's binary"
+  from_empty_folder "$k/bin/volperf" "$here/anywhere"
   echo "kit ran from '$k' in a clean environment: $version"
   ;;
 ldd)
@@ -88,6 +114,8 @@ deb)
   "${clean_env[@]}" "$here/usr/bin/volperf" --version >/dev/null || fail "the .deb's volperf does not start"
   out=$("${clean_env[@]}" ldd "$here/usr/bin/volperf")
   ! grep -q "not found" <<<"$out" || fail "the .deb's volperf: a library is not found: $out"
+  # Its share/volperf beside its bin: found as /usr/share/volperf would be once installed.
+  from_empty_folder "$here/usr/bin/volperf" "$here/anywhere"
   ;;
 icd)
   here=$(mktemp -d /tmp/volperf-icd.XXXXXX)
