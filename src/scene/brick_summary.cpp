@@ -16,7 +16,8 @@ int summary_brick_size(const std::array<std::uint32_t, 3>& dims, int brick_size)
 }
 
 BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dims, const std::array<double, 3>& spacing,
-                                         volume::ValueType storage, int brick_size, bool histograms) {
+                                         volume::ValueType storage, int brick_size, bool histograms, bool ranges)
+    : ranges_(ranges) {
   s_.dims = dims;
   s_.spacing = spacing;
   s_.storage = storage;
@@ -24,9 +25,11 @@ BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dim
   g.brick_size = brick_size;
   g.volume_dims = dims;
   for (int a = 0; a < 3; ++a) g.dims[a] = (dims[a] - 1) / std::uint32_t(brick_size) + 1;
-  lo_.assign(g.count(), std::numeric_limits<std::uint16_t>::max());
-  hi_.assign(g.count(), 0);
-  for (int k = 0; k < 2; ++k) col_lo_[k].resize(dims[0]), col_hi_[k].resize(dims[0]);
+  if (ranges) {
+    lo_.assign(g.count(), std::numeric_limits<std::uint16_t>::max());
+    hi_.assign(g.count(), 0);
+    for (int k = 0; k < 2; ++k) col_lo_[k].resize(dims[0]), col_hi_[k].resize(dims[0]);
+  }
   if (!histograms) return;
   s_.histograms.assign(g.count() * brick_histogram_bins, 0);
   s_.voxels.assign(g.count(), 0);
@@ -87,16 +90,18 @@ void BrickSummaryBuilder::add_rows(const volume::Slab& slab, const T* data) {
     const std::uint32_t y = slab.y_of(row_index), z = slab.z_of(row_index);
     const T* row = data + r * slab.row_length;
     const std::uint32_t by = std::min(y / B, g.dims[1] - 1);
-    if (y % B == 0 && y / B <= g.dims[1] - 1) {  // the first row of brick row `by`
-      std::fill(col_lo_[by & 1].begin(), col_lo_[by & 1].end(), std::numeric_limits<std::uint16_t>::max());
-      std::fill(col_hi_[by & 1].begin(), col_hi_[by & 1].end(), 0);
+    if (ranges_) {
+      if (y % B == 0) {  // the first row of brick row `by`
+        std::fill(col_lo_[by & 1].begin(), col_lo_[by & 1].end(), std::numeric_limits<std::uint16_t>::max());
+        std::fill(col_hi_[by & 1].begin(), col_hi_[by & 1].end(), 0);
+      }
+      widen_columns(row, nx, col_lo_[by & 1].data(), col_hi_[by & 1].data());
+      if (y % B == 0 && y > 0) {  // the apron row of the brick row before, which is complete with it
+        widen_columns(row, nx, col_lo_[(by - 1) & 1].data(), col_hi_[(by - 1) & 1].data());
+        flush_brick_row(by - 1, z);
+      }
+      if (y + 1 == s_.dims[1]) flush_brick_row(by, z);
     }
-    widen_columns(row, nx, col_lo_[by & 1].data(), col_hi_[by & 1].data());
-    if (y % B == 0 && y > 0) {  // the apron row of the brick row before, which is complete with it
-      widen_columns(row, nx, col_lo_[(by - 1) & 1].data(), col_hi_[(by - 1) & 1].data());
-      flush_brick_row(by - 1, z);
-    }
-    if (y + 1 == s_.dims[1]) flush_brick_row(by, z);
     if (bins_.empty() || z % stride_ != 0 || y % stride_ != 0) continue;
     const std::size_t row_brick = g.index(0, std::min(y / B, g.dims[1] - 1), std::min(z / B, g.dims[2] - 1));
     for (std::uint32_t bx = 0; bx < g.dims[0]; ++bx) {
@@ -115,6 +120,7 @@ void BrickSummaryBuilder::add(const volume::Slab& slab) {
 
 BrickSummary BrickSummaryBuilder::finish() {
   BrickGrid& g = s_.grid;
+  if (!ranges_) return std::move(s_);
   const double scale = s_.storage == volume::ValueType::UInt8 ? 1.0 / 255.0 : 1.0 / 65535.0;
   g.min.resize(g.count());
   g.max.resize(g.count());
@@ -127,8 +133,8 @@ BrickSummary BrickSummaryBuilder::finish() {
   return std::move(s_);
 }
 
-BrickSummary summarize_bricks(const volume::Volume& v, int brick_size, bool histograms) {
-  BrickSummaryBuilder b(v.dims, v.spacing, v.storage, brick_size, histograms);
+BrickSummary summarize_bricks(const volume::Volume& v, int brick_size, bool histograms, bool ranges) {
+  BrickSummaryBuilder b(v.dims, v.spacing, v.storage, brick_size, histograms, ranges);
   b.add(volume::whole_volume(v));
   return b.finish();
 }

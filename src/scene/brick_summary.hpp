@@ -42,9 +42,10 @@ int summary_brick_size(const std::array<std::uint32_t, 3>& dims, int brick_size)
 
 class BrickSummaryBuilder {
  public:
-  // histograms = false: the grid only (what the renderer's empty-space skipping needs).
+  // histograms = false: the grid only (what the renderer's empty-space skipping needs); ranges = false: the
+  // histograms only (for a caller that has the grid already), the grid's min and max left empty.
   BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dims, const std::array<double, 3>& spacing,
-                      volume::ValueType storage, int brick_size, bool histograms = true);
+                      volume::ValueType storage, int brick_size, bool histograms = true, bool ranges = true);
   // The volume's slabs in order.
   void add(const volume::Slab& slab);
   BrickSummary finish();
@@ -59,9 +60,10 @@ class BrickSummaryBuilder {
   std::vector<std::uint16_t> lo_, hi_;  // storage units
   std::array<std::vector<std::uint16_t>, 2> col_lo_, col_hi_;  // per column, brick rows by alternating
   std::vector<std::uint8_t> bins_;  // histogram bin per stored value
+  bool ranges_ = true;
 };
 
 // The summary of a volume in memory (the same builder over the volume as one slab).
-BrickSummary summarize_bricks(const volume::Volume& volume, int brick_size, bool histograms = true);
+BrickSummary summarize_bricks(const volume::Volume& volume, int brick_size, bool histograms = true, bool ranges = true);
 
 }  // namespace volperf::scene

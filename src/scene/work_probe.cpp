@@ -19,8 +19,8 @@ double micros_since(Clock::time_point start) {
 
 WorkProbe::WorkProbe(const volume::Volume& v, const BrickGrid& grid, int resolution)
     : dims_(v.dims), spacing_(v.spacing), grid_(grid), resolution_(std::max(1, resolution)), camera_dims_(v.dims) {
-  // The histograms on the grid's bricks (the grid itself is the caller's).
-  own_ = summarize_bricks(v, grid.brick_size);
+  // The histograms on the grid's bricks (the grid itself is the caller's, so its ranges are not built again).
+  own_ = summarize_bricks(v, grid.brick_size, true, false);
   histograms_ = &own_.histograms;
   brick_voxels_ = &own_.voxels;
 }
