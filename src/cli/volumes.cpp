@@ -115,6 +115,33 @@ void print_description(const json& j) {
   line("content hash", j["content_hash"]);
 }
 
+// The pass options of inspect and add: their statistics options, and the brick summary only for --work.
+scene::FilePassOptions pass_options(const ReadOptions& o, bool bricks) {
+  scene::FilePassOptions p;
+  p.noise_threshold = o.noise_threshold;
+  p.stats_brick_size = o.brick_size;
+  p.bricks = bricks;
+  return p;
+}
+
+// --name of generate and resample: a stem, the folder being --out-dir's.
+void check_stem(const std::string& name) {
+  if (name.find_first_of("/\\") != std::string::npos || name == "." || name == "..")
+    fail_usage("--name '" + name + "' must be a file stem without a path: the files go into --out");
+}
+
+// What generate and resample print: the files written (and, with --json, `facts` about them).
+void print_written(const Globals& g, nlohmann::json facts, const volume::GeneratedFiles& made) {
+  const auto& f = made.files;
+  if (g.json) {
+    facts["content_hash"] = made.content_hash;
+    facts["seconds"] = made.seconds;
+    facts["files"] = {{"raw", f.raw}, {"dat", f.dat}, {"nhdr", f.nhdr}};
+    return print_json(facts);
+  }
+  std::printf("%s\n%s\n%s\n", f.raw.c_str(), f.dat.c_str(), f.nhdr.c_str());
+}
+
 struct InspectOptions {
   std::string file, device;
   bool counts = false;
@@ -126,12 +153,9 @@ void run_inspect(const Globals& g, const InspectOptions& o) {
   const volume::Header header = volume::read_header(o.file, raw_spec(o.read.raw));
   const std::vector<scene::RenderConfig> frames = o.work.enabled ? work_frames(o.work) : std::vector<scene::RenderConfig>{};
   // One pass over the file in bounded memory: statistics, hash and (for --work) the brick summary.
-  scene::FilePassOptions pass_options;
-  pass_options.noise_threshold = o.read.noise_threshold;
-  pass_options.stats_brick_size = o.read.brick_size;
-  pass_options.bricks = o.work.enabled;
-  if (!frames.empty()) pass_options.work_brick_size = frames.front().brick_size;
-  const scene::FilePass pass = scene::pass_file(header, pass_options);
+  scene::FilePassOptions options = pass_options(o.read, o.work.enabled);
+  if (!frames.empty()) options.work_brick_size = frames.front().brick_size;
+  const scene::FilePass pass = scene::pass_file(header, options);
   const volume::Volume& v = pass.volume;
   json j = describe(v, pass.stats, pass.content_hash, o.counts);
   j["pass_seconds"] = pass.seconds;
@@ -163,8 +187,7 @@ struct GenerateOptions {
 void run_generate(const Globals& g, const GenerateOptions& o) {
   const auto type = *volume::parse_value_type(o.type);
   const std::array<std::uint32_t, 3> dims{o.dims[0], o.dims[1], o.dims[2]};
-  if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == "..")
-    fail_usage("--name '" + o.name + "' must be a file stem without a path: the files go into --out");
+  check_stem(o.name);
   // Written slab by slab on every core, so any size that fits the disk can be made; one that does not is
   // refused before a byte is written.
   const double bytes = double(dims[0]) * dims[1] * dims[2] * volume::bytes_of(type);
@@ -178,13 +201,8 @@ void run_generate(const Globals& g, const GenerateOptions& o) {
                " of disk for its .raw file, more than the " + format_bytes(double(space.available)) + " free in " +
                existing.string());
   const std::string stem = o.name.empty() ? o.kind + "_" + dims_text(dims) + "_" + o.type : o.name;
-  const auto made = volume::write_generated(o.kind, dims, o.seed, type, o.out, stem);
-  const auto& files = made.files;
-  if (g.json)
-    return print_json({{"kind", o.kind}, {"seed", o.seed}, {"dims", dims}, {"value_type", o.type},
-                       {"content_hash", made.content_hash}, {"seconds", made.seconds},
-                       {"files", {{"raw", files.raw}, {"dat", files.dat}, {"nhdr", files.nhdr}}}});
-  std::printf("%s\n%s\n%s\n", files.raw.c_str(), files.dat.c_str(), files.nhdr.c_str());
+  print_written(g, {{"kind", o.kind}, {"seed", o.seed}, {"dims", dims}, {"value_type", o.type}},
+                volume::write_generated(o.kind, dims, o.seed, type, o.out, stem));
 }
 
 struct ResampleOptions {
@@ -194,16 +212,10 @@ struct ResampleOptions {
 
 void run_resample(const Globals& g, const ResampleOptions& o) {
   const std::array<std::uint32_t, 3> dims{o.dims[0], o.dims[1], o.dims[2]};
-  if (o.name.find_first_of("/\\") != std::string::npos || o.name == "." || o.name == "..")
-    fail_usage("--name '" + o.name + "' must be a file stem without a path: the files go into --out");
+  check_stem(o.name);
   const volume::Header header = volume::read_header(o.file);
   const std::string stem = o.name.empty() ? volume::descriptor(header).name + "_resampled_" + dims_text(dims) : o.name;
-  const auto made = volume::resample(header, dims, o.out, stem);
-  const auto& files = made.files;
-  if (g.json)
-    return print_json({{"source", o.file}, {"dims", dims}, {"content_hash", made.content_hash}, {"seconds", made.seconds},
-                       {"files", {{"raw", files.raw}, {"dat", files.dat}, {"nhdr", files.nhdr}}}});
-  std::printf("%s\n%s\n%s\n", files.raw.c_str(), files.dat.c_str(), files.nhdr.c_str());
+  print_written(g, {{"source", o.file}, {"dims", dims}}, volume::resample(header, dims, o.out, stem));
 }
 
 struct AddOptions {
@@ -237,11 +249,7 @@ void run_add(const Globals& g, const AddOptions& o) {
   for (const auto& file : expand(o.paths)) {
     log::progress("reading " + file);
     // One streamed pass for the statistics and hash: any size, in bounded memory.
-    scene::FilePassOptions pass_options;
-    pass_options.noise_threshold = o.read.noise_threshold;
-    pass_options.stats_brick_size = o.read.brick_size;
-    pass_options.bricks = false;
-    scene::FilePass pass = scene::pass_file(volume::read_header(file, raw_spec(o.read.raw)), pass_options);
+    scene::FilePass pass = scene::pass_file(volume::read_header(file, raw_spec(o.read.raw)), pass_options(o.read, false));
     Prepared p{{}, pass.stats, pass.content_hash};
     volume::Volume v = std::move(pass.volume);
     v.source_path = std::filesystem::absolute(file).lexically_normal().string();  // usable from any directory

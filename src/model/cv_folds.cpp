@@ -5,12 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <map>
-#include <mutex>
-#include <thread>
 
 #include "core/log.hpp"
+#include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/stats.hpp"
 #include "model/predictor.hpp"
@@ -159,44 +157,30 @@ FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContex
   const std::vector<Fold> folds = make_folds(data, rows, c);
   std::vector<FoldResult> results(folds.size());
 
-  // Folds are independent: a shared counter hands them out, each result lands in its own slot, so the
-  // answer does not depend on the number of threads or their timing.
-  std::atomic<std::size_t> next{0}, done{0};
+  // Folds are independent: each result lands in its own slot (core/parallel.hpp).
+  std::atomic<std::size_t> done{0};
   std::atomic<bool> shown{false};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
   const auto start = Clock::now();
   const bool report_wide = progress::active();
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < folds.size();) {
-      try {
-        results[i] = run_one(make, data, folds[i], c, applicable);
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = folds.size();
-        return;
-      }
+  try {
+    parallel::for_each_index(folds.size(), [&](std::size_t i) {
+      results[i] = run_one(make, data, folds[i], c, applicable);
       const std::size_t finished = ++done;
       const std::string count = "fold " + std::to_string(finished) + "/" + std::to_string(folds.size());
       if (report_wide) {  // the job's line, with its own estimate
         progress::advance(count);
-        continue;
+        return;
       }
       const double elapsed = ms_since(start) / 1000;
       if (elapsed > 1 && finished < folds.size())
         shown = true, log::progress(label + ": " + count + ", about " +
                                     progress::duration_text(elapsed / double(finished) * double(folds.size() - finished)) + " left");
-    }
-  };
-  const std::size_t threads =
-      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<std::size_t>(folds.size(), 1));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    });
+  } catch (...) {
+    if (shown) log::progress_done();
+    throw;
+  }
   if (shown) log::progress_done();
-  if (failure) std::rethrow_exception(failure);
 
   FoldRun run;
   for (auto& r : results) {

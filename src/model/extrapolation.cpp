@@ -1,13 +1,11 @@
 #include "model/extrapolation.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <mutex>
-#include <thread>
 
+#include "core/parallel.hpp"
 #include "core/stats.hpp"
 #include "model/predictor.hpp"
 #include "model/model.hpp"
@@ -97,49 +95,31 @@ namespace {
 ExtrapolationValidation evaluate(const ModelFactory& make, const Dataset& data, std::vector<Fit> fits,
                                  std::chrono::steady_clock::time_point start) {
   std::vector<std::vector<ExtrapolationError>> results(fits.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
   const FitContext context{Scheme::UnseenVolume};
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < fits.size();) {
-      try {
-        const Fit& f = fits[i];
-        auto m = make();
-        m->fit(data, f.train, context);
-        std::vector<double> inner = m->inner_log_errors();
-        if (inner.empty()) inner = plain_inner_errors(make, data, f.train, context);
-        stats::partition_for_conformal_band(inner, interval_coverage);
-        for (std::size_t r : f.test) {
-          const auto& o = data.rows[r];
-          ExtrapolationError e;
-          e.row = r;
-          e.ratio = data.workloads[std::size_t(o.workload)].bytes / f.largest;
-          e.cap = f.cap;
-          e.measured_ms = o.time_ms;
-          e.predicted_ms = m->predict_ms(data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]);
-          if (!(e.predicted_ms > 0)) continue;
-          e.rel_error = relative_error(e.predicted_ms, e.measured_ms);
-          if (inner.size() >= min_interval_errors) {
-            const Interval band = interval_from_log_errors(inner, e.predicted_ms, interval_coverage);
-            e.low_ms = band.low_ms, e.high_ms = band.high_ms;
-          }
-          results[i].push_back(e);
-        }
-      } catch (...) {
-        std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = fits.size();
-        return;
+  parallel::for_each_index(fits.size(), [&](std::size_t i) {
+    const Fit& f = fits[i];
+    auto m = make();
+    m->fit(data, f.train, context);
+    std::vector<double> inner = m->inner_log_errors();
+    if (inner.empty()) inner = plain_inner_errors(make, data, f.train, context);
+    stats::partition_for_conformal_band(inner, interval_coverage);
+    for (std::size_t r : f.test) {
+      const auto& o = data.rows[r];
+      ExtrapolationError e;
+      e.row = r;
+      e.ratio = data.workloads[std::size_t(o.workload)].bytes / f.largest;
+      e.cap = f.cap;
+      e.measured_ms = o.time_ms;
+      e.predicted_ms = m->predict_ms(data.devices[std::size_t(o.device)], data.workloads[std::size_t(o.workload)]);
+      if (!(e.predicted_ms > 0)) continue;
+      e.rel_error = relative_error(e.predicted_ms, e.measured_ms);
+      if (inner.size() >= min_interval_errors) {
+        const Interval band = interval_from_log_errors(inner, e.predicted_ms, interval_coverage);
+        e.low_ms = band.low_ms, e.high_ms = band.high_ms;
       }
+      results[i].push_back(e);
     }
-  };
-  const std::size_t threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<std::size_t>(fits.size(), 1));
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
 
   ExtrapolationValidation out;
   out.model = make()->name();
@@ -155,20 +135,40 @@ ExtrapolationValidation leave_larger_out(const std::string& model, const Dataset
   return leave_larger_out([&model] { return make_model(model); }, data, caps);
 }
 
-std::vector<double> log_errors_near(const ExtrapolationValidation& v, double ratio, double width) {
-  struct Near {
-    double distance, log_error;
-  };
-  std::vector<Near> near;
+std::vector<std::size_t> near_ratios(const std::vector<double>& ratios, double ratio, double width) {
+  std::vector<std::size_t> near;
   const double log_width = std::log(width);
-  for (const auto& e : v.errors) {
-    const double d = std::abs(std::log(e.ratio) - std::log(ratio));
-    if (d <= log_width) near.push_back({d, std::log(e.measured_ms / e.predicted_ms)});
-  }
-  std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) { return a.distance < b.distance; });
+  for (std::size_t i = 0; i < ratios.size(); ++i)
+    if (std::abs(std::log(ratios[i] / ratio)) <= log_width) near.push_back(i);
+  std::stable_sort(near.begin(), near.end(), [&](std::size_t a, std::size_t b) {
+    return std::abs(std::log(ratios[a] / ratio)) < std::abs(std::log(ratios[b] / ratio));
+  });
+  return near;
+}
+
+std::vector<double> log_errors_near(const ExtrapolationValidation& v, double ratio, double width) {
+  std::vector<double> ratios;
+  for (const auto& e : v.errors) ratios.push_back(e.ratio);
   std::vector<double> out;
-  for (const auto& n : near) out.push_back(n.log_error);
+  for (std::size_t i : near_ratios(ratios, ratio, width)) out.push_back(v.errors[i].log_error());
   return out;
+}
+
+ExtrapolationSummary summarize(const std::vector<ExtrapolationError>& errors, double low, double high) {
+  ExtrapolationSummary b;
+  b.low = low, b.high = high;
+  std::vector<double> rel, logs;
+  std::size_t inside = 0;
+  for (const auto& e : errors) {
+    if (!(e.ratio > low && e.ratio <= high)) continue;
+    ++b.errors;
+    rel.push_back(e.rel_error);
+    logs.push_back(e.log_error());
+    if (e.has_interval()) ++b.with_interval, inside += e.inside_interval();
+  }
+  if (!rel.empty()) b.median_rel_error = stats::median(rel), b.median_log_error = stats::median(logs);
+  if (b.with_interval) b.coverage_80 = double(inside) / double(b.with_interval);
+  return b;
 }
 
 }  // namespace volperf::model

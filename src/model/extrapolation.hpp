@@ -4,6 +4,7 @@
 // beyond the sizes collected is known as a function of how far beyond it goes (the ratio of the held-out
 // workload's bytes to the largest training workload's). On a size ladder (collect --ladder) that is the
 // error `plan` states for a volume larger than any collected: a measurement, not a rule.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,19 @@ struct ExtrapolationError {
   double measured_ms = 0, predicted_ms = missing, rel_error = missing;
   // The 80 % interval from the fit's own inner leave-one-volume-out errors (no larger volume in them).
   double low_ms = missing, high_ms = missing;
+
+  bool has_interval() const { return std::isfinite(low_ms); }
+  bool inside_interval() const { return has_interval() && measured_ms >= low_ms && measured_ms <= high_ms; }
+  double log_error() const { return std::log(measured_ms / predicted_ms); }  // > 0: predicted too fast
+};
+
+// The figures of the errors whose ratio lies in (low, high].
+struct ExtrapolationSummary {
+  double low = 1, high = 1;
+  std::size_t errors = 0, with_interval = 0;
+  double median_rel_error = missing;
+  double median_log_error = missing;  // the bias: log(measured / predicted), > 0 when predicted too fast
+  double coverage_80 = missing;       // share inside the fit's 80 % interval
 };
 
 struct ExtrapolationValidation {
@@ -45,8 +59,15 @@ ExtrapolationValidation leave_larger_out(const std::string& model, const Dataset
 // most `max_bytes`.
 ExtrapolationValidation fit_below(const std::string& model, const Dataset& data, double max_bytes);
 
+// Every ratio is above 1 (the training workloads are strictly smaller): the defaults take all errors.
+ExtrapolationSummary summarize(const std::vector<ExtrapolationError>& errors, double low = 1, double high = INFINITY);
+
+// The indices of the `ratios` within a factor `width` of `ratio` (in log space), nearest first; empty when none
+// comes within `width` of it (the validation does not reach that far).
+std::vector<std::size_t> near_ratios(const std::vector<double>& ratios, double ratio, double width);
+
 // The held-out log(measured / predicted) of every error whose ratio lies within a factor `width` of `ratio`,
-// nearest ratios first; empty when none comes within `width` of it (the validation does not reach that far).
+// nearest ratios first (near_ratios).
 std::vector<double> log_errors_near(const ExtrapolationValidation& v, double ratio, double width);
 
 }  // namespace volperf::model

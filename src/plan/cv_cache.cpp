@@ -9,7 +9,6 @@
 #include "build_info.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
-#include "core/stats.hpp"
 #include "core/util.hpp"
 #include "model/extrapolation.hpp"
 #include "model/linear_model.hpp"
@@ -29,6 +28,9 @@ void put(std::string& s, double v) {
 }
 
 void put(std::string& s, const std::string& v) { s += v + '\x1f'; }
+
+// A stored figure: NULL for one that could not be computed.
+std::optional<double> finite_or_none(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
 
 void put_frame(std::string& s, const model::FrameWork& f) {
   for (double v : {f.rays, f.samples, f.bricks_visited, f.working_set_bytes, f.voxels_per_pixel, f.pixels, f.ms}) put(s, v);
@@ -107,11 +109,10 @@ CrossValidated CvCache::get(const std::string& model_name, const model::Dataset&
 
   if (writable_ && has_table_) {
     try {
-      auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
       store::PlanCacheEntry entry;
       entry.rows = std::int64_t(out.rows), entry.predicted = std::int64_t(out.predicted);
-      entry.median_rel_error = optional(out.median_rel_error), entry.mean_rel_error = optional(out.mean_rel_error);
-      entry.coverage_80 = optional(out.coverage_80), entry.log_errors = out.log_errors, entry.cv_ms = out.cv_ms;
+      entry.median_rel_error = finite_or_none(out.median_rel_error), entry.mean_rel_error = finite_or_none(out.mean_rel_error);
+      entry.coverage_80 = finite_or_none(out.coverage_80), entry.log_errors = out.log_errors, entry.cv_ms = out.cv_ms;
       store::replace_plan_cache(db_, key, model_name, model::to_string(scheme), data_kind, entry);
     } catch (const Error& e) {  // busy or read-only: the answer stands, it is just not kept
       log::verbose(std::string("plan cache not written: ") + e.what());
@@ -150,21 +151,17 @@ Extrapolated CvCache::extrapolation(const std::string& model_name, const model::
   std::vector<const model::ExtrapolationError*> sorted;
   for (const auto& e : v.errors) sorted.push_back(&e);
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->ratio < b->ratio; });
-  std::vector<double> rel;
-  std::size_t with_interval = 0, inside = 0;
   for (const auto* e : sorted) {
     out.ratios.push_back(e->ratio);
-    out.log_errors.push_back(std::log(e->measured_ms / e->predicted_ms));
-    rel.push_back(e->rel_error);
-    if (std::isfinite(e->low_ms)) ++with_interval, inside += e->measured_ms >= e->low_ms && e->measured_ms <= e->high_ms;
+    out.log_errors.push_back(e->log_error());
   }
-  if (!rel.empty()) out.median_rel_error = stats::median(rel);
-  if (with_interval) out.coverage_80 = double(inside) / double(with_interval);
+  const model::ExtrapolationSummary all = model::summarize(v.errors);
+  out.median_rel_error = all.median_rel_error;
+  out.coverage_80 = all.coverage_80;
   if (writable_ && has_table_) {
     try {
-      auto optional = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
       store::PlanCacheEntry entry{std::int64_t(out.log_errors.size()), std::int64_t(out.log_errors.size()),
-                                  optional(out.median_rel_error), std::nullopt, optional(out.coverage_80),
+                                  finite_or_none(out.median_rel_error), std::nullopt, finite_or_none(out.coverage_80),
                                   out.log_errors, out.ratios, out.cv_ms};
       store::replace_plan_cache(db_, key, model_name, "extrapolation", data_kind, entry);
     } catch (const Error& e) {

@@ -68,19 +68,17 @@ model::Workload requested_workload(const PlanRequest& req, const model::Dataset&
 bool measured_extrapolation(CvCache& cache, const model::Dataset& data, VolumeStep& volume, double factor,
                             PlanResult& r) {
   const Extrapolated ex = cache.extrapolation(volume.model, data, volume.from_work ? "raycast-work" : "raycast-size");
-  const double width = std::sqrt(8.0);
   std::vector<double> near;
-  double lo = INFINITY, hi = 0, reach = 0;
-  for (std::size_t i = 0; i < ex.ratios.size(); ++i) {
-    reach = std::max(reach, ex.ratios[i]);
-    if (std::abs(std::log(ex.ratios[i] / factor)) > std::log(width)) continue;
+  double lo = INFINITY, hi = 0;
+  for (std::size_t i : model::near_ratios(ex.ratios, factor, std::sqrt(8.0))) {
     near.push_back(ex.log_errors[i]);
     lo = std::min(lo, ex.ratios[i]), hi = std::max(hi, ex.ratios[i]);
   }
   if (near.size() < model::min_interval_errors) {
     r.basis.extrapolation_note = ex.ratios.empty()
         ? "no collected volume could be predicted from smaller ones, so the error of extrapolating is not measured"
-        : "predicting collected volumes from smaller ones reaches x" + format_factor(reach) + " (" +
+        : "predicting collected volumes from smaller ones reaches x" +
+              format_factor(*std::max_element(ex.ratios.begin(), ex.ratios.end())) + " (" +
               std::to_string(ex.ratios.size()) + " errors), not x" + format_factor(factor);
     return false;
   }
@@ -110,13 +108,28 @@ bool measured_extrapolation(CvCache& cache, const model::Dataset& data, VolumeSt
   return true;
 }
 
+// The measured devices the answer rests on, and how many are GPUs.
+void list_measured(const model::Dataset& collected, PlanBasis& basis) {
+  basis.measured_devices = collected.devices.size();
+  for (const auto& dev : collected.devices) {
+    basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
+    basis.measured_gpus += dev.device_type == "gpu";
+  }
+}
+
+// The smallest and largest collected volume (bytes); (inf, 0) when none has a size.
+std::pair<double, double> size_range(const model::Dataset& data) {
+  double lo = INFINITY, hi = 0;
+  for (const auto& w : data.workloads)
+    if (w.bytes > 0) lo = std::min(lo, w.bytes), hi = std::max(hi, w.bytes);
+  return {lo, hi};
+}
+
 }  // namespace
 
 bool time_reaches(const store::Database& db, double file_bytes) {
-  const auto collected = model::load_dataset(db, {.source = "collected", .device_type = std::nullopt, .image_pixels = reference_pixels});
-  double min_bytes = INFINITY, max_bytes = 0;
-  for (const auto& w : collected.workloads)
-    if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  const auto [min_bytes, max_bytes] =
+      size_range(model::load_dataset(db, {.source = "collected", .device_type = std::nullopt, .image_pixels = reference_pixels}));
   return max_bytes > 0 && far_size_reason(file_bytes, min_bytes, max_bytes).empty();
 }
 
@@ -144,9 +157,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   }
 
   const int known = find_collected(db, collected, req.content_hash);
-  double min_bytes = INFINITY, max_bytes = 0;
-  for (const auto& w : collected.workloads)
-    if (w.bytes > 0) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
+  const auto [min_bytes, max_bytes] = size_range(collected);
   // A size no collected trend reaches gets the memory answer, which needs no time model, and what to collect;
   // no model is fitted (or cached) for it.
   if (const std::string why = known < 0 ? far_size_reason(req.shape.file_bytes, min_bytes, max_bytes) : ""; !why.empty()) {
@@ -154,11 +165,7 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
     r.basis.note = "no time: " + why;
     r.basis.volume_basis = "none";
     r.basis.volume_basis_note = why;
-    r.basis.measured_devices = collected.devices.size();
-    for (const auto& dev : collected.devices) {
-      r.basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
-      r.basis.measured_gpus += dev.device_type == "gpu";
-    }
+    list_measured(collected, r.basis);
     r.basis.collected_pixels = model::common_collect_pixels(db);
     finish_memory_only(r, memory_rows(r.need, catalog, collected, device_limits(db)), why);
     return r;
@@ -206,13 +213,8 @@ PlanResult plan(const store::Database& db, bool cache_writable, const std::vecto
   r.warnings.insert(r.warnings.end(), volume.warnings.begin(), volume.warnings.end());
 
   TimesByKey times;
-  for (std::size_t d = 0; d < collected.devices.size(); ++d) {
-    const auto& dev = collected.devices[d];
-    times[dev.key] = volume.times[d];
-    r.basis.measured.push_back(dev.name + " (" + dev.device_type + ")");
-    r.basis.measured_gpus += dev.device_type == "gpu";
-  }
-  r.basis.measured_devices = collected.devices.size();
+  for (std::size_t d = 0; d < collected.devices.size(); ++d) times[collected.devices[d].key] = volume.times[d];
+  list_measured(collected, r.basis);
 
   const auto gpus = subset(collected, [](const model::Device& d, const model::Workload&) { return d.device_type == "gpu"; });
   const bool use_model = r.basis.measured_gpus >= std::size_t(min_model_gpus);

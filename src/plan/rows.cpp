@@ -20,12 +20,38 @@ std::vector<std::string> workload_extrapolation(const RowContext& c, double min_
   const double b = c.request.shape.file_bytes;
   const double factor = size_extrapolation(b, min_bytes, max_bytes);
   if (!(factor > 1)) return {};
-  if (c.extrapolation_measured)
-    return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
-            format_size(max_bytes) + " (x" + format_factor(factor) + "; interval: the measured error of extrapolating that far)"};
+  const std::string interval = c.extrapolation_measured ? "interval: the measured error of extrapolating that far"
+                                                        : "interval widened x" + format_factor(std::cbrt(factor)) + " each side";
   return {"volume size " + format_size(b) + " outside the collected " + format_size(min_bytes) + " to " +
-          format_size(max_bytes) + " (x" + format_factor(factor) + "; interval widened x" + format_factor(std::cbrt(factor)) +
-          " each side)"};
+          format_size(max_bytes) + " (x" + format_factor(factor) + "; " + interval + ")"};
+}
+
+// A catalog GPU's row before any time: what it is, its price and whether the volume fits it.
+PlanRow catalog_row(const CatalogGpu& gpu, const MemoryNeed& need) {
+  PlanRow row;
+  row.name = gpu.name, row.vendor = gpu.vendor, row.architecture = gpu.architecture, row.source = "catalog";
+  row.vram_gb = gpu.vram_gb;
+  row.price_usd = gpu.price_usd;
+  row.memory = check_memory(need, gpu.vram_gb * 1e9, std::nullopt);
+  return row;
+}
+
+// A measured device's row before any time; its memory and price where the database has its limits.
+PlanRow measured_row(const model::Device& dev, const DeviceLimits* limits, const MemoryNeed& need) {
+  PlanRow row;
+  row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
+  row.device_type = dev.device_type, row.source = "measured";
+  if (limits) {
+    row.vram_gb = limits->global_mem_bytes / 1e9;
+    row.price_usd = limits->price_usd;
+    row.memory = check_memory(need, limits->global_mem_bytes, limits->max_alloc_bytes);
+  }
+  return row;
+}
+
+const DeviceLimits* limits_of(const std::map<std::string, DeviceLimits>& limits, const std::string& key) {
+  const auto it = limits.find(key);
+  return it == limits.end() ? nullptr : &it->second;
 }
 
 // `size_factor`: how far the volume step extrapolated for this row (1: within the collected sizes).
@@ -75,11 +101,7 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
 
   std::vector<PlanRow> rows;
   for (const auto& gpu : catalog) {
-    PlanRow row;
-    row.name = gpu.name, row.vendor = gpu.vendor, row.architecture = gpu.architecture, row.source = "catalog";
-    row.vram_gb = gpu.vram_gb;
-    row.price_usd = gpu.price_usd;
-    row.memory = check_memory(c.need, gpu.vram_gb * 1e9, std::nullopt);
+    PlanRow row = catalog_row(gpu, c.need);
     const GpuPrediction p = c.stage.predict(gpu);
     row.model = model;
     row.detail = p.detail;
@@ -100,15 +122,7 @@ std::vector<PlanRow> measured_rows(const RowContext& c) {
     const auto& dev = c.collected.devices[d];
     const DeviceTime& t = c.volume.times[d];
     if (!(t.ms > 0)) continue;
-    PlanRow row;
-    row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
-    row.device_type = dev.device_type, row.source = "measured";
-    const auto limits = c.limits.find(dev.key);
-    if (limits != c.limits.end()) {
-      row.vram_gb = limits->second.global_mem_bytes / 1e9;
-      row.price_usd = limits->second.price_usd;
-      row.memory = check_memory(c.need, limits->second.global_mem_bytes, limits->second.max_alloc_bytes);
-    }
+    PlanRow row = measured_row(dev, limits_of(c.limits, dev.key), c.need);
     row.model = t.measured ? "measured" : t.how.rfind("cube-root", 0) == 0 ? "cube-root rule" : c.volume.model;
     row.detail = t.how;
     if (t.fitted) row.extrapolation = workload_extrapolation(c, t.min_bytes, t.max_bytes);
@@ -174,25 +188,14 @@ std::vector<PlanRow> memory_rows(const MemoryNeed& need, const std::vector<Catal
     row.detail = "memory only: no time model reaches this volume";
   };
   for (const auto& gpu : catalog) {
-    PlanRow row;
-    row.name = gpu.name, row.vendor = gpu.vendor, row.architecture = gpu.architecture, row.source = "catalog";
-    row.vram_gb = gpu.vram_gb;
-    row.price_usd = gpu.price_usd;
-    row.memory = check_memory(need, gpu.vram_gb * 1e9, std::nullopt);
-    memory_only(row);
-    rows.push_back(std::move(row));
+    rows.push_back(catalog_row(gpu, need));
+    memory_only(rows.back());
   }
   for (const auto& dev : collected.devices) {
-    const auto l = limits.find(dev.key);
-    if (l == limits.end()) continue;
-    PlanRow row;
-    row.name = dev.name, row.vendor = dev.vendor, row.architecture = dev.architecture;
-    row.device_type = dev.device_type, row.source = "measured";
-    row.vram_gb = l->second.global_mem_bytes / 1e9;
-    row.price_usd = l->second.price_usd;
-    row.memory = check_memory(need, l->second.global_mem_bytes, l->second.max_alloc_bytes);
-    memory_only(row);
-    rows.push_back(std::move(row));
+    const DeviceLimits* l = limits_of(limits, dev.key);
+    if (!l) continue;  // no memory to state
+    rows.push_back(measured_row(dev, l, need));
+    memory_only(rows.back());
   }
   return rows;
 }

@@ -30,7 +30,7 @@ struct PathChoice {
   int packet = 0;
   VolumePath path = VolumePath::Plain;
   std::string how;  // "probe", "requested" or "default"
-  std::string probe_volume;  // what the probe rendered when not the volume itself ("central 512x512x512 crop ...")
+  std::string probe_volume;  // what the probe rendered when not the volume itself ("central 256x256x256 crop ...")
   std::vector<PathCandidate> candidates;
   nlohmann::json to_json() const;
 };

@@ -6,29 +6,11 @@
 #include "build_info.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
-#include "core/stats.hpp"
 #include "core/util.hpp"
 #include "model/model.hpp"
 #include "report/report.hpp"
 
 namespace volperf::report {
-
-ExtrapolationBin summarize(const std::vector<model::ExtrapolationError>& errors, double low, double high) {
-  ExtrapolationBin b;
-  b.low = low, b.high = high;
-  std::vector<double> rel, logs;
-  std::size_t inside = 0;
-  for (const auto& e : errors) {
-    if (!(e.ratio > low && e.ratio <= high)) continue;
-    ++b.errors;
-    rel.push_back(e.rel_error);
-    logs.push_back(std::log(e.measured_ms / e.predicted_ms));
-    if (std::isfinite(e.low_ms)) ++b.with_interval, inside += e.measured_ms >= e.low_ms && e.measured_ms <= e.high_ms;
-  }
-  if (!rel.empty()) b.median_rel_error = stats::median(rel), b.median_log_error = stats::median(logs);
-  if (b.with_interval) b.coverage_80 = double(inside) / double(b.with_interval);
-  return b;
-}
 
 ExtrapolationReport build_extrapolation(const model::Dataset& data, const std::string& model_name, double train_max_bytes) {
   if (!model::make_model(model_name)->handles(model::Scheme::UnseenVolume))
@@ -40,16 +22,16 @@ ExtrapolationReport build_extrapolation(const model::Dataset& data, const std::s
   r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
   r.validation = model::leave_larger_out(model_name, data);
   const double edges[] = {1, 2, 8, 64, 512, INFINITY};
-  for (int i = 0; i + 1 < 6; ++i) r.bins.push_back(summarize(r.validation.errors, edges[i], edges[i + 1]));
+  for (int i = 0; i + 1 < 6; ++i) r.bins.push_back(model::summarize(r.validation.errors, edges[i], edges[i + 1]));
   r.train_max_bytes = train_max_bytes;
   r.largest = model::fit_below(model_name, data, train_max_bytes);
-  r.largest_summary = summarize(r.largest.errors, 1, INFINITY);
+  r.largest_summary = model::summarize(r.largest.errors);
   return r;
 }
 
 namespace {
 
-nlohmann::json bin_json(const ExtrapolationBin& b) {
+nlohmann::json bin_json(const model::ExtrapolationSummary& b) {
   return {{"ratio_above", b.low}, {"ratio_to", json_number(b.high)}, {"errors", b.errors}, {"with_interval", b.with_interval},
           {"median_rel_error", json_number(b.median_rel_error)}, {"median_log_error", json_number(b.median_log_error)},
           {"coverage_80", json_number(b.coverage_80)}};
@@ -106,10 +88,9 @@ std::string to_markdown(const ExtrapolationReport& r) {
        ".\n\n| volume | device | ratio | measured ms | predicted ms | rel. error | in 80 % |\n|---|---|---|---|---|---|---|\n";
   for (const auto& e : r.largest.errors) {
     const auto& o = r.data->rows[e.row];
-    const bool in = std::isfinite(e.low_ms) && e.measured_ms >= e.low_ms && e.measured_ms <= e.high_ms;
     s += "| " + r.data->workloads[std::size_t(o.workload)].name + " | " + r.data->devices[std::size_t(o.device)].name + " | x" +
          ratio_text(e.ratio) + " | " + fixed(e.measured_ms, 3) + " | " + fixed(e.predicted_ms, 3) + " | " + percent(e.rel_error) +
-         " | " + (std::isfinite(e.low_ms) ? (in ? "yes" : "no") : "-") + " |\n";
+         " | " + (e.has_interval() ? (e.inside_interval() ? "yes" : "no") : "-") + " |\n";
   }
   return s;
 }

@@ -221,8 +221,6 @@ SlabReader::SlabReader(const Header& h, std::uint64_t slab_bytes)
 
 SlabReader::~SlabReader() = default;
 
-void SlabReader::read_source(std::uint8_t* out, std::uint64_t bytes) { source_->read(out, bytes); }
-
 // The first pass over float data: its range, which maps it to uint16, and the check that every value is finite.
 void SlabReader::float_range() {
   std::uint64_t disk = 0;
@@ -238,9 +236,8 @@ void SlabReader::float_range() {
       const float f = float_at(bytes.data(), i, swap);
       if (!std::isfinite(f)) {
         const std::string what = std::isnan(f) ? "NaN" : f > 0 ? "Inf" : "-Inf";
-        const std::string in = header_.data_path == header_.header_path ? "" : " in " + header_.data_path;
-        fail_input(header_.header_path,
-                   "float data" + in + " holds " + what + " at voxel " + voxel_position(header_, row * row_values + i));
+        fail_input(header_.header_path, "float data" + data_clause(header_) + " holds " + what + " at voxel " +
+                                            voxel_position(header_, row * row_values + i));
       }
       lo = std::min(lo, f);
       hi = std::max(hi, f);
@@ -271,7 +268,7 @@ bool SlabReader::next(Slab& s, void* into) {
       values8_.resize(std::uint64_t(rows_per_slab_) * header_.dims[0]);
       out = values8_.data();
     }
-    read_source(out, n);
+    source_->read(out, n);
     detail::widen_range(out, n, seen_min_, seen_max_);
     s.data8 = out;
   } else {
@@ -281,13 +278,13 @@ bool SlabReader::next(Slab& s, void* into) {
       out = values16_.data();
     }
     if (header_.type == ValueType::UInt16) {
-      read_source(reinterpret_cast<std::uint8_t*>(out), n * 2);
+      source_->read(reinterpret_cast<std::uint8_t*>(out), n * 2);
       if (header_.big_endian != host_big_endian)
         for (std::uint64_t i = 0; i < n; ++i) out[i] = std::uint16_t((out[i] >> 8) | (out[i] << 8));
       detail::widen_range(out, n, seen_min_, seen_max_);
     } else {
       bytes_.resize(std::uint64_t(rows_per_slab_) * header_.dims[0] * 4);
-      read_source(bytes_.data(), n * 4);
+      source_->read(bytes_.data(), n * 4);
       const bool swap = header_.big_endian != host_big_endian;
       for (std::uint64_t i = 0; i < n; ++i)
         out[i] = std::uint16_t(std::lround((double(float_at(bytes_.data(), i, swap)) - float_lo_) * float_scale_));

@@ -59,7 +59,6 @@ class SlabReader {
   class Source;  // raw or gzip bytes (slabs.cpp)
 
  private:
-  void read_source(std::uint8_t* out, std::uint64_t bytes);
   void float_range();
 
   Header header_;
