@@ -34,6 +34,11 @@ BrickSummaryBuilder::BrickSummaryBuilder(const std::array<std::uint32_t, 3>& dim
   s_.histograms.assign(g.count() * brick_histogram_bins, 0);
   s_.voxels.assign(g.count(), 0);
   stride_ = std::uint64_t(dims[0]) * dims[1] * dims[2] > (std::uint64_t(1) << 22) ? 2 : 1;
+  // Bins are 16-bit: a brick counts B voxels of each of at most ceil(B / stride)^2 rows, so bricks of more
+  // than 40 voxels a side count rows and slices further apart, until that fits.
+  const std::uint64_t B = std::uint64_t(brick_size);
+  while (B * ((B + stride_ - 1) / stride_) * ((B + stride_ - 1) / stride_) > std::numeric_limits<std::uint16_t>::max())
+    ++stride_;
   // Histogram bin of every stored value, as int(normalised value x bins): a table lookup per voxel instead of
   // a float multiply.
   const double max_value = storage == volume::ValueType::UInt8 ? 255.0 : 65535.0;

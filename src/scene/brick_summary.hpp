@@ -29,7 +29,8 @@ struct BrickSummary {
   // brick_histogram_bins counts per brick of the voxels that partition the volume into bricks (no apron;
   // the last brick along an axis takes the rest). Above 2^22 voxels only every other row and slice is
   // counted (a quarter of the voxels, still >= 1024 per full brick of 16), which estimates the opacity
-  // as well at a quarter of the cost.
+  // as well at a quarter of the cost; bricks of more than 40 voxels a side count rows and slices further
+  // apart, so a brick's counts fit its 16-bit bins (at most 65535 counted voxels).
   std::vector<std::uint16_t> histograms;
   std::vector<std::uint32_t> voxels;  // the counted voxels per brick (its histogram's total)
 

@@ -11,7 +11,8 @@
 namespace volperf::scene {
 
 // Bump when the bytes' layout, or what a summary holds, changes: older entries are then not read.
-inline constexpr int brick_summary_format = 1;
+// 2: bricks of more than 40 voxels a side no longer wrap their 16-bit histogram bins (1 did).
+inline constexpr int brick_summary_format = 2;
 
 std::string pack(const BrickSummary& summary);
 // Throws std::invalid_argument for bytes that are not a packed summary of this format (a damaged entry).

@@ -150,3 +150,23 @@ TEST_CASE("a damaged packed summary is refused, not read", "[volume][stream]") {
   CHECK_THROWS_AS(scene::unpack_brick_summary(bytes), std::invalid_argument);
   CHECK_THROWS_AS(scene::unpack_brick_summary(""), std::invalid_argument);
 }
+
+TEST_CASE("a brick's histogram counts every counted voxel, on bricks of up to 256 voxels a side", "[volume][stream]") {
+  // Bins are 16-bit: a brick of 64^3 voxels (262144) all of one value must not wrap its bin. Rows and slices
+  // are sampled far enough apart that each brick's counted voxels fit, and the histogram still sums to them.
+  for (const int brick : {16, 40, 41, 64, 256}) {
+    INFO("brick size " << brick);
+    const volume::Volume v = volume::generate("sphere", {128, 128, 128}, 1);
+    const scene::BrickSummary s = scene::summarize_bricks(v, brick);
+    for (std::size_t b = 0; b < s.grid.count(); ++b) {
+      std::uint64_t sum = 0;
+      for (int k = 0; k < scene::brick_histogram_bins; ++k) sum += s.histograms[b * scene::brick_histogram_bins + k];
+      REQUIRE(s.voxels[b] > 0);
+      REQUIRE(s.voxels[b] <= 65535);
+      REQUIRE(sum == s.voxels[b]);
+    }
+  }
+  // Bricks of at most 40 voxels a side keep every row and slice below 2^22 voxels (4^3 bricks of 32 here).
+  const scene::BrickSummary s32 = scene::summarize_bricks(volume::generate("sphere", {128, 128, 128}, 1), 32);
+  CHECK(s32.voxels[0] == 32u * 32 * 32);
+}
