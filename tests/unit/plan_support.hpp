@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "store/database.hpp"
+#include "support.hpp"
 
 namespace volperf::test {
 
@@ -95,5 +96,22 @@ inline std::string catalog_csv(const std::vector<CatalogEntry>& entries) {
   }
   return s;
 }
+
+// The fixture most [plan] CLI tests share: a CPU (PoCL, device 0) and a GPU collected at 256x256 over
+// `volumes` with times ms(device, volume), and a catalog of two GPUs (Test A: 300 GB/s, 8 GB, USD 300;
+// Test B: 600 GB/s, 16 GB, USD 500).
+struct CpuGpuCollection {
+  TempDir dir;
+  std::string db, catalog = dir.file("catalog.csv");
+  CpuGpuCollection(const std::vector<FakeVolume>& volumes,
+                   const std::function<double(std::size_t device, std::size_t volume)>& ms,
+                   const std::string& db_name = "v.sqlite")
+      : db(dir.file(db_name)) {
+    auto d = store::Database::open(db);
+    insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
+                      volumes, ms, 256, 256);
+    write_file(catalog, catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
+  }
+};
 
 }  // namespace volperf::test

@@ -17,16 +17,10 @@ using Json = nlohmann::json;
 
 namespace {
 
-struct Collected {
-  test::TempDir dir;
-  std::string db = dir.file("v.sqlite"), catalog = dir.file("catalog.csv");
-  Collected() {
-    auto d = store::Database::open(db);
-    test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
-                            {{"v32", "", 32, 32, 32}, {"v48", "", 48, 48, 48}, {"v64", "", 64, 64, 64}},
-                            [](std::size_t dev, std::size_t v) { return (1.0 + double(v)) * (dev == 0 ? 10 : 1); }, 256, 256);
-    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
-  }
+struct Collected : test::CpuGpuCollection {
+  Collected()
+      : CpuGpuCollection({{"v32", "", 32, 32, 32}, {"v48", "", 48, 48, 48}, {"v64", "", 64, 64, 64}},
+                         [](std::size_t dev, std::size_t v) { return (1.0 + double(v)) * (dev == 0 ? 10 : 1); }) {}
   Json plan(const std::string& volume) const {
     const auto r = test::run_volperf("--db " + db + " --json plan --volume " + volume + " --fps 30 --catalog " + catalog);
     INFO(r.err);

@@ -23,16 +23,10 @@ namespace {
 
 // The issue's case: three small collected volumes whose times fall as the size grows (noise, content),
 // so a size fit has a negative slope; a CPU and a GPU, at 256x256.
-struct FallingTimes {
-  test::TempDir dir;
-  std::string db = dir.file("v.sqlite"), catalog = dir.file("catalog.csv");
-  FallingTimes() {
-    auto d = store::Database::open(db);
-    test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
-                            {{"v32", "", 32, 32, 32}, {"v48", "", 48, 48, 48}, {"v64", "", 64, 64, 64}},
-                            [](std::size_t dev, std::size_t v) { return (3.0 - double(v)) * (dev == 0 ? 10 : 1); }, 256, 256);
-    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
-  }
+struct FallingTimes : test::CpuGpuCollection {
+  FallingTimes()
+      : CpuGpuCollection({{"v32", "", 32, 32, 32}, {"v48", "", 48, 48, 48}, {"v64", "", 64, 64, 64}},
+                         [](std::size_t dev, std::size_t v) { return (3.0 - double(v)) * (dev == 0 ? 10 : 1); }) {}
 };
 
 model::Workload requested(double bytes) {
@@ -192,20 +186,18 @@ TEST_CASE("a measured row is 'measured' only at the collected image size, and sc
 namespace {
 
 // A size ladder: five sizes 8x apart in bytes (16^3 to 256^3), times growing as a + b x bytes with a ripple.
-struct Ladder {
-  test::TempDir dir;
-  std::string db = dir.file("ladder.sqlite"), catalog = dir.file("catalog.csv");
-  Ladder() {
-    auto d = store::Database::open(db);
-    std::vector<test::FakeVolume> rungs;
-    for (int e : {16, 32, 64, 128, 256}) rungs.push_back({"rung" + std::to_string(e), "", e, e, e});
-    test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
-                            rungs, [&](std::size_t dev, std::size_t v) {
-                              const double bytes = rungs[v].file_bytes();
-                              return (0.5 + bytes / 2e6) * (dev == 0 ? 10 : 1) * (1 + 0.04 * std::sin(3.0 * v + dev));
-                            }, 256, 256);
-    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
-  }
+std::vector<test::FakeVolume> ladder_rungs() {
+  std::vector<test::FakeVolume> rungs;
+  for (int e : {16, 32, 64, 128, 256}) rungs.push_back({"rung" + std::to_string(e), "", e, e, e});
+  return rungs;
+}
+
+struct Ladder : test::CpuGpuCollection {
+  Ladder()
+      : CpuGpuCollection(ladder_rungs(), [rungs = ladder_rungs()](std::size_t dev, std::size_t v) {
+          const double bytes = rungs[v].file_bytes();
+          return (0.5 + bytes / 2e6) * (dev == 0 ? 10 : 1) * (1 + 0.04 * std::sin(3.0 * v + dev));
+        }, "ladder.sqlite") {}
 };
 
 }  // namespace

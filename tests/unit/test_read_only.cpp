@@ -76,25 +76,36 @@ void populate(const std::string& db) {
                           [](std::size_t, std::size_t v) { return v == 0 ? 40.0 : 100.0; }, 256, 256);
 }
 
+// A populated database in a folder nobody may write once lock() is called, and a one-GPU catalog in `out`,
+// where the commands write their reports (writable by the unprivileged user).
+struct ReadOnlyFolder {
+  test::TempDir dir, out;
+  std::string folder = dir.file("ro"), db = folder + "/v.sqlite", catalog = out.file("catalog.csv");
+  ReadOnlyFolder() {
+    fs::create_directories(folder);
+    populate(db);
+    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
+  }
+  void lock() const {
+    fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                                fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(out.path(), fs::perms::all);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("read-only commands work on a database in a read-only folder and leave it as it was", "[.][readonly]") {
-  test::TempDir dir, out;
-  const std::string folder = dir.file("ro"), db = folder + "/v.sqlite";
-  fs::create_directories(folder);
-  populate(db);
-  const std::string catalog = out.file("catalog.csv");
-  test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
-  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
-                              fs::perms::others_read | fs::perms::others_exec);
-  fs::permissions(out.path(), fs::perms::all);  // the report goes here, writable by the unprivileged user
+  ReadOnlyFolder ro;
+  const std::string &folder = ro.folder, &db = ro.db, &catalog = ro.catalog;
+  ro.lock();
   const std::string prefix = unprivileged_prefix(folder);
   const std::string bytes = test::read_file(db);
   const auto files = listing(folder);
 
   for (const std::string& args : std::vector<std::string>{"db info", "--json db check", "volumes list", "export --what averages",
                                   "export --what devices --format json", "-v plan --file-size 100000 --fps 30 --catalog " + catalog,
-                                  "report summary --format md --out " + out.file("reports")}) {
+                                  "report summary --format md --out " + ro.out.file("reports")}) {
     INFO(args);
     const auto r = run_volperf_shell("--db " + db + " " + args, "", prefix);
     INFO(r.err);
@@ -113,17 +124,11 @@ TEST_CASE("read-only commands work on a database in a read-only folder and leave
 }
 
 TEST_CASE("plan --volume on a database it may not write reads the file each time and stores nothing", "[.][readonly]") {
-  test::TempDir dir, out;
-  const std::string folder = dir.file("ro"), db = folder + "/v.sqlite";
-  fs::create_directories(folder);
-  populate(db);
-  const std::string catalog = out.file("catalog.csv");
-  test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}}));
-  const auto set = volume::write_volume_set(volume::generate("phantom", {40, 40, 40}, 2), out.path().string(), "p");
+  ReadOnlyFolder ro;
+  const std::string &folder = ro.folder, &db = ro.db, &catalog = ro.catalog;
+  const auto set = volume::write_volume_set(volume::generate("phantom", {40, 40, 40}, 2), ro.out.path().string(), "p");
   for (const auto& f : {catalog, set.nhdr, set.raw, set.dat}) fs::permissions(f, fs::perms::owner_all | fs::perms::others_read);
-  fs::permissions(out.path(), fs::perms::all);
-  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
-                              fs::perms::others_read | fs::perms::others_exec);
+  ro.lock();
   const std::string prefix = unprivileged_prefix(folder);
   const std::string bytes = test::read_file(db);
   const auto files = listing(folder);

@@ -17,16 +17,10 @@ using test::run_volperf_shell;
 namespace {
 
 // A small collected database (two devices, two volumes) and a catalog: enough for export, plan and report.
-struct Collected {
-  test::TempDir dir;
-  std::string db = dir.file("v.sqlite"), catalog = dir.file("catalog.csv");
-  Collected() {
-    auto d = store::Database::open(db);
-    test::insert_collection(d, {{"pocl-cpu", "AuthenticAMD", "cpu", 30.0, 32, 3000, 24e9}, {"gpu-a", "NVIDIA Corporation", "gpu", 300.0}},
-                            {{"small", "", 32, 32, 32}, {"big", "", 64, 64, 64}},
-                            [](std::size_t dev, std::size_t v) { return (v == 0 ? 40.0 : 100.0) / (dev + 1); }, 256, 256);
-    test::write_file(catalog, test::catalog_csv({{"NVIDIA", "Test A", 300, 8, 300}, {"AMD", "Test B", 600, 16, 500}}));
-  }
+struct Collected : test::CpuGpuCollection {
+  Collected()
+      : CpuGpuCollection({{"small", "", 32, 32, 32}, {"big", "", 64, 64, 64}},
+                         [](std::size_t dev, std::size_t v) { return (v == 0 ? 40.0 : 100.0) / (dev + 1); }) {}
 };
 
 // Exit 1, one error line naming `file` and the cause, and nothing claimed on stdout.
