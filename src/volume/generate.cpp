@@ -71,7 +71,7 @@ class RowFractal {
   // `coordinate` of the voxel index.
   RowFractal(std::array<std::uint32_t, 3> dims, double (*coordinate)(std::uint32_t, std::uint32_t), double scale,
              std::array<double, 3> offset, std::uint64_t seed, int octaves)
-      : dims_(dims), coordinate_(coordinate), scale_(scale), offset_(offset), seed_(seed), octaves_(octaves) {
+      : dims_(dims), coordinate_(coordinate), scale_(scale), offset_(offset) {
     double weight = 1, f = 1;
     for (int o = 0; o < octaves; ++o) {
       Octave oc;
@@ -146,8 +146,6 @@ class RowFractal {
   double (*coordinate_)(std::uint32_t, std::uint32_t);
   double scale_;
   std::array<double, 3> offset_;
-  std::uint64_t seed_;
-  int octaves_;
   double total_ = 0;
   std::vector<Octave> octaves_data_;
 };
@@ -346,30 +344,23 @@ const std::vector<std::string>& generator_kinds() {
 
 double sphere_radius_voxels(std::array<std::uint32_t, 3> d) { return 0.4 * std::min({d[0], d[1], d[2]}); }
 
-double marschner_lobb(double x, double y, double z) {
-  constexpr double f_m = 6, alpha = 0.25, pi = std::numbers::pi;
-  const double r = std::sqrt(x * x + y * y);
-  const double rho_r = std::cos(2 * pi * f_m * std::cos(pi * r / 2));
-  return (1 - std::sin(pi * z / 2) + alpha * (1 + rho_r)) / (2 * (1 + alpha));
-}
-
 Volume generate(const std::string& kind, std::array<std::uint32_t, 3> d, std::uint64_t seed, ValueType type) {
   check_request(kind, d, type);
   Volume v = descriptor_of(kind, d, seed, type);
   const auto field = make_field(kind, d, seed);
   const std::uint64_t rows = std::uint64_t(d[1]) * d[2];
   const unsigned threads = v.voxel_count() >= (1u << 18) ? cores() : 1;
+  std::uint64_t lo = ~std::uint64_t(0), hi = 0;
   if (type == ValueType::UInt8) {
     v.data8.resize(v.voxel_count());
     fill_rows(*field, d, 0, rows, v.data8.data(), threads);
-    const auto [lo, hi] = std::minmax_element(v.data8.begin(), v.data8.end());
-    v.value_min = *lo, v.value_max = *hi;
+    detail::widen_range(v.data8.data(), v.voxel_count(), lo, hi);
   } else {
     v.data16.resize(v.voxel_count());
     fill_rows(*field, d, 0, rows, v.data16.data(), threads);
-    const auto [lo, hi] = std::minmax_element(v.data16.begin(), v.data16.end());
-    v.value_min = *lo, v.value_max = *hi;
+    detail::widen_range(v.data16.data(), v.voxel_count(), lo, hi);
   }
+  v.value_min = double(lo), v.value_max = double(hi);
   return v;
 }
 

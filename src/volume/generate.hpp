@@ -40,7 +40,4 @@ GeneratedFiles write_generated(const std::string& kind, std::array<std::uint32_t
 // within this radius of (nx / 2, ny / 2, nz / 2).
 double sphere_radius_voxels(std::array<std::uint32_t, 3> dims);
 
-// The Marschner-Lobb function at (x, y, z) in [-1, 1]^3, in [0, 1].
-double marschner_lobb(double x, double y, double z);
-
 }  // namespace volperf::volume
