@@ -56,6 +56,17 @@ add_custom_command(OUTPUT ${VOLPERF_RESOURCES_CPP}
   DEPENDS ${VOLPERF_RESOURCES} ${CMAKE_SOURCE_DIR}/cmake/EmbedResources.cmake
   COMMENT "Embedding kernels, schema migrations and the GPU catalog" VERBATIM)
 
+# The libFuzzer build (tests/fuzz/fuzz.sh configures it with clang in build/fuzz): every module with
+# AddressSanitizer, UndefinedBehaviorSanitizer (any report aborts) and libFuzzer's coverage instrumentation.
+option(VOLPERF_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
+if(VOLPERF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOLPERF_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # One static library per module, linked along exactly the arrows of the module map (docs/architecture.md).
 # A module's include path holds only its own folder and those of the modules it links (each under
 # build/module_include/<module>/<module>, a link to src/<module>), so `#include "device/x.hpp"` from a module
@@ -149,3 +160,6 @@ include(cmake/ScriptTests.cmake)
 
 # Installation and the collector kit (`cmake --build build --target package`).
 include(cmake/Packaging.cmake)
+if(VOLPERF_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -40,3 +40,19 @@ foreach(group packet16 packet8 scalar split bench)
            $<TARGET_FILE:volperf> ${group})
   set_tests_properties(oclgrind.${group} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS oclgrind)
 endforeach()
+
+# The parsers of outside input under libFuzzer with AddressSanitizer and UBSan (tests/fuzz/README.md): one
+# clang build in build/fuzz (fixture), then every harness replays its past findings and fuzzes for
+# VOLPERF_FUZZ_SECONDS from its seeds. Exit 77 without clang or libFuzzer = skipped, never passed.
+set(VOLPERF_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz.* test fuzzes its parser")
+set(VOLPERF_FUZZERS qvis nrrd raw_options import transfer_function catalog json brick_summary)
+add_test(NAME fuzz.build COMMAND ${BASH_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.sh build
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP volperf_fuzz SKIP_RETURN_CODE 77 TIMEOUT 900
+  LABELS fuzz RUN_SERIAL ON)
+foreach(name IN LISTS VOLPERF_FUZZERS)
+  add_test(NAME fuzz.${name} COMMAND ${BASH_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.sh run
+           ${CMAKE_BINARY_DIR}/fuzz ${name} ${VOLPERF_FUZZ_SECONDS})
+  set_tests_properties(fuzz.${name} PROPERTIES FIXTURES_REQUIRED volperf_fuzz SKIP_RETURN_CODE 77 TIMEOUT 300
+    LABELS fuzz)
+endforeach()

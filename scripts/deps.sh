@@ -6,9 +6,10 @@ nlohmann-json3-dev catch2 ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers
 zlib1g-dev libpng-dev libcsv-dev dpkg-dev file"
 
 # Only the tests use these (the HTML report is opened in headless Chromium; the fleet test starts a real
-# single-node Slurm with munge; the kernels run under the Oclgrind simulator); setup does not need them and the test that needs one skips, saying why,
+# single-node Slurm with munge; the kernels run under the Oclgrind simulator; clang and its runtime build the
+# libFuzzer harnesses); setup does not need them and the test that needs one skips, saying why,
 # when it is missing.
-VOLPERF_TEST_PACKAGES="chromium slurm-wlm munge oclgrind"
+VOLPERF_TEST_PACKAGES="chromium slurm-wlm munge oclgrind clang libclang-rt-14-dev"
 
 volperf_missing_packages() {
   local missing="" p

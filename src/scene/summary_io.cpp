@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "volume/io.hpp"
+
 namespace volperf::scene {
 namespace {
 
@@ -34,6 +36,8 @@ class Reader {
   std::vector<T> get_array(std::uint64_t expected) {
     const auto n = get<std::uint64_t>();
     if (n != expected) throw std::invalid_argument("brick summary: array of " + std::to_string(n) + " values, expected " + std::to_string(expected));
+    // Checked before allocating: a damaged count must not allocate what the bytes cannot fill.
+    if ((bytes_.size() - at_) / sizeof(T) < n) throw std::invalid_argument("brick summary: truncated");
     std::vector<T> values(n);
     take(values.data(), n * sizeof(T));
     return values;
@@ -79,7 +83,11 @@ BrickSummary unpack_brick_summary(const std::string& bytes) {
   std::uint64_t raw_size = 0;
   if (bytes.size() < sizeof raw_size) throw std::invalid_argument("brick summary: truncated");
   std::memcpy(&raw_size, bytes.data(), sizeof raw_size);
-  if (raw_size > (std::uint64_t(1) << 34)) throw std::invalid_argument("brick summary: implausible size");
+  // zlib's deflate packs at most 1032 bytes into one, so a size claimed beyond that of the bytes given is
+  // damage (found by tests/fuzz: a few bytes asked for a 2.5 GB buffer).
+  const std::uint64_t packed = bytes.size() - sizeof raw_size;
+  if (raw_size > (std::uint64_t(1) << 34) || raw_size > packed * 1032 + 64)
+    throw std::invalid_argument("brick summary: implausible size");
   std::string raw(raw_size, '\0');
   uLongf size = uLongf(raw_size);
   if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &size, reinterpret_cast<const Bytef*>(bytes.data() + sizeof raw_size),
@@ -91,6 +99,8 @@ BrickSummary unpack_brick_summary(const std::string& bytes) {
   if (std::memcmp(m, magic, sizeof magic) != 0) throw std::invalid_argument("brick summary: not a packed summary");
   BrickSummary s;
   for (auto& d : s.dims) d = r.get<std::uint32_t>();
+  for (auto d : s.dims)
+    if (d == 0 || d > volume::max_dimension) throw std::invalid_argument("brick summary: dimensions");
   for (auto& d : s.spacing) d = r.get<double>();
   const auto bits = r.get<std::uint32_t>();
   if (bits != 8 && bits != 16) throw std::invalid_argument("brick summary: storage of " + std::to_string(bits) + " bits");

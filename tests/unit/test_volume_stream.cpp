@@ -2,6 +2,7 @@
 // whole: statistics, content hash, value range, brick summary and work estimate must be equal, exactly, for
 // every slab size, on the shipped volumes and on the encodings and types the readers take.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -149,6 +150,23 @@ TEST_CASE("a damaged packed summary is refused, not read", "[volume][stream]") {
   bytes[bytes.size() / 2] ^= 0x5a;
   CHECK_THROWS_AS(scene::unpack_brick_summary(bytes), std::invalid_argument);
   CHECK_THROWS_AS(scene::unpack_brick_summary(""), std::invalid_argument);
+}
+
+// Found by tests/fuzz (fuzz_brick_summary): a damaged entry's claimed size allocated 2.5 GB before zlib could
+// say the bytes were damaged. Claimed sizes beyond deflate's 1032:1 are now rejected before any allocation.
+TEST_CASE("a packed brick summary whose claimed size its bytes cannot hold is rejected before allocating", "[volume][stream][fuzz]") {
+  std::ifstream in(std::string(VOLPERF_SOURCE_DIR) + "/tests/fuzz/regressions/brick_summary/oom-claimed-size",
+                   std::ios::binary);
+  const std::string found((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(found.size() > 8);
+  std::uint64_t claimed = 0;
+  std::memcpy(&claimed, found.data(), sizeof claimed);
+  CHECK(claimed > (std::uint64_t(1) << 31));
+  CHECK_THROWS_WITH(scene::unpack_brick_summary(found), Catch::Contains("implausible size"));
+  // A genuine summary's claimed size is within the bound: the check cannot reject what pack writes.
+  // (mostly empty bricks, whose histograms compress the most).
+  const std::string packed = scene::pack(scene::summarize_bricks(volume::generate("sphere", {96, 96, 96}, 1), 8));
+  CHECK_NOTHROW(scene::unpack_brick_summary(packed));
 }
 
 TEST_CASE("a brick's histogram counts every counted voxel, on bricks of up to 256 voxels a side", "[volume][stream]") {
