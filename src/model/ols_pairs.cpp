@@ -94,7 +94,9 @@ const PairLoo::Group* PairLoo::find(int id) const {
 }
 
 bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const {
-  if (index_of(inner) < 0 || outer == inner || rank_ > max_rank) return false;
+  // The rank bounds only the r x r systems of groups of several rows: single rows' systems are 2 x 2 at
+  // any rank (a 50-level architecture term is rank 50 or more).
+  if (index_of(inner) < 0 || outer == inner || (!single_rows_ && rank_ > max_rank)) return false;
   if (single_rows_) {
     const Index i = single_row_[std::size_t(index_of(inner))];
     const int o = index_of(outer);
@@ -108,7 +110,7 @@ bool PairLoo::predict(int outer, int inner, Eigen::VectorXd& predictions) const 
 }
 
 bool PairLoo::predict_all(int outer, Eigen::VectorXd& predictions) const {
-  if (rank_ > max_rank) return false;
+  if (!single_rows_ && rank_ > max_rank) return false;
   if (single_rows_) {
     const int k = index_of(outer);
     if (k < 0) {

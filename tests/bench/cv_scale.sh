@@ -8,6 +8,8 @@
 # /tmp/volperf-bench.lock.
 #   tests/bench/cv_scale.sh COUNTS TIMEOUT_S VOLPERF...
 # e.g. ROUNDS=2 MODELS="nearest-gpu all" tests/bench/cv_scale.sh "25 50 100 200 400" 120 /tmp/old build/volperf
+# SHAPES="base archs1 archs50 missing unbalanced repeated ties" (default base) repeats every count on each of
+# the generator's data shapes (synthetic_fleet.py --shape), so no fast path holds on one shape only.
 # Prints one line per (data, scheme, model): per binary the wall seconds of each round (">T": no finish)
 # and, in brackets, the CPU seconds (user + system) of the last; then the growth table: per scheme,
 # model and binary the median wall (CPU) seconds at each device count and the exponent of the last
@@ -68,13 +70,17 @@ run_db() {  # label db-stem (one database per binary: each imports with its own 
 
 for b in "${bins[@]}"; do printf '%s: %s\n' "$b" "$("$b" --version)"; done
 printf 'data\tscheme\tmodel'; for b in "${bins[@]}"; do printf '\t%s' "$(basename "$(dirname "$b")")/$(basename "$b")"; done; echo
-for n in $counts; do
-  python3 "$root/tests/bench/synthetic_fleet.py" "$n" "$scratch/fleet$n"
-  for i in "${!bins[@]}"; do
-    "${bins[$i]}" -q --db "$scratch/fleet$n.$i.sqlite" import --source synthetic --devices "$scratch/fleet$n/devices.csv" \
-      --timings "$scratch/fleet$n/timings.csv" >/dev/null
+for shape in ${SHAPES:-base}; do
+  label=$([ "$shape" = base ] && echo synthetic || echo "$shape")
+  for n in $counts; do
+    python3 "$root/tests/bench/synthetic_fleet.py" "$n" "$scratch/fleet$n" --shape "$shape"
+    for i in "${!bins[@]}"; do
+      rm -f "$scratch/fleet$n.$i.sqlite"
+      "${bins[$i]}" -q --db "$scratch/fleet$n.$i.sqlite" import --source synthetic --devices "$scratch/fleet$n/devices.csv" \
+        --timings "$scratch/fleet$n/timings.csv" >/dev/null
+    done
+    run_db "$label-$n" "$scratch/fleet$n"
   done
-  run_db "synthetic-$n" "$scratch/fleet$n"
 done
 if [ -z "${NO_AIWC:-}" ]; then
   for i in "${!bins[@]}"; do
@@ -87,6 +93,20 @@ python3 - "$results" "$counts" "${#bins[@]}" <<'PY'
 import math, statistics, sys
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1])]
 counts, nbins = sys.argv[2].split(), int(sys.argv[3])
+for shape in sorted({r[0].rsplit("-", 1)[0] for r in rows if r[0] != "aiwc"} - {"synthetic"}):
+    # Other shapes: the wall seconds of every (scheme, model) at each count, beside the base shape's.
+    print(f"\nshape {shape}: median wall seconds by device count (base shape in brackets)")
+    print("scheme\tmodel\tbinary\t" + "\t".join(counts))
+    keys = sorted({(r[1], r[2], int(r[3])) for r in rows})
+    for scheme, model, b in keys:
+        cells = []
+        for n in counts:
+            def med(label):
+                ws = [float(r[4]) for r in rows if r[:4] == [label, scheme, model, str(b)] and not r[4].startswith((">", "rc"))]
+                al = [r for r in rows if r[:4] == [label, scheme, model, str(b)]]
+                return f"{statistics.median(ws):.2f}" if ws and len(ws) == len(al) else (al[0][4] if al else "-")
+            cells.append(f"{med(f'{shape}-{n}')} ({med(f'synthetic-{n}')})")
+        print(f"{scheme}\t{model}\t{b}\t" + "\t".join(cells))
 wall, cpu = {}, {}
 for data, scheme, model, b, w, c in rows:
     wall.setdefault((scheme, model, int(b)), {}).setdefault(data, []).append(w)
