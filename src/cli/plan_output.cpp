@@ -120,6 +120,9 @@ nlohmann::json plan_json(const plan::PlanResult& r) {
           {"widest_interval_ratio", json_number(r.widest_span)},
           {"ranked", r.ranked},
           {"cheapest_meeting", r.cheapest_meeting ? nlohmann::json(r.cheapest_meeting->name) : nlohmann::json(nullptr)},
+          {"likely_meeting", q.budget_ms ? nlohmann::json(r.likely_meeting) : nlohmann::json(nullptr)},
+          {"surely_meeting", q.budget_ms ? nlohmann::json(r.surely_meeting) : nlohmann::json(nullptr)},
+          {"cheapest_likely", r.cheapest_likely ? nlohmann::json(r.cheapest_likely->name) : nlohmann::json(nullptr)},
           {"message", r.message},
           {"warnings", r.warnings}};
 }

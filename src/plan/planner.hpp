@@ -143,6 +143,9 @@ struct PlanResult {
   bool memory_only = false;         // no time model reaches the request: rows say only whether it fits
   double widest_span = model::missing;  // the largest high / low among the rows
   std::optional<PlanRow> cheapest_meeting;  // among all ranked rows, also when --top leaves it out
+  // What the answer counts (plan/rows.hpp likely_meets, surely_meets), among all ranked rows.
+  std::size_t likely_meeting = 0, surely_meeting = 0;
+  std::optional<PlanRow> cheapest_likely;
   std::string message;              // the one-line answer
   std::vector<std::string> warnings;
 };

@@ -90,6 +90,17 @@ std::string image_text(double pixels) {
   return buf;
 }
 
+bool likely_meets(const PlanRow& row, const PlanRequest& q) {
+  if (!q.budget_ms || !row.memory.fits || !(row.predicted_ms > 0)) return false;
+  return std::isfinite(row.confidence) ? row.confidence >= 0.5 : row.predicted_ms <= *q.budget_ms;
+}
+
+bool surely_meets(const PlanRow& row, const PlanRequest& q) {
+  if (!q.budget_ms || !row.memory.fits || !(row.predicted_ms > 0)) return false;
+  if (row.high_ms > 0) return row.high_ms <= *q.budget_ms;
+  return row.interval_basis == "measured" && row.predicted_ms <= *q.budget_ms;
+}
+
 std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<CatalogGpu>& catalog) {
   double min_bytes = INFINITY, max_bytes = 0;
   for (const auto& w : c.collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
@@ -171,6 +182,29 @@ std::vector<PlanRow> filter_rows(PlanResult& r, std::vector<PlanRow> rows, bool 
   return kept;
 }
 
+std::string percent(double p) { return std::to_string(int(std::round(100 * p))) + " %"; }
+
+// P(meeting the target) as the answer ranks rows: the confidence, else 1 or 0 by the predicted time.
+double chance(const PlanRow& row, const PlanRequest& q) {
+  if (!q.budget_ms || !(row.predicted_ms > 0)) return -1;
+  if (std::isfinite(row.confidence)) return row.confidence;
+  return row.predicted_ms <= *q.budget_ms ? 1 : 0;
+}
+
+// Why the times are uncertain, in words: what they rest on and its held-out error.
+std::string basis_text(const PlanBasis& b) {
+  std::string text = b.method == "cpu-to-gpu-transfer" ? "every GPU time is a CPU time transferred by " + b.model
+                     : b.method == "bandwidth-scaling" ? "every GPU time is scaled by bandwidth"
+                                                       : "times from " + b.model;
+  for (const auto& e : b.errors)
+    if (std::isfinite(e.median_rel_error)) {
+      text += ", held-out median error " + percent(e.median_rel_error);
+      break;
+    }
+  if (!b.extrapolation_note.empty()) text += "; " + b.extrapolation_note;
+  return text;
+}
+
 std::string no_match_message(const PlanResult& r) {
   return "No catalog GPU or measured device matches the filters (" + std::to_string(r.filtered_out) + " of " +
          std::to_string(r.considered) + " filtered out" +
@@ -242,6 +276,11 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
   // Who meets the target, and the cheapest that does, among all rows the filters keep (before --top).
   std::size_t meeting = 0;
   for (const auto& row : kept) {
+    if (likely_meets(row, q)) ++r.likely_meeting;
+    if (surely_meets(row, q)) ++r.surely_meeting;
+    if (likely_meets(row, q) && row.price_usd &&
+        (!r.cheapest_likely || *row.price_usd < *r.cheapest_likely->price_usd))
+      r.cheapest_likely = row;
     if (!row.meets_target) continue;
     ++meeting;
     if (row.price_usd && (!r.cheapest_meeting || *row.price_usd < *r.cheapest_meeting->price_usd)) r.cheapest_meeting = row;
@@ -253,13 +292,20 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
     r.ranking_only = r.ranking_only || row.wide_interval;
     if (!(row.high_ms / row.low_ms <= r.widest_span)) r.widest_span = row.high_ms / row.low_ms;
   }
+  const int coverage = int(std::round(100 * q.coverage));
   if (r.ranking_only) {
     char span[32];
     std::snprintf(span, sizeof span, "%.0fx", r.widest_span);
-    r.warnings.push_back(std::string("the ") + std::to_string(int(std::round(100 * q.coverage))) +
+    r.warnings.push_back(std::string("the ") + std::to_string(coverage) +
                          " % interval spans up to " + span + ": the ranking holds, the times do not; a GPU meets "
                          "the target only when its whole interval does");
   }
+  // The most likely to meet the target (the highest confidence, then the fastest), before --top.
+  const PlanRow* best = nullptr;
+  for (const auto& row : kept)
+    if (row.memory.fits && (!best || chance(row, q) > chance(*best, q))) best = &row;
+  std::optional<PlanRow> best_chance;
+  if (best) best_chance = *best;
   if (q.top && kept.size() > std::size_t(*q.top)) kept.resize(std::size_t(*q.top));
   r.rows = std::move(kept);
   char target[64] = "";
@@ -278,28 +324,38 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
                 " (no target given); fastest: " + fastest_text;
     return;
   }
-  if (!r.meets_any) {
-    std::size_t short_of_memory = 0;
-    for (const auto& row : r.rows) short_of_memory += !row.memory.fits;
-    r.message = "No GPU meets " + std::string(target) + " for " + q.label + " at " + image + ": the fastest is " +
-                fastest_text;
+  // The answer counts what the rows say: a GPU likely meets the target when its confidence is at least
+  // 50 % (its predicted time within the budget where no error distribution exists), surely when its whole
+  // interval is within it; both only where the volume fits. "No GPU meets" is never said of rows whose
+  // best predicts many times the rate: it says how likely the best one is instead.
+  std::size_t short_of_memory = 0;
+  for (const auto& row : r.rows) short_of_memory += !row.memory.fits;
+  const std::string of = " of " + std::to_string(r.ranked);
+  if (r.likely_meeting == 0) {
+    r.message = "None" + of + " is likely to meet " + std::string(target) + " for " + q.label + " at " + image;
+    if (best_chance) {
+      r.message += ": the best chance is " + best_chance->name + " (" + ms_text(best_chance->predicted_ms);
+      if (std::isfinite(best_chance->confidence)) r.message += ", confidence " + percent(best_chance->confidence);
+      r.message += ")";
+    }
+    r.message += "; fastest predicted: " + fastest_text;
     if (short_of_memory)
       r.message += "; " + std::to_string(short_of_memory) + " of the " + std::to_string(r.rows.size()) + " shown" +
                    " lack the memory (" + format_size(r.need.total()) + " needed)";
-    return;
+  } else {
+    r.message = std::to_string(r.likely_meeting) + of + " likely meet " + target + " for " + q.label + " at " + image +
+                " (confidence >= 50 %), " + std::to_string(r.surely_meeting) + " surely (the whole " +
+                std::to_string(coverage) + " % interval); fastest: " + fastest_text;
+    if (r.cheapest_likely) {
+      const PlanRow& c = *r.cheapest_likely;
+      char price[32];
+      std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
+      r.message += "; cheapest likely: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms);
+      if (std::isfinite(c.confidence)) r.message += ", confidence " + percent(c.confidence);
+      r.message += ")";
+    }
   }
-  r.message = std::to_string(meeting) + " of " + std::to_string(r.ranked) + " meet " + target + " for " +
-              q.label + " at " + image;
-  if (r.cheapest_meeting) {
-    const PlanRow& c = *r.cheapest_meeting;
-    char price[32];
-    std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
-    r.message += "; cheapest: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms);
-    if (std::isfinite(c.confidence)) r.message += ", confidence " + std::to_string(int(std::round(100 * c.confidence))) + " %";
-    if (c.wide_interval) r.message += ", " + ms_text(c.low_ms) + " - " + ms_text(c.high_ms);
-    r.message += ")";
-  }
-  if (r.ranking_only) r.message += "; times uncertain beyond 10x: the ranking holds, the times do not";
+  if (r.ranking_only) r.message += "; times uncertain beyond 10x (" + basis_text(r.basis) + ")";
 }
 
 }  // namespace volperf::plan

@@ -33,6 +33,12 @@ std::string ms_text(double ms);
 std::vector<PlanRow> catalog_rows(const RowContext& context, const std::vector<CatalogGpu>& catalog);
 std::vector<PlanRow> measured_rows(const RowContext& context);
 
+// A row likely meets the request's target when its confidence is at least 50 % (its predicted time within the
+// budget where it has no error distribution), surely when its whole interval is within it (a measured time:
+// the time itself); both only where the volume fits one device.
+bool likely_meets(const PlanRow& row, const PlanRequest& request);
+bool surely_meets(const PlanRow& row, const PlanRequest& request);
+
 // Filters (--vendor, --max-price), ranks by predicted time, applies --top, and writes the answer.
 void finish(PlanResult& result, std::vector<PlanRow> rows);
 

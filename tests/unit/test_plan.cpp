@@ -89,7 +89,10 @@ TEST_CASE("plan with one measured device scales by measured / vendor bandwidth a
   CHECK(row_named(j, "Test C")["fps_per_dollar"].is_null());
   CHECK(j["cheapest_meeting"] == "Test A");
   CHECK(j["meets_any"] == true);
-  CHECK_THAT(j["message"].get<std::string>(), Catch::StartsWith("2 of 4 meet 30 fps"));
+  // No error distribution (one device): "likely" is the predicted time within the budget.
+  CHECK_THAT(j["message"].get<std::string>(), Catch::StartsWith("2 of 4 likely meet 30 fps"));
+  CHECK(j["likely_meeting"] == 2);
+  CHECK(j["cheapest_likely"] == "Test A");
 }
 
 TEST_CASE("plan's volume step by size: the cube-root rule with one collected size, the registry fit with two", "[plan]") {
@@ -303,10 +306,12 @@ TEST_CASE("plan says so when no GPU meets the target instead of an empty table",
   CHECK(j["meets_any"] == false);
   CHECK(j["rows"].size() > 200);
   for (const auto& row : j["rows"]) CHECK(row["meets_target"] == false);
-  CHECK_THAT(j["message"].get<std::string>(), Catch::StartsWith("No GPU meets 100000 fps"));
+  CHECK_THAT(j["message"].get<std::string>(), Catch::StartsWith("None of 233 is likely to meet 100000 fps"));
+  CHECK(j["likely_meeting"] == 0);
   const auto text = run_volperf("--db " + s.db + " plan " + args + " --top 3");
   CHECK(text.exit_code == 0);  // documented: an unmet target is an answer, not an error
-  CHECK_THAT(text.out, Catch::Contains("No GPU meets 100000 fps") && Catch::Contains("the fastest is"));
+  CHECK_THAT(text.out, Catch::Contains("None of 233 is likely to meet 100000 fps") &&
+                           Catch::Contains("the best chance is Radeon Instinct MI350X") && Catch::Contains("fastest predicted"));
 }
 
 TEST_CASE("plan filters by vendor and price and keeps the top K", "[plan]") {
@@ -497,4 +502,54 @@ TEST_CASE("plan answers from a database without plan_cache (migrated before sche
   CHECK(uncached["rows"] == cached["rows"]);
   auto d = store::Database::open(s.db, {.create = false, .read_only = true});
   CHECK(d.scalar_int("SELECT count(*) FROM sqlite_schema WHERE name = 'plan_cache'") == 0);  // nothing recreated
+}
+
+// The answer's first line counts what the rows say, on questions like the shipped ones: a CPU-only
+// collection with the AIWC timings imported (what scripts/setup builds), the setup's question, the issue's
+// foot at 30 fps and 1920x1080, a 60 GB volume, and the fixture's own volume from 1 to 1000 fps.
+TEST_CASE("plan's first line never contradicts its rows", "[plan]") {
+  SingleDevice s;
+  const std::string aiwc = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
+  REQUIRE(run_volperf("--db " + s.db + " import --format aiwc --devices " + aiwc + "aiwc-devices.csv --timings " + aiwc +
+                      "aiwc-kernel-times.csv")
+              .exit_code == 0);
+  std::vector<std::string> questions = {"--file-size 2097152 --fps 25 --image 1024x1024",
+                                        "--file-size 16777216 --fps 30 --image 1920x1080",
+                                        "--file-size 60000000000 --fps 25"};
+  for (const char* fps : {"1", "10", "30", "100", "1000"})
+    questions.push_back("--volume " + s.volume + " --fps " + fps + " --image 1920x1080");
+  for (const auto& question : questions) {
+    INFO(question);
+    const Json j = s.plan(question);
+    const double budget = j["request"]["budget_ms"].get<double>();
+    std::size_t likely = 0, surely = 0;
+    for (const auto& row : j["rows"]) {
+      if (!row["vram_ok"].get<bool>() || row["predicted_ms"].is_null()) continue;
+      const double p = row["predicted_ms"].get<double>();
+      likely += row["confidence"].is_null() ? p <= budget : row["confidence"].get<double>() >= 0.5;
+      surely += row["high_ms"].is_null() ? row["interval_basis"] == "measured" && p <= budget
+                                         : row["high_ms"].get<double>() <= budget;
+    }
+    const std::string message = j["message"].get<std::string>();
+    INFO(message);
+    if (j["memory_only"] == true) {
+      CHECK_THAT(message, Catch::StartsWith("No time for"));
+      continue;
+    }
+    CHECK(j["likely_meeting"] == likely);
+    CHECK(j["surely_meeting"] == surely);
+    CHECK(surely <= likely);
+    const std::string ranked = " of " + std::to_string(j["rows"].size());
+    if (likely > 0) {
+      CHECK_THAT(message, Catch::StartsWith(std::to_string(likely) + ranked + " likely meet") &&
+                              Catch::Contains(std::to_string(surely) + " surely"));
+    } else {
+      CHECK_THAT(message, Catch::StartsWith("None" + ranked + " is likely to meet"));
+      // Saying none is likely is honest only where the rows agree: no row whose confidence says otherwise.
+      for (const auto& row : j["rows"])
+        if (!row["confidence"].is_null() && row["vram_ok"].get<bool>()) CHECK(row["confidence"].get<double>() < 0.5);
+    }
+    CHECK_THAT(message, !Catch::Contains("No GPU meets"));
+    CHECK_THAT(message, Catch::Contains("fastest") && Catch::Contains(j["rows"][0]["gpu"].get<std::string>()));
+  }
 }
