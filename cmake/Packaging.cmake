@@ -6,6 +6,7 @@
 #   lib/                                    tarball only: every shared library volperf needs beyond glibc,
 #                                           libstdc++ and libgcc (SQLite, libpng, zlib, libcsv, OpenCL loader)
 #   share/volperf/db/volumes/               the shipped volumes
+#   share/volperf/db/workloads/             example workload files (plan --workload)
 #   share/volperf/scripts/                  nightly, systemd units, Slurm array and merge
 #
 # Components keep the two packages apart: "bundled_libs" goes into the tarball only, so the .deb depends on
@@ -15,7 +16,7 @@ set_target_properties(volperf PROPERTIES INSTALL_RPATH "\$ORIGIN/../lib")
 
 install(TARGETS volperf RUNTIME_DEPENDENCY_SET volperf_runtime_libs RUNTIME DESTINATION bin COMPONENT runtime)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/volperf-gpu-run DESTINATION bin COMPONENT runtime)
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/db/volumes DESTINATION share/volperf/db COMPONENT runtime)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/db/volumes ${CMAKE_SOURCE_DIR}/db/workloads DESTINATION share/volperf/db COMPONENT runtime)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/nightly DESTINATION share/volperf/scripts COMPONENT runtime)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/slurm/submit ${CMAKE_SOURCE_DIR}/scripts/slurm/collect-array.sbatch
                  ${CMAKE_SOURCE_DIR}/scripts/slurm/merge.sbatch

@@ -45,7 +45,7 @@ endforeach()
 # clang build in build/fuzz (fixture), then every harness replays its past findings and fuzzes for
 # VOLPERF_FUZZ_SECONDS from its seeds. Exit 77 without clang or libFuzzer = skipped, never passed.
 set(VOLPERF_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz.* test fuzzes its parser")
-set(VOLPERF_FUZZERS qvis nrrd raw_options import transfer_function catalog json brick_summary)
+set(VOLPERF_FUZZERS qvis nrrd raw_options import transfer_function catalog json brick_summary workload)
 add_test(NAME fuzz.build COMMAND ${BASH_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.sh build
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP volperf_fuzz SKIP_RETURN_CODE 77 TIMEOUT 900

@@ -10,6 +10,8 @@
 
 #include "cli/command.hpp"
 #include "cli/plan_output.hpp"
+#include "cli/plan_workload.hpp"
+#include "core/output.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/util.hpp"
@@ -17,6 +19,7 @@
 #include "plan/planner.hpp"
 #include "plan/split_plan.hpp"
 #include "plan/volume_file.hpp"
+#include "plan/workload.hpp"
 #include "scene/work_split.hpp"
 #include "store/database.hpp"
 #include "scene/sequence.hpp"
@@ -45,6 +48,7 @@ struct PlanOptions {
   std::optional<int> top;
   std::string gpus;  // --gpus N|auto
   bool not_resident = false;
+  std::string workload, prices, format = "table", out;
 };
 
 // --gpus: a power of two from 1 to plan::max_split_gpus, or "auto" (unset).
@@ -167,7 +171,8 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
   if (o.not_resident && !gpus_given) fail_usage("--not-resident goes with --gpus");
   std::optional<volume::Header> header;
   plan::PlanRequest request = request_from(o, header);  // usage errors before any file is touched
-  const auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
+  auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
+  if (!o.prices.empty()) plan::apply_prices(catalog, o.prices);
   bool writable = false;
   auto db = open_database(g.db_path, writable);
   if (!image_given) {  // the collected image: the usual plan then shows measured rows as measured
@@ -204,13 +209,13 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
       };
     }
     const plan::SplitPlanResult result = plan::plan_split(db, writable, catalog, request, split);
-    if (g.json) print_json(split_plan_json(result));
+    if (g.json || o.format == "json") print_json(split_plan_json(result));
     else print_split_plan(result);
     for (const auto& w : result.warnings) log::warn(w);
     return;
   }
   const plan::PlanResult result = plan::plan(db, writable, catalog, request);
-  if (g.json) {
+  if (g.json || o.format == "json") {
     nlohmann::json j = plan_json(result);
     if (file) j["volume_file"] = volume_file_json(*file);
     print_json(j);
@@ -218,6 +223,65 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
     print_plan(result);
   }
   for (const auto& w : result.warnings) log::warn(w);
+}
+
+// plan --workload: each session's request as plan builds one (its volume file read once, through the pass
+// cache), then the fleets.
+void run_workload(const Globals& g, const PlanOptions& o, CLI::App* cmd) {
+  for (const char* single : {"--volume", "--file-size", "--dims", "--bits", "--fps", "--target-ms", "--image", "--vendor",
+                             "--max-price", "--top", "--model", "--gpus", "--not-resident"})
+    if (cmd->count(single)) fail_usage(std::string("--workload gives the sessions, their images and rates: leave out ") + single);
+  if (o.format == "html" && g.json) fail_usage("--json and --format html exclude each other");
+  const plan::Workload w = plan::load_workload(o.workload);
+  auto catalog = plan::load_catalog(o.catalog.empty() ? std::nullopt : std::optional<std::string>(o.catalog));
+  if (!o.prices.empty()) plan::apply_prices(catalog, o.prices);
+  bool writable = false;
+  auto db = open_database(g.db_path, writable);
+  std::vector<plan::WorkloadInput> inputs;
+  std::vector<std::shared_ptr<std::optional<volume::Volume>>> loaded;
+  for (const auto& s : w.sessions) {
+    plan::WorkloadInput in;
+    plan::PlanRequest& r = in.request;
+    r.label = s.name;
+    r.width = s.width, r.height = s.height;
+    r.shape = s.shape;
+    if (s.volume.empty()) {
+      in.volume_key = "size:" + number_text(s.shape.file_bytes) + (s.shape.dims ? ":" + std::to_string((*s.shape.dims)[0]) + "x" +
+                      std::to_string((*s.shape.dims)[1]) + "x" + std::to_string((*s.shape.dims)[2]) : "");
+    } else {
+      const volume::Header h = volume::read_header(s.volume);
+      const volume::Volume v = volume::descriptor(h);
+      r.label = s.name + " (" + v.name + ")";
+      r.shape = {double(v.file_bytes), v.dims, volume::bits_of(v.source_type)};
+      in.volume_key = "file:" + s.volume;
+      const auto [w_, h_] = work_image(model::common_collect_pixels(db), s.width, s.height);
+      if (plan::time_reaches(db, r.shape.file_bytes)) {
+        const auto file = plan::read_volume_file(db, writable, s.volume, scene::configuration_sequence({.width = w_, .height = h_}));
+        r.content_hash = file.content_hash;
+        r.fill = file.stats.fill_fraction;
+        r.work = file.work;
+        in.volume_key = "hash:" + file.content_hash;
+        if (!file.note.empty()) log::info(file.note);
+      }
+      auto volume = loaded.emplace_back(std::make_shared<std::optional<volume::Volume>>());
+      in.split.part_work = [volume, path = s.volume, w_ = w_, h_ = h_](const scene::Split& split) {
+        if (!*volume) volume->emplace(volume::load(path));
+        return scene::estimate_split_work(**volume, split, scene::configuration_sequence({.width = w_, .height = h_}));
+      };
+    }
+    inputs.push_back(std::move(in));
+  }
+  const plan::WorkloadResult result = plan::plan_workload(db, writable, catalog, w, inputs);
+  if (o.format == "html") {
+    const std::string page = workload_html(result);
+    if (o.out.empty()) std::fputs(page.c_str(), stdout);
+    else output::write_file(o.out, page);
+  } else if (g.json || o.format == "json") {
+    print_json(workload_json(result));
+  } else {
+    print_workload(result);
+  }
+  for (const auto& warning : result.warnings) log::warn(warning);
 }
 
 void setup_plan(CLI::App& parent, Globals& g) {
@@ -245,7 +309,20 @@ void setup_plan(CLI::App& parent, Globals& g) {
                   "sort-last split over N GPUs of each kind (a power of two up to 64), or auto: per GPU the smallest "
                   "N whose parts fit its memory and meet the target");
   cmd->add_flag("--not-resident", o->not_resident, "with --gpus: upload every part each frame (default: resident)");
-  cmd->callback([&g, o, cmd] { run_plan(g, *o, cmd->count("--image") > 0, cmd->count("--gpus") > 0); });
+  cmd->add_option("--workload", o->workload,
+                  "a workload file (JSON: sessions of users, volumes, images and rates; docs/cli.md): the cheapest fleets "
+                  "that serve it, with the probability every session meets its rate");
+  cmd->add_option("--prices", o->prices, "a CSV gpu,price_usd[,source,date] replacing catalog prices");
+  cmd->add_option("--format", o->format, "table, json, or html (--workload only: a page with its chart)")
+      ->check(CLI::IsMember({"table", "json", "html"}))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "with --format html: write the page to this file instead of stdout");
+  cmd->callback([&g, o, cmd] {
+    if (!o->workload.empty()) return run_workload(g, *o, cmd);
+    if (o->format == "html") fail_usage("--format html is for --workload; plan of one volume prints a table or JSON");
+    if (!o->out.empty()) fail_usage("--out goes with --workload --format html");
+    run_plan(g, *o, cmd->count("--image") > 0, cmd->count("--gpus") > 0);
+  });
 }
 
 VOLPERF_COMMAND("plan", setup_plan);

@@ -163,4 +163,36 @@ std::vector<std::string> all_flags(const CatalogGpu& gpu) {
   return out;
 }
 
+std::size_t apply_prices(std::vector<CatalogGpu>& catalog, std::string_view text, const std::string& file) {
+  const csv::Table t = csv::Table::parse(text, file, {.required = {"gpu", "price_usd"}, .comments = true, .default_header = {}});
+  const std::size_t gpu = t.require("gpu"), price = t.require("price_usd");
+  const auto source = t.find("source"), date = t.find("date");
+  std::map<std::string, CatalogGpu*> by_name;
+  for (auto& g : catalog) by_name[util::to_lower(g.name)] = &g;
+  std::map<std::string, long> seen;
+  for (const auto& row : t.rows()) {
+    const std::string name = t.nonempty(row, gpu);
+    const auto it = by_name.find(util::to_lower(name));
+    if (it == by_name.end()) t.fail(row, gpu, "'" + name + "' is not a catalog GPU (volperf catalog lists them)");
+    if (auto [at, fresh] = seen.emplace(util::to_lower(name), row.line); !fresh)
+      t.fail(row, gpu, "'" + name + "' priced twice (first on line " + std::to_string(at->second) + ")");
+    const double usd = t.number(row, price);
+    if (!(usd >= 1 && usd <= 1e7)) t.fail(row, price, "must be 1 to 10000000 US dollars");
+    it->second->price_usd = usd;
+    std::string from = file;
+    if (source && !t.text(row, *source).empty()) from += ": " + t.text(row, *source);
+    if (date && !t.text(row, *date).empty()) from += " (" + t.text(row, *date) + ")";
+    it->second->price_source = from;
+  }
+  return seen.size();
+}
+
+std::size_t apply_prices(std::vector<CatalogGpu>& catalog, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_input(path, "cannot read the prices file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return apply_prices(catalog, text.str(), path);
+}
+
 }  // namespace volperf::plan

@@ -36,6 +36,13 @@ struct CatalogGpu {
 // are ignored). Any bad cell is Error(Input) "file:line: column 'x': problem"; names must be unique.
 std::vector<CatalogGpu> load_catalog(const std::optional<std::string>& path);
 
+// A buyer's prices (plan --prices FILE): CSV "gpu,price_usd[,source,date]", one row per catalog GPU by name
+// (case ignored). Each replaces that GPU's price, its price_source becoming "FILE: source (date)". An
+// unknown GPU, a repeated one or a price outside $1 to $10M is Error(Input) "FILE:LINE: ...". Returns how
+// many prices were replaced.
+std::size_t apply_prices(std::vector<CatalogGpu>& catalog, const std::string& path);
+std::size_t apply_prices(std::vector<CatalogGpu>& catalog, std::string_view text, const std::string& file);
+
 // Parses catalog text; `file` names it in messages.
 std::vector<CatalogGpu> parse_catalog(std::string_view text, const std::string& file);
 

@@ -14,6 +14,7 @@
 #include "plan/split_step.hpp"
 #include "plan/subset.hpp"
 #include "plan/work_stage.hpp"
+#include "model/extrapolation.hpp"
 #include "model/validate.hpp"
 #include "store/volumes.hpp"
 #include "store/work.hpp"

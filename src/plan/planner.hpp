@@ -14,12 +14,14 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "model/dataset.hpp"
 #include "plan/catalog.hpp"
+#include "plan/error_band.hpp"
 #include "plan/memory.hpp"
 #include "scene/work.hpp"
 #include "store/database.hpp"
@@ -77,6 +79,11 @@ struct PlanRow {
   std::string model;   // what produced the time
   std::string detail;  // how, in words (anchor and ratio, measured, size fit)
   std::vector<std::string> extrapolation;  // reasons the prediction lies outside the data it rests on
+  // The errors behind the interval and confidence, apart (plan --workload combines sessions by them): the GPU
+  // step's, shared by every volume on this GPU, and the volume step's, one per volume; either may be null.
+  // The confidence is P(predicted x error_shift x exp(gpu + volume) <= budget).
+  std::shared_ptr<const ErrorBand> gpu_errors, volume_errors;
+  double error_shift = 1;
 };
 
 struct ErrorSource {

@@ -106,6 +106,9 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
   for (const auto& w : c.collected.workloads) min_bytes = std::min(min_bytes, w.bytes), max_bytes = std::max(max_bytes, w.bytes);
   ErrorBand band = c.stage.band;
   if (c.stage.uses_volume_fit && !band.empty()) band = ErrorBand::combine(c.volume.band, band);
+  const auto gpu_errors = std::make_shared<const ErrorBand>(c.stage.band);
+  const auto volume_errors =
+      std::make_shared<const ErrorBand>(c.stage.uses_volume_fit && !c.stage.band.empty() ? c.volume.band : ErrorBand());
   const std::string basis = c.stage.validated ? "cv" : c.stage.method == "cpu-to-gpu-transfer" ? "transfer-cv" : "proxy";
   std::string model = c.stage.model;
   if (c.stage.uses_volume_fit && c.volume.used_fit) model += " + " + c.volume.model;
@@ -122,6 +125,9 @@ std::vector<PlanRow> catalog_rows(const RowContext& c, const std::vector<Catalog
     for (auto& reason : workload_extrapolation(c, min_bytes, max_bytes)) row.extrapolation.push_back(reason);
     const double size_factor = c.extrapolation_measured ? 1 : size_extrapolation(c.request.shape.file_bytes, min_bytes, max_bytes);
     set_time(row, c, p.ms, band, basis, size_factor * std::max(1.0, p.extrapolation_factor));
+    row.gpu_errors = gpu_errors;
+    row.volume_errors = volume_errors;
+    row.error_shift = std::cbrt(std::max(size_factor * std::max(1.0, p.extrapolation_factor), 1.0));
     rows.push_back(std::move(row));
   }
   return rows;

@@ -21,3 +21,5 @@ volperf_fuzzer(transfer_function LIBS volperf_scene)
 volperf_fuzzer(catalog LIBS volperf_core volperf_resources SOURCES ${CMAKE_SOURCE_DIR}/src/plan/catalog.cpp)
 volperf_fuzzer(json LIBS volperf_scene)
 volperf_fuzzer(brick_summary LIBS volperf_scene)
+# The workload file parser alone (plan/workload_file.cpp), as the catalog's.
+volperf_fuzzer(workload LIBS volperf_core SOURCES ${CMAKE_SOURCE_DIR}/src/plan/workload_file.cpp)

@@ -114,4 +114,24 @@ struct CpuGpuCollection {
   }
 };
 
+// Four GPUs and a CPU on three volumes (time = work x device factor): the report and workload tests' collection
+// (with one_device, the CPU alone).
+inline std::string four_gpu_collection(const TempDir& dir, bool one_device = false) {
+  const std::string path = dir.file("v.sqlite");
+  auto db = store::Database::open(path);
+  std::vector<FakeDevice> devices = {{"pocl-cpu", "AuthenticAMD", "cpu", 30, 32, 3000, 24e9}};
+  if (!one_device)
+    for (const auto& [name, bw] : std::vector<std::pair<std::string, double>>{
+             {"NVIDIA GeForce RTX 2080", 380}, {"NVIDIA GeForce RTX 3070", 390}, {"NVIDIA GeForce RTX 3080", 640},
+             {"NVIDIA GeForce RTX 4090", 860}})
+      devices.push_back({name, "NVIDIA Corporation", "gpu", bw, 4096, 1800});
+  const std::vector<FakeVolume> volumes = {{"fuel", "", 64, 64, 64}, {"hydrogen_atom", "", 128, 128, 128},
+                                                 {"engine", "", 256, 256, 128}};
+  const double work[] = {1.0, 2.2, 4.1};
+  insert_collection(db, devices, volumes, [&](std::size_t d, std::size_t v) {
+    return work[v] * (d == 0 ? 40.0 : 2000.0 / devices[d].measured_bandwidth_gbs);
+  });
+  return path;
+}
+
 }  // namespace volperf::test

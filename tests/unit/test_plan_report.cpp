@@ -21,25 +21,6 @@ namespace {
 
 const char* chromium = "/usr/bin/chromium";
 
-// Four GPUs and a CPU on three volumes (time = work x device factor).
-std::string collection(const test::TempDir& dir, bool one_device = false) {
-  const std::string path = dir.file("v.sqlite");
-  auto db = store::Database::open(path);
-  std::vector<test::FakeDevice> devices = {{"pocl-cpu", "AuthenticAMD", "cpu", 30, 32, 3000, 24e9}};
-  if (!one_device)
-    for (const auto& [name, bw] : std::vector<std::pair<std::string, double>>{
-             {"NVIDIA GeForce RTX 2080", 380}, {"NVIDIA GeForce RTX 3070", 390}, {"NVIDIA GeForce RTX 3080", 640},
-             {"NVIDIA GeForce RTX 4090", 860}})
-      devices.push_back({name, "NVIDIA Corporation", "gpu", bw, 4096, 1800});
-  const std::vector<test::FakeVolume> volumes = {{"fuel", "", 64, 64, 64}, {"hydrogen_atom", "", 128, 128, 128},
-                                                 {"engine", "", 256, 256, 128}};
-  const double work[] = {1.0, 2.2, 4.1};
-  test::insert_collection(db, devices, volumes, [&](std::size_t d, std::size_t v) {
-    return work[v] * (d == 0 ? 40.0 : 2000.0 / devices[d].measured_bandwidth_gbs);
-  });
-  return path;
-}
-
 struct Shell {
   int code;
   std::string out, err;
@@ -97,7 +78,7 @@ TEST_CASE("report summary HTML opens in headless Chromium without errors, one pl
     std::exit(77);
   }
   test::TempDir dir;
-  const std::string db = collection(dir);
+  const std::string db = test::four_gpu_collection(dir);
   REQUIRE(run_volperf("--db " + db + " report summary --out " + dir.file("out")).exit_code == 0);
   const std::string html_path = dir.file("out/summary.html");
   const std::string html = read_file(html_path);
@@ -129,7 +110,7 @@ TEST_CASE("report summary HTML opens in headless Chromium without errors, one pl
 
 TEST_CASE("report summary: thesis figures, per-GPU errors, speed vs. error and provenance in every format", "[plan]") {
   test::TempDir dir;
-  const std::string db = collection(dir), out = " --out " + dir.file("out");
+  const std::string db = test::four_gpu_collection(dir), out = " --out " + dir.file("out");
   for (const char* format : {"html", "md", "json"})
     REQUIRE(run_volperf("--db " + db + " report summary --format " + std::string(format) + out).exit_code == 0);
   const std::string html = read_file(dir.file("out/summary.html"));
@@ -156,7 +137,7 @@ TEST_CASE("report summary: thesis figures, per-GPU errors, speed vs. error and p
 
 TEST_CASE("report summary with one device says GPU-out validation is impossible, no timings is exit 3", "[plan]") {
   test::TempDir dir;
-  const std::string db = collection(dir, true);
+  const std::string db = test::four_gpu_collection(dir, true);
   const auto r = run_volperf("--db " + db + " report summary --format md --out " + dir.file("out"));
   REQUIRE(r.exit_code == 0);
   const std::string md = read_file(dir.file("out/summary.md"));
@@ -170,4 +151,61 @@ TEST_CASE("report summary with one device says GPU-out validation is impossible,
   const auto none = run_volperf("--db " + empty + " report summary --out " + dir.file("out"));
   CHECK(none.exit_code == 3);
   CHECK_THAT(none.err, Catch::Contains("no collected ray-caster timings"));
+}
+
+// plan --workload --format html: one self-contained page whose price-against-probability chart Chromium lays
+// out with a point per fleet. Without Chromium: exit 77 (skipped), as the summary report's test.
+TEST_CASE("plan --workload HTML opens in headless Chromium with its chart laid out", "[.][plan][chromium]") {
+  if (!std::filesystem::exists(chromium)) {
+    std::cerr << "SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)\n";
+    std::exit(77);
+  }
+  test::TempDir dir;
+  const std::string db = test::four_gpu_collection(dir);
+  test::write_file(dir.file("mix.json"),
+                   R"({"sessions": [{"name": "ct", "file_size": 16777216, "image": "512x512", "fps": 10, "users": 6},
+                                    {"name": "mri", "file_size": 2097152, "image": "256x256", "fps": 20, "users": 3}]})");
+  const std::string page = dir.file("mix.html");
+  const auto r = run_volperf("--db " + db + " plan --workload " + dir.file("mix.json") + " --format html --out " + page);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string html = read_file(page);
+  // Self-contained: nothing fetched (the only URL is the SVG namespace).
+  CHECK(html.find("src=") == std::string::npos);
+  CHECK(html.find("href=") == std::string::npos);
+  const std::size_t points = count(html, "<circle");
+  REQUIRE(points > 3);
+  std::string checked = html;
+  checked.replace(checked.rfind("</body>"), 7, R"(<script>
+(function () {
+  var errors = [];
+  window.addEventListener('error', function (e) { errors.push(String(e.message)); });
+  var svg = document.querySelector('figure#chart svg');
+  var box = svg ? svg.getBBox() : {width: 0, height: 0};
+  var pre = document.createElement('pre');
+  pre.id = 'volperf-check';
+  pre.textContent = JSON.stringify({width: box.width, height: box.height,
+    points: svg ? svg.querySelectorAll('circle').length : 0,
+    fleets: document.querySelectorAll('table#fleets tr').length - 1,
+    answer: document.getElementById('answer').textContent, errors: errors});
+  document.body.appendChild(pre);
+})();
+</script></body>)");
+  test::write_file(dir.file("checked.html"), checked);
+  const Shell plain = shell(chromium_command(dir, page, "--enable-logging=stderr --v=0"), dir);
+  REQUIRE(plain.code == 0);
+  CHECK(plain.err.find(":CONSOLE") == std::string::npos);
+  const Shell run = shell(chromium_command(dir, dir.file("checked.html"), ""), dir);
+  REQUIRE(run.code == 0);
+  std::smatch m;
+  REQUIRE(std::regex_search(run.out, m, std::regex("<pre id=\"volperf-check\">([^<]*)</pre>")));
+  std::string text = m[1];
+  for (std::size_t at; (at = text.find("&quot;")) != std::string::npos;) text.replace(at, 6, "\"");
+  const auto result = nlohmann::json::parse(text);
+  CHECK(result["width"].get<double>() > 100);
+  CHECK(result["height"].get<double>() > 100);
+  CHECK(result["points"].get<std::size_t>() == points);
+  CHECK(result["fleets"].get<int>() > 3);
+  CHECK_THAT(result["answer"].get<std::string>(), Catch::Contains("2 session(s), 9 user(s)"));
+  CHECK(result["errors"].empty());
 }
