@@ -42,7 +42,10 @@ std::vector<std::string> diagnose(const Eigen::MatrixXd& x, const Problem& probl
 
 // PairLoo's r x r systems: up to this rank on the stack (wider fits are refitted by its callers), and
 // their solve, which refuses a reciprocal condition that may be below pair_pinned (ols_pair_solve.cpp).
-constexpr int pair_max_rank = 32;
+// 64, not 32: a 50-level architecture term is rank 50 or more, and refitting every outer fold of such a
+// design cost 3x the pair systems (pooled-loglog at 200 GPUs x 20 workloads: 36.8 s -> 11.6 s). The
+// batched systems then hold 4 x 64 x 64 doubles (128 KiB) on the stack.
+constexpr int pair_max_rank = 64;
 // As in ols_loo.cpp: a reciprocal condition below this means the pair pins a coefficient down.
 constexpr double pair_pinned = 1e-8;
 bool solve_spd(int r, const double* m, const double* v, double* z);

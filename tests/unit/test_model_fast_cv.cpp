@@ -245,3 +245,51 @@ TEST_CASE("the unseen-GPU ablation from one fit per workload equals a fit per fo
   twice.rows.push_back(twice.rows.front());
   CHECK_FALSE(unseen_gpu_ablation_folds(twice, {"ablation", "", false, LinearSpec::Pool::PerWorkload, {"bw"}, {}}));
 }
+
+TEST_CASE("fast cross-validation equals brute-force refits above the old rank bound of the pair systems", "[model][cv]") {
+  // 36 architectures of two GPUs each on two workloads: the pooled model's design with the architecture
+  // term has rank above 32, which the pair systems used to refuse (every outer fold refitted); now up to 64.
+  Dataset d;
+  for (int i = 0; i < 72; ++i) {
+    Device v;
+    v.key = v.name = "g" + std::to_string(i);
+    v.vendor = i % 2 ? "NVIDIA" : "AMD";
+    v.device_type = "gpu";
+    v.architecture = "arch-" + std::to_string(i / 2);
+    v.vendor_bandwidth_gbs = 100.0 * std::pow(1.04, i);
+    v.stream_processors = 256.0 * (1 + (i * 7) % 13);
+    v.clock_mhz = 1000.0 + 37 * ((i * 5) % 11);
+    v.fp32_gflops = 2e-3 * v.stream_processors * v.clock_mhz;
+    d.devices.push_back(v);
+  }
+  for (int s = 0; s < 2; ++s) {
+    Workload w;
+    w.name = "k/" + std::to_string(s);
+    w.family = "k";
+    w.source = "synthetic";
+    w.bytes = std::ldexp(1.0, 20 + 3 * s);
+    d.workloads.push_back(w);
+  }
+  for (int i = 0; i < 72; ++i)
+    for (int w = 0; w < 2; ++w) {
+      const auto& v = d.devices[std::size_t(i)];
+      const double arch = std::exp(0.3 * std::sin(1.9 * (i / 2)));
+      d.rows.push_back({i, w, d.workloads[std::size_t(w)].bytes * 1e-6 / v.vendor_bandwidth_gbs * arch *
+                                  std::exp(0.05 * std::sin(3.1 * i + 1.7 * w)) + 0.01});
+    }
+  FitContext fast{Scheme::UnseenGpu}, exact{Scheme::UnseenGpu};
+  exact.exact_refits = true;
+  const Validation a = cross_validate("pooled-loglog", d, fast), b = cross_validate("pooled-loglog", d, exact);
+  REQUIRE(a.predictions.size() == b.predictions.size());
+  bool architecture = false;
+  for (std::size_t i = 0; i < a.folds.size(); ++i) {
+    CHECK(a.folds[i].kept == b.folds[i].kept);
+    for (const auto& f : a.folds[i].kept) architecture = architecture || f == "architecture";
+  }
+  CHECK(architecture);  // the wide term was chosen, so the wide systems were solved
+  for (std::size_t i = 0; i < a.predictions.size(); ++i) {
+    CHECK(close(a.predictions[i].predicted_ms, b.predictions[i].predicted_ms));
+    CHECK(close(a.predictions[i].low_ms, b.predictions[i].low_ms));
+    CHECK(close(a.predictions[i].high_ms, b.predictions[i].high_ms));
+  }
+}

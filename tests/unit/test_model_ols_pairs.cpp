@@ -114,7 +114,7 @@ TEST_CASE("leaving two groups out of one fit equals refitting without them", "[m
   // group the 2 x 2 ones.
   SECTION("absorbed effects, many groups") { compare_all_pairs(make(14, 3, true, false, 7)); }
   SECTION("one row per group") { compare_all_pairs(make(12, 1, false, false, 8)); }
-  SECTION("one row per group at a rank beyond the wider systems' bound") {
+  SECTION("one row per group at a rank beyond the old bound of the wider systems") {
     // As loglog-unseen-gpu with a 50-level architecture term: 2 x 2 systems at any rank, no refits.
     Data base = make(144, 1, false, false, 11);
     const int levels = 36;  // four rows each: no pair takes a level's last row
@@ -127,7 +127,8 @@ TEST_CASE("leaving two groups out of one fit equals refitting without them", "[m
       if (level > 0) d.x(i, 3 + level - 1) = 1;
       d.y[i] += 0.2 * std::sin(3.0 * level);
     }
-    REQUIRE(PairLoo(d.x, d.y, d.fold).rank() > volperf::model::detail::pair_max_rank);
+    // Rank 38: beyond the 32 the wider systems once allowed (and which refused one-row groups too).
+    REQUIRE(PairLoo(d.x, d.y, d.fold).rank() > 32);
     compare_all_pairs(d);
   }
   SECTION("absorbed effects and only a column they absorb (rank 0)") {
