@@ -13,6 +13,7 @@
 #include "cli/plan_workload.hpp"
 #include "core/output.hpp"
 #include "core/error.hpp"
+#include "core/host_memory.hpp"
 #include "core/log.hpp"
 #include "core/util.hpp"
 #include "model/model.hpp"
@@ -156,6 +157,26 @@ nlohmann::json volume_file_json(const plan::VolumeFile& f) {
   return j;
 }
 
+// Each split part's work from the file's voxels, which needs the whole volume in memory: only where it fits
+// a quarter of the memory available now. Beyond that the parts are timed by the size model at their own
+// sizes (SplitRequest::part_work unset), so plan --gpus and plan --workload stay in bounded memory on a file
+// of any size, and say so.
+std::function<scene::SplitWorkEstimate(const scene::Split&)> split_part_work(const std::string& path, double voxel_bytes,
+                                                                            int width, int height) {
+  const double limit = host::available_memory_bytes() / 4;
+  if (limit > 0 && voxel_bytes > limit) {
+    log::warn(path + ": " + plan::format_size(voxel_bytes) + " of voxels is more than a quarter of the memory available (" +
+              plan::format_size(4 * limit) + "): each split part is timed by the size model at its own size, not by "
+              "its estimated work");
+    return {};
+  }
+  auto volume = std::make_shared<std::optional<volume::Volume>>();
+  return [volume, path, width, height](const scene::Split& s) {
+    if (!*volume) volume->emplace(volume::load(path));
+    return scene::estimate_split_work(**volume, s, scene::configuration_sequence({.width = width, .height = height}));
+  };
+}
+
 store::Database open_database(const std::string& path, bool& writable) {
   const std::filesystem::path file(path);
   const std::string dir = file.has_parent_path() ? file.parent_path().string() : ".";
@@ -198,15 +219,11 @@ void run_plan(const Globals& g, const PlanOptions& o, bool image_given, bool gpu
   }
   if (gpus_given) {
     plan::SplitRequest split{gpus, !o.not_resident, {}};
-    std::optional<volume::Volume> volume;
     if (header) {
       // Each part's work over the same frames as the whole volume's, from the voxels (loaded once, on the first
-      // split asked for: each part is cut out and summarised on its own bricks).
+      // split asked for: each part is cut out and summarised on its own bricks), where they fit in memory.
       const auto [w, h] = work_image(model::common_collect_pixels(db), request.width, request.height);
-      split.part_work = [&volume, &o, w = w, h = h](const scene::Split& s) {
-        if (!volume) volume.emplace(volume::load(o.volume));
-        return scene::estimate_split_work(*volume, s, scene::configuration_sequence({.width = w, .height = h}));
-      };
+      split.part_work = split_part_work(o.volume, double(header->voxel_bytes()), w, h);
     }
     const plan::SplitPlanResult result = plan::plan_split(db, writable, catalog, request, split);
     if (g.json || o.format == "json") print_json(split_plan_json(result));
@@ -238,7 +255,6 @@ void run_workload(const Globals& g, const PlanOptions& o, CLI::App* cmd) {
   bool writable = false;
   auto db = open_database(g.db_path, writable);
   std::vector<plan::WorkloadInput> inputs;
-  std::vector<std::shared_ptr<std::optional<volume::Volume>>> loaded;
   for (const auto& s : w.sessions) {
     plan::WorkloadInput in;
     plan::PlanRequest& r = in.request;
@@ -263,11 +279,7 @@ void run_workload(const Globals& g, const PlanOptions& o, CLI::App* cmd) {
         in.volume_key = "hash:" + file.content_hash;
         if (!file.note.empty()) log::info(file.note);
       }
-      auto volume = loaded.emplace_back(std::make_shared<std::optional<volume::Volume>>());
-      in.split.part_work = [volume, path = s.volume, w_ = w_, h_ = h_](const scene::Split& split) {
-        if (!*volume) volume->emplace(volume::load(path));
-        return scene::estimate_split_work(**volume, split, scene::configuration_sequence({.width = w_, .height = h_}));
-      };
+      in.split.part_work = split_part_work(s.volume, double(h.voxel_bytes()), w_, h_);
     }
     inputs.push_back(std::move(in));
   }

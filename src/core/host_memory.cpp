@@ -1,6 +1,7 @@
 #include "core/host_memory.hpp"
 
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -31,9 +32,17 @@ double kib_field(const char* path, const std::string& key) {
 }  // namespace
 
 double available_memory_bytes() {
-  if (const double available = kib_field("/proc/meminfo", "MemAvailable:"); available > 0) return available;
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  double available = kib_field("/proc/meminfo", "MemAvailable:");
+  if (!(available > 0)) {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    available = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  }
+  // An address-space limit (ulimit -v, prlimit --as) bounds what this process can allocate, whatever is free.
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      (available <= 0 || double(limit.rlim_cur) < available))
+    available = double(limit.rlim_cur);
+  return available;
 }
 
 double peak_resident_bytes() { return kib_field("/proc/self/status", "VmHWM:"); }

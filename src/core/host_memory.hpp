@@ -5,7 +5,8 @@
 
 namespace volperf::host {
 
-// MemAvailable from /proc/meminfo, else physical memory; 0 when neither is known.
+// MemAvailable from /proc/meminfo, else physical memory, and at most the address-space limit (RLIMIT_AS);
+// 0 when none is known.
 double available_memory_bytes();
 
 // The process's peak resident memory so far: VmHWM of /proc/self/status (0 where unknown). Not getrusage's

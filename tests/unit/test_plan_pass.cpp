@@ -152,6 +152,14 @@ TEST_CASE("a volume larger than the address-space limit is inspected and planned
   const Json p = Json::parse(planned.out);
   CHECK(p["volume_file"]["content_hash"] == util::hex64(expected));
   CHECK(p["volume_file"]["voxel_bytes"] == 230400000);
+  // Split over GPUs: the parts' work would need the whole volume in memory, which the limit forbids; the
+  // parts are timed by size instead, and the answer says so (it used to load the volume and fail).
+  const auto split = test::run_volperf_shell("--db " + c.db + " --json plan --volume " + nhdr + " --fps 10 --gpus 2 --catalog " +
+                                             c.catalog, "", limit);
+  INFO(split.err);
+  REQUIRE(split.exit_code == 0);
+  CHECK_THAT(split.err, Catch::Contains("timed by the size model at its own size"));
+  CHECK(Json::parse(split.out)["rows"].size() > 0);
 }
 
 TEST_CASE("plan --volume far beyond the collected sizes answers with memory rows without reading the file", "[plan][cli]") {
