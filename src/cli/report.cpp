@@ -18,6 +18,7 @@ namespace {
 struct ReportOptions {
   std::string model = "all", format = "md", out = "reports", source, device_type;
   std::string from = "cpu", to = "gpu";  // report transfer
+  std::string train_source, test_source;  // report transfer across suites
   bool no_ablation = false;
 };
 
@@ -63,7 +64,19 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
                                           (type == &o.from ? "from" : "to"));
     }
   }
-  auto r = report::build(data, context, models, !o.no_ablation);
+  const bool cross = !o.train_source.empty() || !o.test_source.empty();
+  if (cross && (o.train_source.empty() || o.test_source.empty()))
+    fail_usage("--train-source and --test-source go together");
+  if (cross && o.train_source == o.test_source) fail_usage("--train-source and --test-source name the same source");
+  if (cross && !o.source.empty()) fail_usage("--source and --train-source/--test-source exclude each other");
+  if (cross)
+    for (const auto* source : {&o.train_source, &o.test_source}) {
+      bool any = false;
+      for (const auto& w : data.workloads) any = any || w.source == *source;
+      if (!any) throw Error(ErrorKind::Input, g.db_path + ": no timings from source '" + *source + "' (volperf import them)");
+    }
+  auto r = cross ? report::build_cross_suite(data, context, models, o.train_source, o.test_source)
+                 : report::build(data, context, models, !o.no_ablation);
   r.database = g.db_path;
   if (!o.source.empty()) r.filter = "source " + o.source;
   if (!o.device_type.empty()) r.filter += (r.filter.empty() ? "" : ", ") + std::string("device type ") + o.device_type;
@@ -71,7 +84,8 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   const std::string ext = o.format == "json" ? "json" : o.format == "html" ? "html" : "md";
-  const std::string path = (std::filesystem::path(o.out) / (model::to_string(scheme) + "." + ext)).string();
+  const std::string stem = cross ? "transfer-" + o.train_source + "-to-" + o.test_source : model::to_string(scheme);
+  const std::string path = (std::filesystem::path(o.out) / (stem + "." + ext)).string();
   output::write_file(path, o.format == "json"   ? report::to_json(r).dump(2) + "\n"
                            : o.format == "html" ? report::to_html(r)
                                                 : report::to_markdown(r));
@@ -203,6 +217,9 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
   if (scheme == model::Scheme::Transfer) {
     cmd->add_option("--from", o->from, "device type trained from (gpu, cpu, accelerator, other)")->capture_default_str();
     cmd->add_option("--to", o->to, "device type predicted")->capture_default_str();
+    cmd->add_option("--train-source", o->train_source,
+                    "across suites: learn on this imported source (and the test source's --from timings only) ...");
+    cmd->add_option("--test-source", o->test_source, "... and predict this source's --to timings, never seen");
   }
   cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
   cmd->add_option("--format", o->format, "md, json or html")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();

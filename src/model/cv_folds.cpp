@@ -77,10 +77,11 @@ struct FoldResult {
 };
 
 FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fold, const FitContext& c,
-                   bool applicable) {
+                   bool applicable, const std::string& held_out = "") {
   FoldResult out;
-  out.info.held_out = c.selection == Scheme::UnseenGpu ? data.devices[std::size_t(fold.group)].name
-                                                   : data.workloads[std::size_t(fold.group)].name;
+  out.info.held_out = fold.group < 0                        ? held_out
+                      : c.selection == Scheme::UnseenGpu ? data.devices[std::size_t(fold.group)].name
+                                                         : data.workloads[std::size_t(fold.group)].name;
   const auto start = Clock::now();
   std::vector<double> predicted(fold.test.size(), missing), inner;
   if (applicable) {
@@ -188,6 +189,16 @@ FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContex
     run.folds.push_back(std::move(r.info));
   }
   return run;
+}
+
+FoldRun run_split(const ModelFactory& make, const Dataset& data, const std::vector<std::size_t>& train,
+                  const std::vector<std::size_t>& test, const FitContext& context, const std::string& label) {
+  FitContext c = context;
+  c.memo.reset();  // no fit of all rows to answer inner folds from: the test rows are not among them
+  c.cv_rows.reset();
+  c.outer_group = -1;
+  const FoldResult r = run_one(make, data, Fold{-1, train, test}, c, make()->handles(c.selection), label);
+  return {r.predictions, {r.info}};
 }
 
 }  // namespace volperf::model

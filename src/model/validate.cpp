@@ -38,29 +38,69 @@ Validation cross_validate(const ModelFactory& make, const Dataset& data, const F
   v.folds = std::move(run.folds);
   v.summary.rows = v.predictions.size();
 
+  summarize_predictions(data, v.predictions, v.summary);
+  return v;
+}
+
+void summarize_predictions(const Dataset& data, const std::vector<HeldOutPrediction>& predictions, Summary& summary) {
+  summary.rows = predictions.size();
   std::vector<double> errors, predicted, measured;
   std::map<std::string, std::vector<double>> by_vendor;
   std::size_t inside = 0;
-  for (const auto& p : v.predictions) {
+  for (const auto& p : predictions) {
     predicted.push_back(p.predicted_ms);
     measured.push_back(p.measured_ms);
     if (std::isfinite(p.low_ms) && std::isfinite(p.high_ms)) {
-      ++v.summary.with_interval;
+      ++summary.with_interval;
       inside += p.low_ms <= p.measured_ms && p.measured_ms <= p.high_ms;
     }
     if (!std::isfinite(p.rel_error)) continue;
     errors.push_back(p.rel_error);
     by_vendor[data.devices[std::size_t(data.rows[p.row].device)].vendor].push_back(p.rel_error);
   }
-  v.summary.predicted = errors.size();
-  if (v.summary.with_interval) v.summary.coverage_80 = double(inside) / double(v.summary.with_interval);
+  summary.predicted = errors.size();
+  if (summary.with_interval) summary.coverage_80 = double(inside) / double(summary.with_interval);
   if (!errors.empty()) {
-    v.summary.median_rel_error = stats::median(errors);
-    v.summary.mean_rel_error = std::accumulate(errors.begin(), errors.end(), 0.0) / double(errors.size());
+    summary.median_rel_error = stats::median(errors);
+    summary.mean_rel_error = std::accumulate(errors.begin(), errors.end(), 0.0) / double(errors.size());
   }
-  v.summary.r2 = held_out_r2(predicted, measured, false);
-  v.summary.r2_log = held_out_r2(predicted, measured, true);
-  for (auto& [vendor, e] : by_vendor) v.summary.median_by_vendor[vendor] = stats::median(std::move(e));
+  summary.r2 = held_out_r2(predicted, measured, false);
+  summary.r2_log = held_out_r2(predicted, measured, true);
+  for (auto& [vendor, e] : by_vendor) summary.median_by_vendor[vendor] = stats::median(std::move(e));
+}
+
+Validation cross_suite(const std::string& model, const Dataset& data, const std::string& train_source,
+                       const std::string& test_source, const FitContext& context) {
+  make_model(model);  // unknown names fail here, before any work
+  if (train_source == test_source) throw std::invalid_argument("the training and test sources must differ");
+  FitContext c = context;
+  c.selection = Scheme::Transfer;
+  std::vector<std::size_t> train, test;
+  for (std::size_t r = 0; r < data.rows.size(); ++r) {
+    const auto& source = data.workloads[std::size_t(data.rows[r].workload)].source;
+    const auto& type = data.devices[std::size_t(data.rows[r].device)].device_type;
+    if (type != c.from_type && type != c.to_type) continue;
+    if (source == train_source) train.push_back(r);
+    // The test suite's source-type times of its own workloads, as plan has the ray caster's CPU times;
+    // never its target-type times, which are what is predicted.
+    else if (source == test_source && type == c.from_type) train.push_back(r);
+    else if (source == test_source && type == c.to_type) test.push_back(r);
+  }
+  if (test.empty()) throw std::invalid_argument("source '" + test_source + "' has no " + c.to_type + " timings to predict");
+  bool trains = false;
+  for (std::size_t r : train) trains = trains || data.workloads[std::size_t(data.rows[r].workload)].source == train_source;
+  if (!trains) throw std::invalid_argument("source '" + train_source + "' has no " + c.from_type + " or " + c.to_type + " timings");
+  Validation v;
+  const auto probe = make_model(model);
+  v.summary.model = probe->name();
+  v.summary.scheme = Scheme::Transfer;
+  v.summary.applicable = probe->handles(Scheme::Transfer);
+  const auto start = std::chrono::steady_clock::now();
+  FoldRun run = run_split([&] { return make_model(model); }, data, train, test, c, train_source + " -> " + test_source);
+  v.summary.fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  v.predictions = std::move(run.predictions);
+  v.folds = std::move(run.folds);
+  summarize_predictions(data, v.predictions, v.summary);
   return v;
 }
 

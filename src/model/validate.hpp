@@ -65,6 +65,18 @@ Validation cross_validate(const ModelFactory& make, const Dataset& data, Scheme 
 Validation cross_validate(const std::string& model, const Dataset& data, Scheme scheme);
 Validation cross_validate(const std::string& model, const Dataset& data, const FitContext& context);
 
+// The summary figures of held-out predictions (median and mean relative error, R^2, coverage, per vendor).
+void summarize_predictions(const Dataset& data, const std::vector<HeldOutPrediction>& predictions, Summary& summary);
+
+// Cross-suite transfer (report transfer --train-source A --test-source B): the model fitted once on suite A's
+// source- and target-type timings and on suite B's source-type timings only (B's workloads are known from
+// its CPUs, as plan knows the ray caster from the collected CPUs), then B's target-type timings predicted;
+// its intervals from the inner cross-validation of that fit. B's target-type rows never enter the fit.
+// Sources are Workload::source. Throws std::invalid_argument for an unknown model, equal sources, or a
+// source without the timings it needs.
+Validation cross_suite(const std::string& model, const Dataset& data, const std::string& train_source,
+                       const std::string& test_source, const FitContext& context);
+
 // The plain inner cross-validation a model without its own inner errors gets: the scheme's folds on the
 // training rows `train`, the model refitted for each (its own selection included); log(measured /
 // predicted) of every inner held-out row.
@@ -81,6 +93,10 @@ struct FoldRun {
 };
 FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,
                   const std::string& label);
+// One fold given its rows (cross_suite): fitted on `train`, `test` predicted with intervals from the fit's inner
+// cross-validation; `label` names what was held out.
+FoldRun run_split(const ModelFactory& make, const Dataset& data, const std::vector<std::size_t>& train,
+                  const std::vector<std::size_t>& test, const FitContext& context, const std::string& label);
 
 struct AblationRow {
   std::string label;                  // e.g. "bw, cores, log_size"

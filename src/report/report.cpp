@@ -25,6 +25,9 @@ std::string fixed(double value, int decimals) {
 }
 
 std::string title(const Report& r) {
+  if (!r.train_source.empty())
+    return "Transfer across suites: " + r.test_source + "'s " + r.to_type + " timings from a model learned on " +
+           r.train_source + " (and " + r.test_source + "'s " + r.from_type + " timings only)";
   if (r.scheme == model::Scheme::Transfer)
     return "Transfer: predicting " + r.to_type + " devices from timings on " + r.from_type + " devices";
   return r.scheme == model::Scheme::UnseenGpu ? "Leave one GPU out: predicting an unseen GPU"
@@ -32,6 +35,13 @@ std::string title(const Report& r) {
 }
 
 std::string how_to_read(const Report& r) {
+  if (!r.train_source.empty())
+    return "Each model is fitted once, on every " + r.from_type + " and " + r.to_type + " timing of " + r.train_source +
+           " and the " + r.from_type + " timings of " + r.test_source + " (so each of its workloads is known from its " +
+           r.from_type + "s, as plan knows the ray caster from the collected CPUs), choosing its features by its own "
+           "inner cross-validation there, and predicts every " + r.to_type + " timing of " + r.test_source +
+           ", none of which it saw. The 80 % intervals are that inner cross-validation's errors; 'coverage 80' is "
+           "the share of " + r.test_source + "'s timings inside them. Relative error is |predicted - measured| / measured.";
   const std::string held = r.scheme == model::Scheme::UnseenGpu   ? "one GPU (device)"
                            : r.scheme == model::Scheme::UnseenVolume ? "one workload (volume, or one kernel size)"
                                                              : "the " + r.to_type + " timings of one workload (its " +
@@ -90,6 +100,27 @@ Report build(const model::Dataset& data, const model::FitContext& context, const
   if (ablation) {
     task.stage("ablation", 1.0 / double(std::max<std::size_t>(ablations, 1)));
     r.ablation = model::ablation(data, scheme);
+  }
+  return r;
+}
+
+Report build_cross_suite(const model::Dataset& data, const model::FitContext& context, const std::vector<std::string>& models,
+                         const std::string& train_source, const std::string& test_source) {
+  Report r;
+  r.scheme = model::Scheme::Transfer;
+  r.from_type = context.from_type, r.to_type = context.to_type;
+  r.train_source = train_source, r.test_source = test_source;
+  r.data = &data;
+  r.generated_at = util::utc_now_iso8601();
+  r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
+  progress::Task task("report transfer " + train_source + " -> " + test_source, double(models.size()));
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    if (!model::make_model(models[i])->handles(model::Scheme::Transfer)) {
+      r.not_applicable.push_back(models[i]);
+      continue;
+    }
+    task.stage(models[i] + " (model " + std::to_string(i + 1) + "/" + std::to_string(models.size()) + ")");
+    r.validations.push_back(model::cross_suite(models[i], data, train_source, test_source, context));
   }
   return r;
 }

@@ -15,6 +15,9 @@ struct Report {
   model::Scheme scheme = model::Scheme::UnseenGpu;
   std::string from_type, to_type;  // Transfer: the device types trained from and predicted
   std::string database, filter;    // where the data came from
+  // Cross-suite transfer (build_cross_suite): fitted on train_source (and test_source's from_type timings),
+  // predicting test_source's to_type timings; empty for a cross-validation within the data.
+  std::string train_source, test_source;
   std::string generated_at, tool_version;
   const model::Dataset* data = nullptr;
   std::vector<model::Validation> validations;     // applicable models, in registry order
@@ -29,6 +32,10 @@ struct Report {
 // `context` names the scheme (and for Transfer the device types); Transfer has no ablation.
 Report build(const model::Dataset& data, const model::FitContext& context, const std::vector<std::string>& models,
              bool with_ablation);
+
+// Transfer across suites: each model fitted once as model::cross_suite fits it; one "fold" per model.
+Report build_cross_suite(const model::Dataset& data, const model::FitContext& context, const std::vector<std::string>& models,
+                         const std::string& train_source, const std::string& test_source);
 
 nlohmann::json to_json(const Report& report);
 std::string to_markdown(const Report& report);

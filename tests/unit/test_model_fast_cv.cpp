@@ -293,3 +293,57 @@ TEST_CASE("fast cross-validation equals brute-force refits above the old rank bo
     CHECK(close(a.predictions[i].high_ms, b.predictions[i].high_ms));
   }
 }
+
+TEST_CASE("cross-suite transfer never sees the test suite's GPU timings", "[model][cv][transfer]") {
+  // Two suites of different kernels on different devices. Multiplying every GPU time of the test suite by
+  // 1000 changes what is measured, never what is predicted: a fit that saw those rows would move.
+  auto suites = [](double poison) {
+    Dataset d = small_fleet();
+    for (auto& w : d.workloads) w.source = "suite-a";
+    const std::size_t devices = d.devices.size(), workloads = d.workloads.size();
+    for (std::size_t i = 0; i < devices; ++i) {
+      Device v = d.devices[i];
+      v.key = v.name = "b-" + v.name;
+      v.vendor_bandwidth_gbs *= 1.3;
+      d.devices.push_back(v);
+    }
+    for (int s = 0; s < 3; ++s) {
+      Workload w;
+      w.name = "scene/" + std::to_string(s);
+      w.family = "scene";
+      w.source = "suite-b";
+      w.bytes = missing;
+      d.workloads.push_back(w);
+    }
+    for (std::size_t i = 0; i < devices; ++i)
+      for (std::size_t w = 0; w < 3; ++w) {
+        const auto& v = d.devices[devices + i];
+        const double t = 50.0 * (1 + double(w)) / v.vendor_bandwidth_gbs * std::exp(0.1 * std::sin(double(i * 3 + w)));
+        d.rows.push_back({int(devices + i), int(workloads + w), v.device_type == "gpu" ? t * poison : t});
+      }
+    return d;
+  };
+  const Dataset plain = suites(1), poisoned = suites(1000);
+  FitContext c{Scheme::Transfer};
+  int compared = 0;
+  for (const auto& name : model_names()) {
+    if (!make_model(name)->handles(Scheme::Transfer)) continue;
+    INFO(name);
+    const Validation a = cross_suite(name, plain, "suite-a", "suite-b", c);
+    const Validation b = cross_suite(name, poisoned, "suite-a", "suite-b", c);
+    REQUIRE(a.predictions.size() == 7 * 3);  // suite b's GPUs (7) x its workloads
+    REQUIRE(b.predictions.size() == a.predictions.size());
+    for (std::size_t i = 0; i < a.predictions.size(); ++i) {
+      CHECK(plain.devices[std::size_t(plain.rows[a.predictions[i].row].device)].device_type == "gpu");
+      CHECK(plain.workloads[std::size_t(plain.rows[a.predictions[i].row].workload)].source == "suite-b");
+      CHECK((a.predictions[i].predicted_ms == b.predictions[i].predicted_ms ||
+             (std::isnan(a.predictions[i].predicted_ms) && std::isnan(b.predictions[i].predicted_ms))));
+      CHECK(close(a.predictions[i].low_ms, b.predictions[i].low_ms));
+      CHECK(b.predictions[i].measured_ms == Approx(1000 * a.predictions[i].measured_ms));
+    }
+    ++compared;
+  }
+  CHECK(compared >= 5);
+  CHECK_THROWS_AS(cross_suite("pooled-loglog-bw", plain, "suite-a", "suite-a", c), std::invalid_argument);
+  CHECK_THROWS_AS(cross_suite("pooled-loglog-bw", plain, "suite-a", "nothing", c), std::invalid_argument);
+}

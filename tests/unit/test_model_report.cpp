@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 
 #include "support.hpp"
 
@@ -114,4 +115,32 @@ TEST_CASE("report refuses unknown models (exit 2) and an empty database (exit 3)
   const auto unknown = run_volperf("--db " + db + " report logo --model magic --out " + dir.file("out"));
   CHECK(unknown.exit_code == 2);
   CHECK_THAT(unknown.err, Catch::Contains("unknown model 'magic'"));
+}
+
+TEST_CASE("report transfer across suites: AIWC to Blender 2.79 and back, with the shipped data", "[model][transfer]") {
+  TempDir dir;
+  const std::string db = import_aiwc(dir), blender = std::string(VOLPERF_SOURCE_DIR) + "/db/external/blender279/";
+  REQUIRE(run_volperf("--db " + db + " import --source blender279 --devices " + blender + "blender279-devices.csv --timings " +
+                      blender + "blender279-timings.csv")
+              .exit_code == 0);
+  // Blender's GPU timings (269 of its 75 GPUs x 6 scenes exist) and AIWC's (11 GPUs x 104 kernel sizes).
+  for (const auto& [train, test, gpu_rows] : std::vector<std::tuple<std::string, std::string, std::size_t>>{
+           {"aiwc", "blender279", 269}, {"blender279", "aiwc", 1144}}) {
+    INFO(train << " -> " << test);
+    const auto r = run_volperf("--db " + db + " report transfer --train-source " + train + " --test-source " + test +
+                               " --model pooled-loglog-bw,naive-ratio --format json --out " + dir.file("out"));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(read_file(dir.file("out/transfer-" + train + "-to-" + test + ".json")));
+    CHECK(j["train_source"] == train);
+    CHECK(j["test_source"] == test);
+    REQUIRE(j["summary"].size() == 2);
+    CHECK(j["folds"].size() == 2 * gpu_rows);
+    // Every held-out timing is one of the test suite's (AIWC's workloads are application/kernel/size).
+    for (const auto& f : j["folds"])
+      CHECK((f["workload"].get<std::string>().find('/') != std::string::npos) == (test == "aiwc"));
+  }
+  CHECK(run_volperf("--db " + db + " report transfer --train-source aiwc --out " + dir.file("out")).exit_code == 2);
+  CHECK(run_volperf("--db " + db + " report transfer --train-source aiwc --test-source aiwc --out " + dir.file("out")).exit_code == 2);
+  CHECK(run_volperf("--db " + db + " report transfer --train-source aiwc --test-source nothing --out " + dir.file("out")).exit_code == 3);
 }
