@@ -19,6 +19,7 @@ struct ReportOptions {
   std::string model = "all", format = "md", out = "reports", source, device_type;
   std::string from = "cpu", to = "gpu";  // report transfer
   std::string train_source, test_source;  // report transfer across suites
+  std::string by = "gpu";                 // report logo: hold out one GPU or one architecture
   bool no_ablation = false;
 };
 
@@ -54,6 +55,12 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
                                       (o.source.empty() ? "" : " from source '" + o.source + "'") +
                                       " (collect some, or 'volperf import' published ones)");
   model::FitContext context{scheme};
+  context.by_architecture = scheme == model::Scheme::UnseenGpu && o.by == "architecture";
+  if (context.by_architecture) {
+    bool any = false;
+    for (const auto& d : data.devices) any = any || !d.architecture.empty();
+    if (!any) throw Error(ErrorKind::Input, g.db_path + ": no device has an architecture to leave out (import devices with one)");
+  }
   if (scheme == model::Scheme::Transfer) {
     context.from_type = o.from, context.to_type = o.to;
     for (const auto* type : {&o.from, &o.to}) {
@@ -84,7 +91,9 @@ void run_report(const Globals& g, const ReportOptions& o, model::Scheme scheme) 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   const std::string ext = o.format == "json" ? "json" : o.format == "html" ? "html" : "md";
-  const std::string stem = cross ? "transfer-" + o.train_source + "-to-" + o.test_source : model::to_string(scheme);
+  const std::string stem = cross ? "transfer-" + o.train_source + "-to-" + o.test_source
+                           : context.by_architecture ? std::string("loao")
+                                                     : model::to_string(scheme);
   const std::string path = (std::filesystem::path(o.out) / (stem + "." + ext)).string();
   output::write_file(path, o.format == "json"   ? report::to_json(r).dump(2) + "\n"
                            : o.format == "html" ? report::to_html(r)
@@ -221,6 +230,10 @@ void add_scheme(CLI::App* parent, Globals& g, const char* name, const char* help
                     "across suites: learn on this imported source (and the test source's --from timings only) ...");
     cmd->add_option("--test-source", o->test_source, "... and predict this source's --to timings, never seen");
   }
+  if (scheme == model::Scheme::UnseenGpu)
+    cmd->add_option("--by", o->by, "hold out one gpu at a time, or every GPU of one architecture (writes loao.*)")
+        ->check(CLI::IsMember({"gpu", "architecture"}))
+        ->capture_default_str();
   cmd->add_option("--model", o->model, "a model name, a comma-separated list, or all")->capture_default_str();
   cmd->add_option("--format", o->format, "md, json or html")->check(CLI::IsMember({"md", "json", "html"}))->capture_default_str();
   cmd->add_option("--out-dir,--out", o->out, "directory the report is written to (--out: the old name)")->capture_default_str();

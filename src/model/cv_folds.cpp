@@ -79,8 +79,11 @@ struct FoldResult {
 FoldResult run_one(const ModelFactory& make, const Dataset& data, const Fold& fold, const FitContext& c,
                    bool applicable, const std::string& held_out = "") {
   FoldResult out;
+  const auto& device = data.devices[std::size_t(std::max(fold.group, 0))];
   out.info.held_out = fold.group < 0                        ? held_out
-                      : c.selection == Scheme::UnseenGpu ? data.devices[std::size_t(fold.group)].name
+                      : c.selection == Scheme::UnseenGpu ? (c.by_architecture && !device.architecture.empty()
+                                                                ? device.architecture
+                                                                : device.name)
                                                          : data.workloads[std::size_t(fold.group)].name;
   const auto start = Clock::now();
   std::vector<double> predicted(fold.test.size(), missing), inner;
@@ -149,6 +152,8 @@ std::size_t fold_count(const Dataset& data, const FitContext& context) {
 FoldRun run_folds(const ModelFactory& make, const Dataset& data, const FitContext& context, bool applicable,
                   const std::string& label) {
   FitContext c = context;
+  // The shortcuts (one fit of all rows, neighbour tables) take a group for one GPU: refit every fold.
+  if (c.by_architecture) c.exact_refits = true;
   if (!c.memo) c.memo = std::make_shared<FoldMemo>();
   std::vector<std::size_t> rows;
   for (std::size_t r = 0; r < data.rows.size(); ++r)

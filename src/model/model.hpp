@@ -64,6 +64,10 @@ struct FitContext {
   // slow, for the tests that check the shortcuts give the same answers.
   bool exact_refits = false;
   bool intervals = true;  // keep the inner errors intervals are made of (the ablation needs none)
+  // UnseenGpu: hold out every GPU of one architecture at once (leave one architecture out, the error a buyer
+  // of the next generation meets), in the outer and the inner folds alike; a GPU without an architecture is
+  // its own group. Every fold is then refitted from scratch (the shortcuts assume one GPU per group).
+  bool by_architecture = false;
   std::shared_ptr<FoldMemo> memo;  // set by cross_validate; null when fitting outside one
   // Set by cross_validate for the fit of an outer fold: every row of the cross-validation and the
   // group (group_of) its fold holds out, so inner folds can be answered from one fit of all rows.

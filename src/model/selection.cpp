@@ -34,10 +34,18 @@ std::vector<double> log_errors(const std::vector<double>& predicted, const std::
   return out;
 }
 
+int architecture_group(const Dataset& data, int device) {
+  const std::string& arch = data.devices[std::size_t(device)].architecture;
+  if (arch.empty()) return device;
+  for (int d = 0; d < device; ++d)
+    if (data.devices[std::size_t(d)].architecture == arch) return d;
+  return device;
+}
+
 int group_of(const Dataset& data, std::size_t row, const FitContext& context) {
   const auto& o = data.rows[row];
   switch (context.selection) {
-    case Scheme::UnseenGpu: return o.device;
+    case Scheme::UnseenGpu: return context.by_architecture ? architecture_group(data, o.device) : o.device;
     case Scheme::UnseenVolume: return o.workload;
     case Scheme::Transfer:
       return data.devices[std::size_t(o.device)].device_type == context.to_type ? o.workload : -1;

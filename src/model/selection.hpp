@@ -27,9 +27,12 @@ double median_relative_error(const std::vector<double>& predicted_ms, const std:
 // row has no positive prediction.
 double rms_log_error(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);
 
-// The cross-validation group of a row: its device (UnseenGpu), its workload (UnseenVolume), or for Transfer its
+// The cross-validation group of a row: its device (UnseenGpu; with by_architecture the architecture's first
+// device, so all of an architecture's GPUs are one group), its workload (UnseenVolume), or for Transfer its
 // workload when the device is of the target type and -1 (never held out, never scored) otherwise.
 int group_of(const Dataset& data, std::size_t row, const FitContext& context);
+// The first device of `device`'s architecture (itself when it has none): leave-one-architecture-out's group.
+int architecture_group(const Dataset& data, int device);
 
 // log(measured / predicted) of the rows with a positive prediction: an interval's raw material.
 std::vector<double> log_errors(const std::vector<double>& predicted_ms, const std::vector<double>& measured_ms);

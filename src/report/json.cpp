@@ -80,6 +80,7 @@ nlohmann::json to_json(const Report& r) {
           {"ablation", ablation}};
   if (r.scheme == model::Scheme::Transfer) out["from"] = r.from_type, out["to"] = r.to_type;
   if (!r.train_source.empty()) out["train_source"] = r.train_source, out["test_source"] = r.test_source;
+  if (r.by_architecture) out["held_out"] = "architecture";
   return out;
 }
 

@@ -28,6 +28,7 @@ std::string title(const Report& r) {
   if (!r.train_source.empty())
     return "Transfer across suites: " + r.test_source + "'s " + r.to_type + " timings from a model learned on " +
            r.train_source + " (and " + r.test_source + "'s " + r.from_type + " timings only)";
+  if (r.by_architecture) return "Leave one architecture out: predicting a GPU of an architecture no training GPU has";
   if (r.scheme == model::Scheme::Transfer)
     return "Transfer: predicting " + r.to_type + " devices from timings on " + r.from_type + " devices";
   return r.scheme == model::Scheme::UnseenGpu ? "Leave one GPU out: predicting an unseen GPU"
@@ -42,7 +43,8 @@ std::string how_to_read(const Report& r) {
            "inner cross-validation there, and predicts every " + r.to_type + " timing of " + r.test_source +
            ", none of which it saw. The 80 % intervals are that inner cross-validation's errors; 'coverage 80' is "
            "the share of " + r.test_source + "'s timings inside them. Relative error is |predicted - measured| / measured.";
-  const std::string held = r.scheme == model::Scheme::UnseenGpu   ? "one GPU (device)"
+  const std::string held = r.by_architecture                        ? "every GPU of one architecture (the inner folds too)"
+                           : r.scheme == model::Scheme::UnseenGpu   ? "one GPU (device)"
                            : r.scheme == model::Scheme::UnseenVolume ? "one workload (volume, or one kernel size)"
                                                              : "the " + r.to_type + " timings of one workload (its " +
                                                                    r.from_type + " timings stay in training, as a "
@@ -82,13 +84,14 @@ Report build(const model::Dataset& data, const model::FitContext& context, const
   Report r;
   r.scheme = scheme;
   if (scheme == model::Scheme::Transfer) r.from_type = context.from_type, r.to_type = context.to_type;
+  r.by_architecture = scheme == model::Scheme::UnseenGpu && context.by_architecture;
   r.data = &data;
   r.generated_at = util::utc_now_iso8601();
   r.tool_version = std::string(build::version) + " (" + build::git_revision + ")";
   std::vector<std::string> run;
   for (const auto& name : models)
     (model::make_model(name)->handles(scheme) ? run : r.not_applicable).push_back(name);
-  const bool ablation = with_ablation && scheme != model::Scheme::Transfer;
+  const bool ablation = with_ablation && scheme != model::Scheme::Transfer && !r.by_architecture;
   // One line for the whole report: a model's folds are its units of work, and the ablation's many
   // fixed-feature cross-validations count as one model (they cost about as much as one).
   const std::size_t folds = model::fold_count(data, context), ablations = ablation ? model::ablation_size(data, scheme) : 0;

@@ -18,6 +18,7 @@ struct Report {
   // Cross-suite transfer (build_cross_suite): fitted on train_source (and test_source's from_type timings),
   // predicting test_source's to_type timings; empty for a cross-validation within the data.
   std::string train_source, test_source;
+  bool by_architecture = false;  // UnseenGpu: leave one architecture out (FitContext::by_architecture)
   std::string generated_at, tool_version;
   const model::Dataset* data = nullptr;
   std::vector<model::Validation> validations;     // applicable models, in registry order

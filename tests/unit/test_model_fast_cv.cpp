@@ -347,3 +347,37 @@ TEST_CASE("cross-suite transfer never sees the test suite's GPU timings", "[mode
   CHECK_THROWS_AS(cross_suite("pooled-loglog-bw", plain, "suite-a", "suite-a", c), std::invalid_argument);
   CHECK_THROWS_AS(cross_suite("pooled-loglog-bw", plain, "suite-a", "nothing", c), std::invalid_argument);
 }
+
+TEST_CASE("leave one architecture out removes every GPU of the held-out architecture from the fit", "[model][cv]") {
+  // Three architectures; multiplying every time of one of them by 1000 must leave that architecture's own
+  // held-out predictions unchanged (none of its GPUs was in the fit that predicted them), for every model.
+  auto fleet = [](double poison) {
+    Dataset d = small_fleet();
+    for (std::size_t i = 0; i < d.devices.size(); ++i) d.devices[i].architecture = "arch-" + std::to_string(i % 3);
+    for (auto& o : d.rows)
+      if (d.devices[std::size_t(o.device)].architecture == "arch-1") o.time_ms *= poison;
+    return d;
+  };
+  const Dataset plain = fleet(1), poisoned = fleet(1000);
+  FitContext c{Scheme::UnseenGpu};
+  c.by_architecture = true;
+  int compared = 0;
+  for (const auto& name : model_names()) {
+    if (!make_model(name)->handles(Scheme::UnseenGpu)) continue;
+    INFO(name);
+    const Validation a = cross_validate(name, plain, c), b = cross_validate(name, poisoned, c);
+    REQUIRE(a.folds.size() == 3);  // one fold per architecture
+    CHECK(a.folds[1].held_out == "arch-1");
+    REQUIRE(a.predictions.size() == b.predictions.size());
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < a.predictions.size(); ++i) {
+      if (plain.devices[std::size_t(plain.rows[a.predictions[i].row].device)].architecture != "arch-1") continue;
+      CHECK(((a.predictions[i].predicted_ms == b.predictions[i].predicted_ms) ||
+             (std::isnan(a.predictions[i].predicted_ms) && std::isnan(b.predictions[i].predicted_ms))));
+      ++checked;
+    }
+    CHECK(checked == 3 * 6);  // devices 1, 4 and 7 x 6 workloads
+    ++compared;
+  }
+  CHECK(compared >= 6);
+}
