@@ -134,4 +134,12 @@ inline std::string four_gpu_collection(const TempDir& dir, bool one_device = fal
   return path;
 }
 
+// The published AIWC timings (db/external/aiwc) imported into `db`, as scripts/setup imports them.
+inline void import_aiwc(const std::string& db) {
+  const std::string src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
+  REQUIRE(run_volperf("--db " + db + " import --format aiwc --devices " + src + "aiwc-devices.csv --timings " + src +
+                      "aiwc-kernel-times.csv")
+              .exit_code == 0);
+}
+
 }  // namespace volperf::test

@@ -72,6 +72,18 @@ bool close(double a, double b) {
   return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
 }
 
+// Workloads "FAMILY/0" ... of one source, sizes 2^20, 2^23, ... (NaN: no size).
+void add_workloads(Dataset& d, int count, const std::string& family, const std::string& source, bool sized = true) {
+  for (int s = 0; s < count; ++s) {
+    Workload w;
+    w.name = family + "/" + std::to_string(s);
+    w.family = family;
+    w.source = source;
+    w.bytes = sized ? std::ldexp(1.0, 20 + 3 * s) : missing;
+    d.workloads.push_back(w);
+  }
+}
+
 // Every model under every scheme it handles: fast and brute-force cross-validation agree fold by fold.
 int compare_fast_and_exact(const Dataset& d) {
   int compared = 0;
@@ -262,14 +274,7 @@ TEST_CASE("fast cross-validation equals brute-force refits above the old rank bo
     v.fp32_gflops = 2e-3 * v.stream_processors * v.clock_mhz;
     d.devices.push_back(v);
   }
-  for (int s = 0; s < 2; ++s) {
-    Workload w;
-    w.name = "k/" + std::to_string(s);
-    w.family = "k";
-    w.source = "synthetic";
-    w.bytes = std::ldexp(1.0, 20 + 3 * s);
-    d.workloads.push_back(w);
-  }
+  add_workloads(d, 2, "k", "synthetic");
   for (int i = 0; i < 72; ++i)
     for (int w = 0; w < 2; ++w) {
       const auto& v = d.devices[std::size_t(i)];
@@ -307,14 +312,7 @@ TEST_CASE("cross-suite transfer never sees the test suite's GPU timings", "[mode
       v.vendor_bandwidth_gbs *= 1.3;
       d.devices.push_back(v);
     }
-    for (int s = 0; s < 3; ++s) {
-      Workload w;
-      w.name = "scene/" + std::to_string(s);
-      w.family = "scene";
-      w.source = "suite-b";
-      w.bytes = missing;
-      d.workloads.push_back(w);
-    }
+    add_workloads(d, 3, "scene", "suite-b", false);
     for (std::size_t i = 0; i < devices; ++i)
       for (std::size_t w = 0; w < 3; ++w) {
         const auto& v = d.devices[devices + i];

@@ -127,10 +127,7 @@ TEST_CASE("plan's volume step by size: the cube-root rule with one collected siz
 
 TEST_CASE("a CPU-only plan transfers the CPU time by the model the imported CPU-to-GPU timings choose", "[plan]") {
   SingleDevice s;
-  const std::string src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
-  REQUIRE(run_volperf("--db " + s.db + " import --format aiwc --devices " + src + "aiwc-devices.csv --timings " + src +
-                      "aiwc-kernel-times.csv")
-              .exit_code == 0);
+  test::import_aiwc(s.db);
   const Json j = s.plan("--volume " + s.volume + " --image 512x512 --fps 30 --catalog " + s.catalog);
   CHECK(j["basis"]["validated"] == false);
   CHECK(j["basis"]["method"] == "cpu-to-gpu-transfer");
@@ -509,10 +506,7 @@ TEST_CASE("plan answers from a database without plan_cache (migrated before sche
 // foot at 30 fps and 1920x1080, a 60 GB volume, and the fixture's own volume from 1 to 1000 fps.
 TEST_CASE("plan's first line never contradicts its rows", "[plan]") {
   SingleDevice s;
-  const std::string aiwc = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
-  REQUIRE(run_volperf("--db " + s.db + " import --format aiwc --devices " + aiwc + "aiwc-devices.csv --timings " + aiwc +
-                      "aiwc-kernel-times.csv")
-              .exit_code == 0);
+  test::import_aiwc(s.db);
   std::vector<std::string> questions = {"--file-size 2097152 --fps 25 --image 1024x1024",
                                         "--file-size 16777216 --fps 30 --image 1920x1080",
                                         "--file-size 60000000000 --fps 25"};

@@ -172,10 +172,7 @@ TEST_CASE("plan --workload: the shipped example answers from a CPU-only collecti
   // db/workloads/example.json names the shipped volumes; a CPU-only collection like scripts/setup's.
   test::TempDir dir;
   const std::string db = test::four_gpu_collection(dir, true);
-  const std::string aiwc = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
-  REQUIRE(run_volperf("--db " + db + " import --format aiwc --devices " + aiwc + "aiwc-devices.csv --timings " + aiwc +
-                      "aiwc-kernel-times.csv")
-              .exit_code == 0);
+  test::import_aiwc(db);
   const auto r = run_volperf("--db " + db + " --json plan --workload " + std::string(VOLPERF_SOURCE_DIR) +
                              "/db/workloads/example.json");
   INFO(r.err);
