@@ -7,8 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <limits>
+#include <map>
 #include <numeric>
+#include <set>
 
+#include "core/stats.hpp"
+#include "core/util.hpp"
+#include "model/selection.hpp"
+#include "model/validate.hpp"
 #include "plan/gpu_stage.hpp"
 #include "plan/measured.hpp"
 #include "plan/size_stage.hpp"
@@ -21,6 +28,70 @@ model::FitContext cpu_to_gpu() {
   model::FitContext c{model::Scheme::Transfer};
   c.from_type = "cpu", c.to_type = "gpu";
   return c;
+}
+
+// The imported suites a transfer can be learned on and tested on: two or more CPUs and min_model_gpus GPUs.
+std::vector<std::string> transfer_suites(const model::Dataset& external) {
+  std::map<std::string, std::set<int>> cpus, gpus;
+  for (const auto& o : external.rows) {
+    const auto& source = external.workloads[std::size_t(o.workload)].source;
+    (external.devices[std::size_t(o.device)].device_type == "cpu" ? cpus : gpus)[source].insert(o.device);
+  }
+  std::vector<std::string> out;
+  for (const auto& [source, c] : cpus)
+    if (c.size() >= 2 && gpus[source].size() >= std::size_t(min_model_gpus)) out.push_back(source);
+  return out;
+}
+
+// The chosen model's errors predicting each suite's GPU timings from a fit on the others' and that suite's
+// CPU timings only (model::cross_suite), each direction thinned to the same number of evenly spaced
+// quantiles so that no suite's size decides the band; one error source per direction.
+ErrorBand cross_suite_band(const model::Dataset& external, const std::vector<std::string>& suites,
+                           const std::string& model_name, std::vector<ErrorSource>& sources) {
+  std::vector<std::vector<double>> per;
+  for (const auto& train : suites)
+    for (const auto& test : suites) {
+      if (train == test) continue;
+      const auto v = model::cross_suite(model_name, external, train, test, cpu_to_gpu());
+      std::vector<double> predicted, measured;
+      for (const auto& p : v.predictions) predicted.push_back(p.predicted_ms), measured.push_back(p.measured_ms);
+      auto errors = model::log_errors(predicted, measured);
+      std::sort(errors.begin(), errors.end());
+      ErrorSource e;
+      e.kind = "transfer-cross-suite";
+      e.transfer = "cpu-to-gpu";
+      e.model = model_name;
+      e.data = "learned on " + train + ", tested on " + test;
+      e.description = "CPU to GPU across suites: " + model_name + " learned on " + train + " (and " + test +
+                      "'s CPU timings only), predicting " + test + "'s " + std::to_string(v.summary.rows) +
+                      " GPU timings, none seen (other kernels, not ray casting)";
+      e.timings = v.summary.rows;
+      e.errors = errors.size();
+      e.median_rel_error = v.summary.median_rel_error;
+      e.coverage_80 = v.summary.coverage_80;
+      e.cv_ms = v.summary.fit_ms;
+      sources.push_back(e);
+      if (!errors.empty()) per.push_back(std::move(errors));
+    }
+  std::size_t n = std::numeric_limits<std::size_t>::max();
+  for (const auto& e : per) n = std::min(n, e.size());
+  std::vector<double> balanced;
+  for (const auto& e : per)
+    for (std::size_t i = 0; i < n; ++i) balanced.push_back(stats::quantile(e, (double(i) + 0.5) / double(n)));
+  ErrorBand band(std::move(balanced));
+  // The band itself first: what the interval is made of, every direction alike.
+  ErrorSource pooled;
+  pooled.kind = "transfer-cross-suite";
+  pooled.transfer = "cpu-to-gpu";
+  pooled.model = model_name;
+  pooled.data = "across suites, both ways: " + util::join(suites, ", ");
+  pooled.description = "CPU to GPU across suites (the interval): " + model_name + "'s errors learning on one imported " +
+                       "suite and predicting another's GPU timings, " + std::to_string(per.size()) + " directions of " +
+                       std::to_string(n) + " evenly spaced quantiles each";
+  pooled.errors = band.size();
+  pooled.median_rel_error = band.median_relative_error();
+  sources.insert(sources.end() - std::ptrdiff_t(per.size()), pooled);
+  return band;
 }
 
 }  // namespace
@@ -80,13 +151,27 @@ GpuStage transfer_stage(const store::Database& db, CvCache& cache, const model::
 
   s.model = best->model;
   s.validated = false;  // measured on other kernels' transfers, not on ray casting
-  s.band = ErrorBand(best->log_errors);
+  // The ray caster belongs to no imported suite: where two suites are imported, the band is the error of
+  // learning on one and predicting the other, both ways; with one, the within-suite transfer error (the
+  // ray caster's case is then not measured, and the plan says so).
+  const auto suites = transfer_suites(external);
+  if (suites.size() >= 2) {
+    s.band = cross_suite_band(external, suites, best->model, s.sources);
+  } else {
+    s.band = ErrorBand(best->log_errors);
+    s.warnings.push_back("the CPU-to-GPU interval is " + best->model + "'s error within one imported suite; the ray "
+                         "caster belongs to none, and across suites the error is larger (import a second suite, "
+                         "db/external/blender279, to have it measured)");
+  }
   ErrorSource e = error_source(*best, "transfer-cv", "cpu-to-gpu", "imported CPU and GPU timings (not ray casting)",
                                external.devices.size());
   e.description = "CPU to GPU: " + best->model + " trained on " + std::to_string(cpus) + " imported CPUs and " +
                   std::to_string(gpus) + " GPUs, each imported workload's GPU timings held out in turn (" +
-                  std::to_string(e.errors) + " predictions of other kernels, not of ray casting)";
-  s.sources.push_back(e);
+                  std::to_string(e.errors) + " predictions of other kernels, not of ray casting)" +
+                  (suites.size() >= 2 ? "; it chose the model, the cross-suite errors make the interval" : "");
+  // The interval's own errors first (plan's first line quotes the first): cross-suite where measured.
+  if (suites.size() >= 2) s.sources.push_back(e);
+  else s.sources.insert(s.sources.begin(), e);
 
   double lo = INFINITY, hi = 0;
   for (const auto& d : external.devices)

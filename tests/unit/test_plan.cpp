@@ -161,6 +161,34 @@ TEST_CASE("a CPU-only plan transfers the CPU time by the model the imported CPU-
         row_named(j, "Test A")["high_ms"].get<double>() / row_named(j, "Test A")["low_ms"].get<double>());
 }
 
+TEST_CASE("with two imported suites the CPU-to-GPU interval is the error across them, both ways", "[plan][transfer]") {
+  SingleDevice s;
+  test::import_aiwc(s.db);
+  const std::string blender = std::string(VOLPERF_SOURCE_DIR) + "/db/external/blender279/";
+  const auto one = run_volperf("--db " + s.db + " --json plan --volume " + s.volume + " --image 512x512 --fps 30");
+  REQUIRE(one.exit_code == 0);
+  CHECK_THAT(one.err, Catch::Contains("error within one imported suite"));
+  REQUIRE(run_volperf("--db " + s.db + " import --source blender279 --devices " + blender + "blender279-devices.csv --timings " +
+                      blender + "blender279-timings.csv")
+              .exit_code == 0);
+  const auto two = run_volperf("--db " + s.db + " --json plan --volume " + s.volume + " --image 512x512 --fps 30");
+  REQUIRE(two.exit_code == 0);
+  CHECK_THAT(two.err, !Catch::Contains("error within one imported suite"));
+  const Json j = Json::parse(two.out);
+  const auto& errors = j["basis"]["errors"];
+  REQUIRE(errors.size() == 4);  // the pooled band, the two directions, the within-suite choice
+  CHECK(errors[0]["kind"] == "transfer-cross-suite");
+  CHECK_THAT(errors[0]["data"].get<std::string>(), Catch::Contains("aiwc") && Catch::Contains("blender279"));
+  CHECK(errors[1]["data"] == "learned on aiwc, tested on blender279");
+  CHECK(errors[2]["data"] == "learned on blender279, tested on aiwc");
+  CHECK(errors[3]["kind"] == "transfer-cv");
+  // The band weighs both directions alike: its median lies between theirs.
+  const double a = errors[1]["median_rel_error"], b = errors[2]["median_rel_error"], pooled = errors[0]["median_rel_error"];
+  CHECK(pooled > std::min(a, b));
+  CHECK(pooled < std::max(a, b));
+  CHECK_THAT(j["message"].get<std::string>(), !Catch::Contains("No GPU meets"));
+}
+
 TEST_CASE("with one imported CPU the plan scales by bandwidth and labels the proxy band", "[plan]") {
   SingleDevice s;
   const std::string src = std::string(VOLPERF_SOURCE_DIR) + "/db/external/aiwc/";
