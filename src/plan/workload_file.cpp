@@ -32,8 +32,14 @@ class Fields {
       if (!known.count(key)) fail(key, "unknown field (known: " + util::join(std::vector<std::string>(known.begin(), known.end()), ", ") + ")");
   }
   bool has(const std::string& key) const { return j_.contains(key) && !j_[key].is_null(); }
+  // The value of a field that must be there (a const json's operator[] on a missing key is undefined: found by
+  // tests/fuzz on a session without "name").
+  const json& at(const std::string& key) const {
+    if (!has(key)) fail(key, "missing");
+    return j_.at(key);
+  }
   double number(const std::string& key, double low, double high) const {
-    const json& v = j_[key];
+    const json& v = at(key);
     if (!v.is_number()) fail(key, "must be a number");
     const double x = v.get<double>();
     if (!(x >= low && x <= high)) fail(key, "must be " + workload_number(low) + " to " + workload_number(high) + ", not " + workload_number(x));
@@ -45,7 +51,7 @@ class Fields {
     return int(x);
   }
   std::string text(const std::string& key) const {
-    const json& v = j_[key];
+    const json& v = at(key);
     if (!v.is_string() || v.get<std::string>().empty()) fail(key, "must be a non-empty string");
     return v.get<std::string>();
   }

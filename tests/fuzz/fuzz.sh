@@ -34,7 +34,8 @@ run)
   trap 'rm -rf "$work"' EXIT
   export TMPDIR=$work
   # -rss_limit_mb: a parser that allocates gigabytes for a few bytes of input is a finding.
-  limits=(-rss_limit_mb=2048 -timeout=20)
+  # -error_exitcode=1: libFuzzer's default, 77, is what CTest reads as skipped.
+  limits=(-rss_limit_mb=2048 -timeout=20 -error_exitcode=1)
   if [ -d "$here/regressions/$name" ]; then
     for input in "$here/regressions/$name"/*; do
       (cd "$work" && "$binary" "${limits[@]}" "$input" >"$work/replay.log" 2>&1) || {

@@ -151,6 +151,9 @@ TEST_CASE("plan --workload: a bad workload file is exit 3 in one line naming fil
       {R"({"sessions": [{"name": "a", "file_size": 100, "image": "big"}]})", "sessions[0].image: must be WIDTHxHEIGHT"},
       {R"({"sessions": [{"name": "a", "file_size": 100}], "headroom": 1.5})", "headroom: must be 0 to 0.9"},
       {R"({"sessions": [{"name": "a", "volume": "missing.nhdr"}]})", "missing.nhdr"},
+      // Found by tests/fuzz (regressions/workload/session-without-name): a required field absent was read
+      // through a const json's operator[], which is undefined behaviour.
+      {R"({"sessions": [{"volume": "a.nhdr", "fps": 30}]})", "sessions[0].name: missing"},
   };
   for (const auto& [text, expected] : cases) {
     INFO(text);
