@@ -187,12 +187,14 @@ bool PairLoo::pair(const Group& d, const Group& e, Eigen::VectorXd& predictions)
       double es = 0;
       for (int c = 0; c < r; ++c) sv[c] = 0;
       if (in_d) {
-        const double* s = &d.sums[a * std::size_t(r)];
+        // data() + offset, not &sums[offset]: at rank 0 the sums are empty and [] would bind a null reference
+        // (UBSan, tests/sanitize.sh).
+        const double* s = d.sums.data() + a * std::size_t(r);
         for (int c = 0; c < r; ++c) sv[c] += s[c];
         es += d.residuals[a];
       }
       if (in_e) {
-        const double* s = &e.sums[b * std::size_t(r)];
+        const double* s = e.sums.data() + b * std::size_t(r);
         for (int c = 0; c < r; ++c) sv[c] += s[c];
         es += e.residuals[b];
       }
@@ -203,7 +205,7 @@ bool PairLoo::pair(const Group& d, const Group& e, Eigen::VectorXd& predictions)
       }
       if (in_e) {
         weight[b] = w, residual_sum[b] = es, any_left = true;
-        std::copy(sv, sv + r, &sum[b * std::size_t(r)]);
+        std::copy(sv, sv + r, sum.data() + b * std::size_t(r));
       }
     }
     a += in_d;
@@ -225,7 +227,7 @@ bool PairLoo::pair(const Group& d, const Group& e, Eigen::VectorXd& predictions)
         predictions[i] = nan;
         continue;
       }
-      const double* s = &sum[j * std::size_t(r)];
+      const double* s = sum.data() + j * std::size_t(r);
       double sz = residual_sum[j];
       for (int c = 0; c < r; ++c) sz += s[c] * z[c];
       held_out += weight[j] * sz;
