@@ -68,15 +68,28 @@ std::string chromium_command(const test::TempDir& dir, const std::string& file, 
          "--disable-sync --no-first-run --user-data-dir=" + profile + " " + extra + " --dump-dom file://" + file;
 }
 
+// Exits 77 (CTest: skipped, never passed) where Chromium is missing.
+void skip_without_chromium() {
+  if (std::filesystem::exists(chromium)) return;
+  std::cerr << "SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)\n";
+  std::exit(77);
+}
+
+// The JSON a checking script left in <pre id="volperf-check"> of the DOM Chromium dumped.
+nlohmann::json checked_dom(const std::string& dom) {
+  std::smatch m;
+  REQUIRE(std::regex_search(dom, m, std::regex("<pre id=\"volperf-check\">([^<]*)</pre>")));
+  std::string text = m[1];
+  for (std::size_t at; (at = text.find("&quot;")) != std::string::npos;) text.replace(at, 6, "\"");
+  return nlohmann::json::parse(text);
+}
+
 }  // namespace
 
 // Without Chromium this test exits 77, which CTest reports as skipped: its tag is hidden from discovery and
 // CMakeLists.txt registers it with SKIP_RETURN_CODE 77.
 TEST_CASE("report summary HTML opens in headless Chromium without errors, one plot per volume", "[.][plan][chromium]") {
-  if (!std::filesystem::exists(chromium)) {
-    std::cerr << "SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)\n";
-    std::exit(77);
-  }
+  skip_without_chromium();
   test::TempDir dir;
   const std::string db = test::four_gpu_collection(dir);
   REQUIRE(run_volperf("--db " + db + " report summary --out " + dir.file("out")).exit_code == 0);
@@ -97,12 +110,7 @@ TEST_CASE("report summary HTML opens in headless Chromium without errors, one pl
   test::write_file(dir.file("out/checked.html"), checked);
   const Shell run = shell(chromium_command(dir, dir.file("out/checked.html"), ""), dir);
   REQUIRE(run.code == 0);
-  std::smatch m;
-  const std::string dom = run.out;
-  REQUIRE(std::regex_search(dom, m, std::regex("<pre id=\"volperf-check\">([^<]*)</pre>")));
-  std::string text = m[1];
-  for (std::size_t at; (at = text.find("&quot;")) != std::string::npos;) text.replace(at, 6, "\"");
-  const auto result = nlohmann::json::parse(text);
+  const auto result = checked_dom(run.out);
   CHECK(result["figures"] == 3);
   CHECK(result["laid_out"] == 3);
   CHECK(result["errors"].empty());
@@ -156,10 +164,7 @@ TEST_CASE("report summary with one device says GPU-out validation is impossible,
 // plan --workload --format html: one self-contained page whose price-against-probability chart Chromium lays
 // out with a point per fleet. Without Chromium: exit 77 (skipped), as the summary report's test.
 TEST_CASE("plan --workload HTML opens in headless Chromium with its chart laid out", "[.][plan][chromium]") {
-  if (!std::filesystem::exists(chromium)) {
-    std::cerr << "SKIPPED: " << chromium << " is not installed (scripts/test installs Debian's chromium when run as root)\n";
-    std::exit(77);
-  }
+  skip_without_chromium();
   test::TempDir dir;
   const std::string db = test::four_gpu_collection(dir);
   test::write_file(dir.file("mix.json"),
@@ -197,11 +202,7 @@ TEST_CASE("plan --workload HTML opens in headless Chromium with its chart laid o
   CHECK(plain.err.find(":CONSOLE") == std::string::npos);
   const Shell run = shell(chromium_command(dir, dir.file("checked.html"), ""), dir);
   REQUIRE(run.code == 0);
-  std::smatch m;
-  REQUIRE(std::regex_search(run.out, m, std::regex("<pre id=\"volperf-check\">([^<]*)</pre>")));
-  std::string text = m[1];
-  for (std::size_t at; (at = text.find("&quot;")) != std::string::npos;) text.replace(at, 6, "\"");
-  const auto result = nlohmann::json::parse(text);
+  const auto result = checked_dom(run.out);
   CHECK(result["width"].get<double>() > 100);
   CHECK(result["height"].get<double>() > 100);
   CHECK(result["points"].get<std::size_t>() == points);
