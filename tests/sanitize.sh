@@ -16,4 +16,6 @@ export ASAN_OPTIONS=abort_on_error=1:detect_stack_use_after_return=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$root/tests/sanitize.supp:print_suppressions=0
 cd "$build"
-ctest --output-on-failure -j "$(nproc)" -LE "oclgrind|fuzz|kit" "$@"
+# Left out: the test that runs volperf under `prlimit --as` (200 MiB of address space), where AddressSanitizer
+# cannot map its shadow memory and aborts before main ("ReserveShadowMemoryRange failed").
+ctest --output-on-failure -j "$(nproc)" -LE "oclgrind|fuzz|kit" -E "address-space limit" "$@"
