@@ -17,9 +17,9 @@ std::string ms(double v) {
   return format_fixed(v, v >= 100 ? 0 : v >= 10 ? 1 : v >= 1 ? 2 : 3);
 }
 
-std::string percent(double p) { return std::isfinite(p) ? format_fixed(100 * p, 0) + " %" : "-"; }
-
 }  // namespace
+
+std::string percent_cell(double p) { return std::isfinite(p) ? format_fixed(100 * p, 0) + " %" : "-"; }
 
 nlohmann::json plan_row_json(const plan::PlanRow& r, std::size_t rank, bool has_target) {
   return {{"rank", rank},
@@ -169,7 +169,7 @@ void print_plan(const plan::PlanResult& r) {
               r.basis.volume_basis_note.c_str());
   for (const auto& e : r.basis.errors)
     std::printf("errors: %s (median %s, coverage of its 80 %% intervals %s)\n", e.description.c_str(),
-                percent(e.median_rel_error).c_str(), std::isfinite(e.coverage_80) ? format_fixed(e.coverage_80, 2).c_str() : "-");
+                percent_cell(e.median_rel_error).c_str(), std::isfinite(e.coverage_80) ? format_fixed(e.coverage_80, 2).c_str() : "-");
   std::printf("memory: %s needed (volume %s, image %s, bricks and transfer function %s) within 90 %% of VRAM\n\n",
               plan::format_size(r.need.total()).c_str(), plan::format_size(r.need.volume).c_str(),
               plan::format_size(r.need.image).c_str(), plan::format_size(r.need.bricks + r.need.transfer_function).c_str());
@@ -187,7 +187,7 @@ void print_plan(const plan::PlanResult& r) {
     t.add({std::to_string(i + 1), row.name, source, ms(row.predicted_ms),
            interval ? ms(row.low_ms) + " - " + ms(row.high_ms) : row.interval_basis == "measured" ? "measured" : "n/v",
            format_fixed(1000.0 / row.predicted_ms, 1), q.budget_ms ? (row.meets_target ? "yes" : "no") : "-",
-           percent(row.confidence), std::isfinite(row.vram_gb) ? format_fixed(row.vram_gb, 0) : "-",
+           percent_cell(row.confidence), std::isfinite(row.vram_gb) ? format_fixed(row.vram_gb, 0) : "-",
            row.memory.fits ? "yes" : "NO", row.price_usd ? format_fixed(*row.price_usd, 0) : "-",
            std::isfinite(row.fps_per_dollar) ? format_fixed(row.fps_per_dollar, 3) : "-", notes});
   }

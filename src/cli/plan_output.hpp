@@ -7,6 +7,9 @@
 
 namespace volperf::cli {
 
+// A share in the plan tables: "53 %", "-" where unknown.
+std::string percent_cell(double share);
+
 nlohmann::json plan_json(const plan::PlanResult& result);
 nlohmann::json plan_row_json(const plan::PlanRow& row, std::size_t rank, bool has_target);
 void print_plan(const plan::PlanResult& result);

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli/plan_output.hpp"
 #include "core/json_number.hpp"
 #include "report/svg.hpp"
 
 namespace volperf::cli {
 namespace {
 
-std::string share_text(double p) { return std::isfinite(p) ? format_fixed(100 * p, 0) + " %" : "-"; }
 std::string frame_text(double v) { return std::isfinite(v) ? format_fixed(v, v >= 100 ? 0 : v >= 1 ? 1 : 3) : "-"; }
 std::string usd_text(double v) { return std::isfinite(v) ? "$" + format_fixed(v, 0) : "-"; }
 
@@ -98,7 +98,7 @@ nlohmann::json workload_json(const plan::WorkloadResult& r) {
 void print_workload(const plan::WorkloadResult& r) {
   const auto& w = r.workload;
   std::printf("plan --workload %s: %zu session(s), headroom %s, %d GPUs per node%s\n", w.file.c_str(), w.sessions.size(),
-              share_text(w.headroom).c_str(), w.gpus_per_node,
+              percent_cell(w.headroom).c_str(), w.gpus_per_node,
               w.budget_usd ? (", budget " + usd_text(*w.budget_usd)).c_str() : "");
   for (std::size_t i = 0; i < w.sessions.size(); ++i) {
     const auto& s = w.sessions[i];
@@ -111,9 +111,9 @@ void print_workload(const plan::WorkloadResult& r) {
       const auto& f = r.fleets[std::size_t(i)];
       std::string per;
       for (const auto& s : f.sessions)
-        per += (per.empty() ? "" : "; ") + s.name + " " + std::to_string(s.gpus) + ", " + frame_text(s.predicted_ms) + ", " + share_text(s.p_meets);
+        per += (per.empty() ? "" : "; ") + s.name + " " + std::to_string(s.gpus) + ", " + frame_text(s.predicted_ms) + ", " + percent_cell(s.p_meets);
       std::printf("%-3d %-5d %-32s %-6d %-13s %-7s %-10s %s\n", i + 1, f.count, f.gpu.c_str(), f.nodes, usd_text(f.price_usd).c_str(),
-                  share_text(f.p_meets_all).c_str(), f.sizing.c_str(), per.c_str());
+                  percent_cell(f.p_meets_all).c_str(), f.sizing.c_str(), per.c_str());
     }
   };
   if (!r.pareto.empty()) print_rows("Pareto set: cheapest first, each more likely to serve every session than all cheaper ones", r.pareto);
@@ -138,7 +138,7 @@ std::string workload_html(const plan::WorkloadResult& r) {
     const auto& f = r.fleets[i];
     if (!std::isfinite(f.p_meets_all) || !(f.price_usd > 0)) continue;
     report::svg::Point p{f.price_usd, 100 * f.p_meets_all,
-                         std::to_string(f.count) + " x " + f.gpu + ": " + usd_text(f.price_usd) + ", " + share_text(f.p_meets_all)};
+                         std::to_string(f.count) + " x " + f.gpu + ": " + usd_text(f.price_usd) + ", " + percent_cell(f.p_meets_all)};
     bool pareto = false;
     for (int k : r.pareto) pareto = pareto || k == int(i);
     (pareto ? front : all).points.push_back(p);
@@ -165,9 +165,9 @@ std::string workload_html(const plan::WorkloadResult& r) {
     std::string per;
     for (const auto& s : f.sessions)
       per += escape(s.name) + ": " + std::to_string(s.gpus) + ", " + frame_text(s.predicted_ms) + " [" + frame_text(s.low_ms) + " - " +
-             frame_text(s.high_ms) + "], " + share_text(s.p_meets) + "<br>";
+             frame_text(s.high_ms) + "], " + percent_cell(s.p_meets) + "<br>";
     h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + std::to_string(f.count) + "</td><td>" + escape(f.gpu) +
-         "</td><td>" + std::to_string(f.nodes) + "</td><td>" + usd_text(f.price_usd) + "</td><td>" + share_text(f.p_meets_all) +
+         "</td><td>" + std::to_string(f.nodes) + "</td><td>" + usd_text(f.price_usd) + "</td><td>" + percent_cell(f.p_meets_all) +
          "</td><td>" + escape(f.p_method) + "</td><td>" + escape(f.sizing) + "</td><td>" + per + "</td></tr>\n";
   }
   h += "</table>\n<h2>How this was computed</h2>\n<p>Each session is planned as <code>volperf plan</code> plans one "

@@ -6,17 +6,12 @@
 #include "core/stats.hpp"
 
 namespace volperf::plan {
-namespace {
-
-// At most `n` evenly spaced quantiles of a sorted vector (the vector itself when it is short enough).
 std::vector<double> thinned(const std::vector<double>& sorted, std::size_t n) {
   if (sorted.size() <= n) return sorted;
   std::vector<double> out(n);
   for (std::size_t i = 0; i < n; ++i) out[i] = stats::quantile(sorted, (double(i) + 0.5) / double(n));
   return out;
 }
-
-}  // namespace
 
 ErrorBand::ErrorBand(std::vector<double> log_errors) {
   for (double e : log_errors)
@@ -47,7 +42,7 @@ double ErrorBand::median_relative_error() const {
 ErrorBand ErrorBand::combine(const ErrorBand& first, const ErrorBand& second) {
   if (first.empty()) return second;
   if (second.empty()) return first;
-  const auto a = thinned(first.log_errors_, 200), b = thinned(second.log_errors_, 200);
+  const auto a = thinned(first.log_errors_, combine_points), b = thinned(second.log_errors_, combine_points);
   std::vector<double> sums;
   sums.reserve(a.size() * b.size());
   for (double x : a)

@@ -9,6 +9,11 @@
 
 namespace volperf::plan {
 
+// At most `n` evenly spaced quantiles, (i + 0.5) / n, of a sorted vector (the vector itself when it is short
+// enough): how combine keeps large bands fast, and what plan --workload sums over to match it exactly.
+std::vector<double> thinned(const std::vector<double>& sorted, std::size_t n);
+inline constexpr std::size_t combine_points = 200;  // per band in combine
+
 class ErrorBand {
  public:
   ErrorBand() = default;
@@ -27,7 +32,7 @@ class ErrorBand {
   double median_relative_error() const;
 
   // Two independent error sources one after the other (a size fit, then a GPU scaling): every sum of
-  // one error of each. Large inputs are first thinned to evenly spaced quantiles to stay fast.
+  // one error of each. Inputs are first thinned to combine_points evenly spaced quantiles to stay fast.
   static ErrorBand combine(const ErrorBand& first, const ErrorBand& second);
 
  private:

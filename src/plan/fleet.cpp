@@ -10,7 +10,6 @@
 #include <set>
 #include <unordered_map>
 
-#include "core/stats.hpp"
 #include "model/predictor.hpp"
 
 namespace volperf::plan {
@@ -155,12 +154,7 @@ std::optional<std::vector<std::vector<int>>> exact_packing(const Packer& p, cons
 // one session on one GPU gets exactly its row's confidence. An absent band is the single error 0.
 std::vector<double> points(const std::shared_ptr<const ErrorBand>& band) {
   if (!band || band->empty()) return {0.0};
-  const auto& e = band->log_errors();
-  constexpr std::size_t n = 200;
-  if (e.size() <= n) return e;
-  std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = stats::quantile(e, (double(i) + 0.5) / double(n));
-  return out;
+  return thinned(band->log_errors(), combine_points);
 }
 
 bool has_errors(const std::shared_ptr<const ErrorBand>& band) { return band && !band->empty(); }

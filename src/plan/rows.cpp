@@ -74,7 +74,19 @@ void set_time(PlanRow& row, const RowContext& c, double ms_reference, const Erro
   if (row.price_usd && row.predicted_ms > 0) row.fps_per_dollar = 1000.0 / row.predicted_ms / *row.price_usd;
 }
 
+// P(meeting the target) as the answer ranks rows: the confidence, else 1 or 0 by the predicted time; -1
+// without a target or a time.
+double chance(const PlanRow& row, const PlanRequest& q) {
+  if (!q.budget_ms || !(row.predicted_ms > 0)) return -1;
+  if (std::isfinite(row.confidence)) return row.confidence;
+  return row.predicted_ms <= *q.budget_ms ? 1 : 0;
+}
+
 }  // namespace
+
+std::string percent_text(double p) {
+  return std::isfinite(p) ? std::to_string(int(std::round(100 * p))) + " %" : "unknown";
+}
 
 std::string ms_text(double ms) {
   char buf[32];
@@ -90,10 +102,7 @@ std::string image_text(double pixels) {
   return buf;
 }
 
-bool likely_meets(const PlanRow& row, const PlanRequest& q) {
-  if (!q.budget_ms || !row.memory.fits || !(row.predicted_ms > 0)) return false;
-  return std::isfinite(row.confidence) ? row.confidence >= 0.5 : row.predicted_ms <= *q.budget_ms;
-}
+bool likely_meets(const PlanRow& row, const PlanRequest& q) { return row.memory.fits && chance(row, q) >= 0.5; }
 
 bool surely_meets(const PlanRow& row, const PlanRequest& q) {
   if (!q.budget_ms || !row.memory.fits || !(row.predicted_ms > 0)) return false;
@@ -188,15 +197,6 @@ std::vector<PlanRow> filter_rows(PlanResult& r, std::vector<PlanRow> rows, bool 
   return kept;
 }
 
-std::string percent(double p) { return std::to_string(int(std::round(100 * p))) + " %"; }
-
-// P(meeting the target) as the answer ranks rows: the confidence, else 1 or 0 by the predicted time.
-double chance(const PlanRow& row, const PlanRequest& q) {
-  if (!q.budget_ms || !(row.predicted_ms > 0)) return -1;
-  if (std::isfinite(row.confidence)) return row.confidence;
-  return row.predicted_ms <= *q.budget_ms ? 1 : 0;
-}
-
 // Why the times are uncertain, in words: what they rest on and its held-out error.
 std::string basis_text(const PlanBasis& b) {
   std::string text = b.method == "cpu-to-gpu-transfer" ? "every GPU time is a CPU time transferred by " + b.model
@@ -204,7 +204,7 @@ std::string basis_text(const PlanBasis& b) {
                                                        : "times from " + b.model;
   for (const auto& e : b.errors)
     if (std::isfinite(e.median_rel_error)) {
-      text += ", held-out median error " + percent(e.median_rel_error);
+      text += ", held-out median error " + percent_text(e.median_rel_error);
       break;
     }
   if (!b.extrapolation_note.empty()) text += "; " + b.extrapolation_note;
@@ -341,7 +341,7 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
     r.message = "None" + of + " is likely to meet " + std::string(target) + " for " + q.label + " at " + image;
     if (best_chance) {
       r.message += ": the best chance is " + best_chance->name + " (" + ms_text(best_chance->predicted_ms);
-      if (std::isfinite(best_chance->confidence)) r.message += ", confidence " + percent(best_chance->confidence);
+      if (std::isfinite(best_chance->confidence)) r.message += ", confidence " + percent_text(best_chance->confidence);
       r.message += ")";
     }
     r.message += "; fastest predicted: " + fastest_text;
@@ -357,7 +357,7 @@ void finish(PlanResult& r, std::vector<PlanRow> rows) {
       char price[32];
       std::snprintf(price, sizeof price, "$%.0f", *c.price_usd);
       r.message += "; cheapest likely: " + c.name + " (" + price + ", " + ms_text(c.predicted_ms);
-      if (std::isfinite(c.confidence)) r.message += ", confidence " + percent(c.confidence);
+      if (std::isfinite(c.confidence)) r.message += ", confidence " + percent_text(c.confidence);
       r.message += ")";
     }
   }

@@ -27,6 +27,8 @@ struct RowContext {
 
 // "256x256" for a square image's pixel count, else "N pixels".
 std::string image_text(double pixels);
+// "53 %" (rounded half away from zero), "unknown" for NaN: a share in the one-line answers.
+std::string percent_text(double share);
 // "12.3 ms", "150 ms", "0.250 ms": a frame time in the one-line answer.
 std::string ms_text(double ms);
 

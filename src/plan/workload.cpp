@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/stats.hpp"
 #include "core/util.hpp"
+#include "plan/rows.hpp"
 
 namespace volperf::plan {
 namespace {
@@ -30,13 +31,6 @@ std::string dollars(double v) {
     out += digits[i];
   }
   return out;
-}
-
-std::string percent(double p) {
-  if (!std::isfinite(p)) return "unknown";
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%.0f %%", 100 * p);
-  return buf;
 }
 
 }  // namespace
@@ -191,17 +185,17 @@ void choose_fleets(WorkloadResult& r, const std::vector<KindLoads>& kinds) {
   } else if (r.picks[0].fleet >= 0) {
     const Fleet& f = r.fleets[std::size_t(r.picks[0].fleet)];
     r.message = "Cheapest fleet likely to serve " + mix + " (P >= 50 %): " + fleet_text(f) +
-                ", P(every session meets its rate) = " + percent(f.p_meets_all);
+                ", P(every session meets its rate) = " + percent_text(f.p_meets_all);
     for (std::size_t i = 1; i < r.picks.size(); ++i) {
-      r.message += "; at >= " + percent(r.picks[i].level) + ": ";
+      r.message += "; at >= " + percent_text(r.picks[i].level) + ": ";
       r.message += r.picks[i].fleet >= 0 ? fleet_text(r.fleets[std::size_t(r.picks[i].fleet)]) + ", " +
-                                               percent(r.fleets[std::size_t(r.picks[i].fleet)].p_meets_all)
+                                               percent_text(r.fleets[std::size_t(r.picks[i].fleet)].p_meets_all)
                                          : std::string("none") + (w.budget_usd ? " within the budget" : "");
     }
   } else if (!r.pareto.empty()) {
     const Fleet& f = r.fleets[std::size_t(r.pareto.back())];
     r.message = "No fleet" + std::string(w.budget_usd ? " within " + dollars(*w.budget_usd) : "") +
-                " is likely to serve " + mix + ": the best chance is " + fleet_text(f) + " at P = " + percent(f.p_meets_all);
+                " is likely to serve " + mix + ": the best chance is " + fleet_text(f) + " at P = " + percent_text(f.p_meets_all);
   } else {
     r.message = "Cheapest fleet for " + mix + " at the predicted times: " + fleet_text(r.fleets.front()) +
                 "; no validated error, so the probability that it holds is unknown";
