@@ -144,3 +144,24 @@ TEST_CASE("report transfer across suites: AIWC to Blender 2.79 and back, with th
   CHECK(run_volperf("--db " + db + " report transfer --train-source aiwc --test-source aiwc --out " + dir.file("out")).exit_code == 2);
   CHECK(run_volperf("--db " + db + " report transfer --train-source aiwc --test-source nothing --out " + dir.file("out")).exit_code == 3);
 }
+
+TEST_CASE("report logo --by architecture holds out architectures, and needs devices that have one", "[model]") {
+  TempDir dir;
+  const std::string db = import_aiwc(dir), blender = std::string(VOLPERF_SOURCE_DIR) + "/db/external/blender279/";
+  // AIWC's devices carry no architecture: nothing to leave out (exit 3).
+  const auto none = run_volperf("--db " + db + " report logo --by architecture --model pooled-loglog-bw --out " + dir.file("out"));
+  CHECK(none.exit_code == 3);
+  CHECK_THAT(none.err, Catch::Contains("no device has an architecture"));
+  REQUIRE(run_volperf("--db " + db + " import --source blender279 --devices " + blender + "blender279-devices.csv --timings " +
+                      blender + "blender279-timings.csv")
+              .exit_code == 0);
+  const auto r = run_volperf("--db " + db + " report logo --by architecture --source blender279 --device-type gpu "
+                             "--model pooled-loglog-bw --format json --out " + dir.file("out"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(read_file(dir.file("out/loao.json")));
+  CHECK(j["held_out"] == "architecture");
+  CHECK_THAT(j["title"].get<std::string>(), Catch::StartsWith("Leave one architecture out"));
+  REQUIRE(j["folds"].size() == 269);  // every Blender GPU timing, each predicted without its architecture
+  CHECK(run_volperf("--db " + db + " report logo --by vendor --out " + dir.file("out")).exit_code == 2);
+}
